@@ -1,0 +1,137 @@
+"""The single table of musclebench environment ids.
+
+Registration with Gymnasium, the env cards in ``docs/``, the tests and the benchmarks all
+iterate over :data:`ENVIRONMENTS`; nothing else lists the ids.
+"""
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import gymnasium
+
+NAMESPACE = "musclebench"
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvironmentEntry:
+    """One row of the registry.
+
+    ``name`` is the id without namespace and version (``MyoLegsWalk``); ``paper_name`` the task
+    as the paper labels it; ``model`` the key of the musculoskeletal model, shared by tasks
+    that use the same body (DynSyn groupings are keyed by it); ``standard`` is the id whose
+    representation and configuration a generalization task reuses (itself for standard tasks).
+    """
+
+    name: str
+    paper_name: str
+    entry_point: str
+    model: str
+    n_muscles: int
+    observation_size: int
+    max_episode_steps: int
+    kwargs: dict[str, Any] = dataclasses.field(default_factory=dict)
+    aliases: tuple[str, ...] = ()
+    standard: str | None = None
+    slow: bool = False  # too costly for the per-commit test matrix (e.g. the 700-muscle body)
+
+    @property
+    def id(self) -> str:
+        return f"{NAMESPACE}/{self.name}-v0"
+
+    @property
+    def standard_id(self) -> str:
+        return self.id if self.standard is None else f"{NAMESPACE}/{self.standard}-v0"
+
+    @property
+    def all_ids(self) -> tuple[str, ...]:
+        return (self.id, *(f"{NAMESPACE}/{alias}-v0" for alias in self.aliases))
+
+
+ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
+    EnvironmentEntry(
+        name="MyoLegsWalk",
+        paper_name="MyoLegs-Walk",
+        entry_point="musclebench.envs.walk:WalkEnv",
+        model="myolegs",
+        n_muscles=80,
+        observation_size=403,
+        max_episode_steps=1000,
+        kwargs={"body": "myolegs"},
+    ),
+    EnvironmentEntry(
+        name="MyoLegsWalkHilly",
+        paper_name="MyoLegs-Walk-Hilly",
+        entry_point="musclebench.envs.walk:WalkEnv",
+        model="myolegs",
+        n_muscles=80,
+        observation_size=403,
+        max_episode_steps=1000,
+        kwargs={"body": "myolegs", "terrain": "hilly"},
+        standard="MyoLegsWalk",
+    ),
+    EnvironmentEntry(
+        name="MyoLegsWalkRough",
+        paper_name="MyoLegs-Walk-Rough",
+        entry_point="musclebench.envs.walk:WalkEnv",
+        model="myolegs",
+        n_muscles=80,
+        observation_size=403,
+        max_episode_steps=1000,
+        kwargs={"body": "myolegs", "terrain": "rough"},
+        standard="MyoLegsWalk",
+    ),
+    EnvironmentEntry(
+        name="MyoHandReorient100",
+        paper_name="MyoHand-Reorient100",
+        entry_point="musclebench.envs.reorient:ReorientEnv",
+        model="myohand",
+        n_muscles=39,
+        observation_size=200,
+        max_episode_steps=50,
+    ),
+    # -- MS-Human-700 family: Legs-Walk (flat, Fast, Diagnal), Arm-Locate, FullBody-Gait --
+    # -- Ostrich-Run --
+)
+
+
+class UnknownEnvironmentError(KeyError):
+    """An environment id that the registry does not know."""
+
+    def __str__(self) -> str:  # KeyError would print the repr of the message
+        return str(self.args[0])
+
+
+def entries() -> tuple[EnvironmentEntry, ...]:
+    return ENVIRONMENTS
+
+
+def ids() -> tuple[str, ...]:
+    return tuple(entry.id for entry in ENVIRONMENTS)
+
+
+def get(env_id: str) -> EnvironmentEntry:
+    """The registry entry of an id (with or without the ``musclebench/`` namespace and ``-v0``)."""
+    key = env_id.split(":", 1)[-1]
+    for entry in ENVIRONMENTS:
+        names = set(entry.all_ids) | {entry.name, *entry.aliases}
+        names |= {i.split("/", 1)[1] for i in entry.all_ids}
+        if key in names:
+            return entry
+    raise UnknownEnvironmentError(
+        f"unknown musclebench environment {env_id!r}; known ids: {', '.join(ids())}"
+    )
+
+
+def register_all() -> None:
+    """Register every id (and alias) with Gymnasium; safe to call more than once."""
+    for entry in ENVIRONMENTS:
+        for env_id in entry.all_ids:
+            if env_id in gymnasium.registry:
+                continue
+            gymnasium.register(
+                id=env_id,
+                entry_point=entry.entry_point,
+                max_episode_steps=entry.max_episode_steps,
+                kwargs=dict(entry.kwargs),
+            )

@@ -1,0 +1,183 @@
+"""Behaviour every registered environment shares (the base class's contract), for every id."""
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import gymnasium
+import mujoco
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import musclebench
+from musclebench import registry
+from musclebench.envs.base import normalize_action
+
+ENTRIES = [
+    pytest.param(entry, id=entry.name, marks=[pytest.mark.slow] if entry.slow else [])
+    for entry in registry.entries()
+]
+
+
+@pytest.fixture(scope="module")
+def envs():
+    """One environment per id, built once per module (model compilation is the slow part)."""
+    made: dict[str, gymnasium.Env] = {}
+
+    def make(entry):
+        if entry.id not in made:
+            made[entry.id] = gymnasium.make(entry.id)
+        return made[entry.id]
+
+    yield make
+    for env in made.values():
+        env.close()
+
+
+def _state(env):
+    data = env.unwrapped.data
+    return data.time, data.qpos.copy(), data.qvel.copy(), data.act.copy()
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_check_env_passes(entry):
+    env = gymnasium.make(entry.id).unwrapped
+    check_env(env, skip_render_check=True)
+    env.close()
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_sizes_timing_and_handles(entry, envs):
+    env = envs(entry)
+    obs, info = env.reset(seed=0)
+    base = env.unwrapped
+    assert obs.shape == (entry.observation_size,) == env.observation_space.shape
+    assert obs.dtype == np.float32
+    assert env.action_space.shape == (entry.n_muscles,)
+    assert env.action_space.low.min() == -1.0 and env.action_space.high.max() == 1.0
+    assert base.dt == 0.01
+    assert base.frame_skip * base.model.opt.timestep == pytest.approx(0.01)
+    assert isinstance(base.model, mujoco.MjModel) and isinstance(base.data, mujoco.MjData)
+    assert env.spec.max_episode_steps == entry.max_episode_steps
+    layout = base.observation_layout
+    assert layout.size == entry.observation_size
+    covered = np.zeros(layout.size, dtype=int)
+    for sl in layout.slices.values():
+        covered[sl] += 1
+    assert (covered == 1).all(), "observation blocks must tile the vector exactly once"
+    assert set(layout.split(obs)) == set(layout.names)
+    assert info["sim_unstable"] is False
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_action_reaches_muscles_through_the_sigmoid(entry, envs):
+    env = envs(entry)
+    env.reset(seed=1)
+    action = np.linspace(-1.0, 1.0, entry.n_muscles, dtype=np.float32)
+    env.step(action)
+    base = env.unwrapped
+    expected = 1.0 / (1.0 + np.exp(-5.0 * (action.astype(np.float64) - 0.5)))
+    np.testing.assert_allclose(base.data.ctrl[base.muscle_ids], expected, rtol=1e-6)
+    np.testing.assert_allclose(normalize_action(np.array([-1.0, 0.0, 1.0])), [5.5277e-4, 0.075858, 0.92414], rtol=1e-3)
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+@pytest.mark.parametrize(
+    "bad, problem",
+    [
+        (lambda n: np.zeros(n + 1, dtype=np.float32), "shape"),
+        (lambda n: np.zeros((1, n), dtype=np.float32), "shape"),
+        (lambda n: np.where(np.arange(n) == 3, np.nan, 0.0).astype(np.float32), "NaN"),
+        (lambda n: np.where(np.arange(n) == 0, np.inf, 0.0), "inf"),
+    ],
+    ids=["too-long", "batched", "nan", "inf"],
+)
+def test_bad_action_raises_and_changes_nothing(entry, envs, bad, problem):
+    env = envs(entry)
+    env.reset(seed=2)
+    env.step(np.zeros(entry.n_muscles, dtype=np.float32))
+    before = _state(env)
+    with pytest.raises(ValueError, match=problem) as raised:
+        env.unwrapped.step(bad(entry.n_muscles))
+    assert entry.id in str(raised.value)
+    after = _state(env)
+    assert before[0] == after[0]
+    for a, b in zip(before[1:], after[1:]):
+        np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_same_seed_same_actions_same_observations(entry):
+    def rollout():
+        env = gymnasium.make(entry.id)
+        actions = np.random.default_rng(7).uniform(-1, 1, size=(15, entry.n_muscles)).astype(np.float32)
+        observations = [np.append(env.reset(seed=11)[0], 0.0)]
+        for action in actions:
+            obs, reward, terminated, truncated, info = env.step(action)
+            observations.append(np.append(obs, reward))
+            if terminated or truncated:
+                break
+        env.close()
+        return np.stack(observations)
+
+    first, second = rollout(), rollout()
+    np.testing.assert_array_equal(first, second)
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_unstable_simulation_ends_episode_with_finite_observation(entry, envs):
+    env = envs(entry)
+    env.reset(seed=3)
+    data = env.unwrapped.data
+    data.qvel[:] = 1e12  # no integrator survives this
+    obs, reward, terminated, truncated, info = env.step(np.zeros(entry.n_muscles, dtype=np.float32))
+    assert info["sim_unstable"] is True
+    assert terminated is True
+    assert np.isfinite(obs).all() and np.isfinite(reward)
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_reward_is_the_sum_of_its_reported_terms(entry, envs):
+    env = envs(entry)
+    env.reset(seed=4)
+    base = env.unwrapped
+    obs, reward, *_, info = env.step(env.action_space.sample())
+    contributions = [info[f"reward_{term.name}"] for term in base.reward_terms]
+    assert reward == pytest.approx(sum(contributions), rel=1e-9, abs=1e-9)
+    for term in base.reward_terms:
+        expected = term.sign * base.reward_weights[term.name] * info[term.name]
+        assert info[f"reward_{term.name}"] == pytest.approx(expected, rel=1e-9, abs=1e-12)
+
+
+def test_registry_lists_each_id_once_and_registers_it():
+    ids = registry.ids()
+    assert len(ids) == len(set(ids))
+    for entry in registry.entries():
+        for env_id in entry.all_ids:
+            assert env_id in gymnasium.registry
+        assert registry.get(entry.id) is entry
+        assert registry.get(entry.name) is entry
+
+
+def test_unknown_environment_id_names_the_known_ones():
+    with pytest.raises(registry.UnknownEnvironmentError, match="MyoLegsWalk-v0"):
+        registry.get("musclebench/NoSuchTask-v0")
+    with pytest.raises(gymnasium.error.Error):
+        gymnasium.make("musclebench/NoSuchTask-v0")
+
+
+def test_make_with_module_prefix_needs_no_prior_import():
+    code = (
+        "import gymnasium, sys\n"
+        "assert 'musclebench' not in sys.modules\n"
+        "env = gymnasium.make('musclebench:musclebench/MyoLegsWalk-v0')\n"
+        "obs, _ = env.reset(seed=0)\n"
+        "print(obs.shape[0])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "403"
+
+
+def test_version_is_exposed():
+    assert isinstance(musclebench.__version__, str) and musclebench.__version__
