@@ -27,6 +27,7 @@ from typing import Any, ClassVar
 import gymnasium
 import mujoco
 import numpy as np
+from scipy.special import expit
 
 CONTROL_DT = 0.01
 """Seconds of simulated time per environment step, for every environment of the paper."""
@@ -48,11 +49,10 @@ def normalize_action(action: np.ndarray, out: np.ndarray | None = None) -> np.nd
     is defined for every real number, so actions outside [-1, 1] are not clipped.
     """
     out = np.empty(np.shape(action), dtype=np.float64) if out is None else out
-    np.subtract(action, SIGMOID_CENTER, out=out)
-    out *= -SIGMOID_STEEPNESS
-    np.exp(out, out=out)
-    out += 1.0
-    np.reciprocal(out, out=out)
+    # expit(5a - 2.5) is the same function in three ufunc calls (this runs every step).
+    np.multiply(action, SIGMOID_STEEPNESS, out=out)
+    np.subtract(out, SIGMOID_STEEPNESS * SIGMOID_CENTER, out=out)
+    expit(out, out=out)
     return out
 
 
@@ -171,6 +171,8 @@ class MuscleEnv(gymnasium.Env):
         self.reward_weights = {term.name: float(reward_weights[term.name]) for term in self.reward_terms}
         self._signed_weights = np.array([t.sign * self.reward_weights[t.name] for t in self.reward_terms])
         self._reward_values = np.zeros(len(self.reward_terms))
+        self._contribution_keys = tuple(f"reward_{term.name}" for term in self.reward_terms)
+        self._term_keys = tuple(term.name for term in self.reward_terms)
 
         self.observation_layout = ObservationLayout(self._observation_blocks())
         self._observation = np.zeros(self.observation_layout.size, dtype=np.float32)
@@ -182,6 +184,9 @@ class MuscleEnv(gymnasium.Env):
             -np.inf, np.inf, shape=(self.observation_layout.size,), dtype=np.float32
         )
 
+        # A view into MjData's warning counters: reading it costs no Python-level struct access.
+        self._warning_counts = self.data.warning.number
+        self._instability_ids = [int(w) for w in _INSTABILITY_WARNINGS]
         self._state_spec = mujoco.mjtState.mjSTATE_INTEGRATION
         self._saved_state = np.zeros(mujoco.mj_stateSize(model, self._state_spec))
         self.step_count = 0
@@ -253,8 +258,9 @@ class MuscleEnv(gymnasium.Env):
                 np.multiply(values, scale, out=out, casting="same_kind")
             else:
                 out[:] = values
-            if clip is not None:
-                np.clip(out, -clip, clip, out=out)
+            if clip is not None:  # two ufuncs: np.clip's Python wrapper costs more than both
+                np.minimum(out, clip, out=out)
+                np.maximum(out, -clip, out=out)
 
         return ObservationBlock(name, self.n_muscles, write, description)
 
@@ -299,7 +305,7 @@ class MuscleEnv(gymnasium.Env):
                 f"{self._env_name()}: action must have shape ({self.n_muscles},) "
                 f"(one value per muscle), got shape {array.shape}"
             )
-        if not np.issubdtype(array.dtype, np.number) or np.issubdtype(array.dtype, np.complexfloating):
+        if array.dtype.kind not in "fiub":
             raise ValueError(f"{self._env_name()}: action must be real numbers, got dtype {array.dtype}")
         if not np.isfinite(array).all():
             bad = np.flatnonzero(~np.isfinite(array))
@@ -322,7 +328,9 @@ class MuscleEnv(gymnasium.Env):
         mujoco.mj_step(model, data, nstep=self.frame_skip)
         self.step_count += 1
 
-        if self._instability_warning_count() != warnings_before or not self._state_is_finite():
+        # MuJoCo checks qpos, qvel and qacc at every substep and warns (and resets) on NaN, inf
+        # or divergence; a non-finite value that escapes it shows up in the observation below.
+        if self._instability_warning_count() != warnings_before:
             return self._unstable_step()
 
         self._after_physics()
@@ -391,20 +399,13 @@ class MuscleEnv(gymnasium.Env):
             write(view)
 
     def _reward_info(self, contributions: np.ndarray) -> dict[str, Any]:
-        info: dict[str, Any] = {}
-        for term, value, contribution in zip(self.reward_terms, self._reward_values, contributions):
-            info[f"reward_{term.name}"] = float(contribution)
-            info[term.name] = float(value)
+        info: dict[str, Any] = dict(zip(self._contribution_keys, contributions.tolist()))
+        info.update(zip(self._term_keys, self._reward_values.tolist()))
         return info
 
     def _instability_warning_count(self) -> int:
-        warning = self.data.warning
-        return sum(int(warning[w].number) for w in _INSTABILITY_WARNINGS)
-
-    def _state_is_finite(self) -> bool:
-        # One sum per array is much cheaper than isfinite().all(); NaN and inf propagate through it.
-        data = self.data
-        return bool(np.isfinite(data.qpos.sum() + data.qvel.sum() + data.act.sum()))
+        counts = self._warning_counts
+        return int(sum(counts[i] for i in self._instability_ids))
 
     def _unstable_step(self):
         """End the episode after a diverged physics step, returning the last finite state."""

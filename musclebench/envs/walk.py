@@ -6,6 +6,7 @@ arguments (body, terrain, target velocity, weights), never by copies of code.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable
 
 import mujoco
@@ -44,6 +45,12 @@ def _build_myolegs(terrain: str) -> mujoco.MjModel:
     return myolegs.build(terrain)
 
 
+def _build_legs(terrain: str) -> mujoco.MjModel:
+    from musclebench.models import ms_human
+
+    return ms_human.build_legs(terrain)
+
+
 BODIES: dict[str, WalkBody] = {
     "myolegs": WalkBody(
         build=_build_myolegs,
@@ -56,6 +63,21 @@ BODIES: dict[str, WalkBody] = {
         forward=(0.0, -1.0),
         qpos_observation_start=2,
         root_height_qpos=2,
+    ),
+    # MS-Human-700 Legs: the root is three slide joints (pelvis_tz, _ty, _tx: world -y, +z, +x)
+    # and three hinges; the body faces +x. All 36 coordinates are observed (36 + 36 + 16 + 400
+    # = 488, Table A.1). The torso is rigid in this model; its sternum stands for the torso.
+    "legs": WalkBody(
+        build=_build_legs,
+        root_body="pelvis",
+        pelvis_body="pelvis",
+        torso_body="sternum",
+        feet_bodies=("talus_l", "talus_r"),
+        hip_flexion_joints=("hip_flexion_l", "hip_flexion_r"),
+        hip_regularized_joints=("hip_adduction_l", "hip_adduction_r", "hip_rotation_l", "hip_rotation_r"),
+        forward=(1.0, 0.0),
+        qpos_observation_start=0,
+        root_height_qpos=1,
     ),
 }
 
@@ -189,6 +211,14 @@ class WalkEnv(MuscleEnv):
 
         model = self.body.build(terrain)
         self._bind(model)
+        # A side view that follows the walker.
+        self.default_camera_config = {
+            "type": mujoco.mjtCamera.mjCAMERA_TRACKING,
+            "trackbodyid": self._root_id,
+            "distance": 3.5,
+            "elevation": -15.0,
+            "azimuth": float(np.degrees(np.arctan2(self._forward[1], self._forward[0]))) + 90.0,
+        }
         super().__init__(
             model,
             reward_weights={
@@ -215,8 +245,9 @@ class WalkEnv(MuscleEnv):
         self._pelvis_id = model.body(body.pelvis_body).id
         self._torso_id = model.body(body.torso_body).id
         self._feet_ids = np.array([model.body(name).id for name in body.feet_bodies])
-        self._hip_flexion_qpos = np.array([model.jnt_qposadr[model.joint(j).id] for j in body.hip_flexion_joints])
-        self._hip_regularized_qpos = np.array([model.jnt_qposadr[model.joint(j).id] for j in body.hip_regularized_joints])
+        # Python ints: the reward reads these few scalars one by one (cheaper than fancy indexing).
+        self._hip_flexion_qpos = tuple(int(model.jnt_qposadr[model.joint(j).id]) for j in body.hip_flexion_joints)
+        self._hip_regularized_qpos = tuple(int(model.jnt_qposadr[model.joint(j).id]) for j in body.hip_regularized_joints)
         forward = np.array([*body.forward, 0.0])
         self._forward = forward / np.linalg.norm(forward)
         self._lateral = np.cross([0.0, 0.0, 1.0], self._forward)
@@ -226,24 +257,36 @@ class WalkEnv(MuscleEnv):
         self._forward_in_root = np.zeros(3)
         self._com_velocity = np.zeros(2)
         self._com_height = 0.0
-        # The root's translational degrees of freedom, for the initial forward push.
-        self._root_linear_dofs = self._root_translation_dofs(model)
+        # qvel per unit of forward speed on the root's translations, for the initial forward push.
+        self._root_forward_push = self._root_translation_push(model)
 
-    def _root_translation_dofs(self, model: mujoco.MjModel) -> np.ndarray:
-        """qvel indices of the root's x and y translation (free joint or slide joints)."""
-        joints = [j for j in range(model.njnt) if model.jnt_bodyid[j] == self._root_id]
-        dofs = []
-        for j in joints:
+    def _root_translation_push(self, model: mujoco.MjModel) -> np.ndarray:
+        """qvel (nv,) that moves the root forward at 1 m/s (free joint or slide joints).
+
+        Slide joints are weighted by their world axis at ``qpos0``, because a root built of
+        slides (MS-Human-700: pelvis_tz, _ty, _tx) need not list them in x, y order.
+        """
+        push = np.zeros(model.nv)
+        data = mujoco.MjData(model)
+        mujoco.mj_kinematics(model, data)
+        for j in range(model.njnt):
+            if model.jnt_bodyid[j] != self._root_id:
+                continue
+            dof = model.jnt_dofadr[j]
             if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
-                return np.array([model.jnt_dofadr[j], model.jnt_dofadr[j] + 1])
-            if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE and len(dofs) < 2:
-                dofs.append(model.jnt_dofadr[j])
-        return np.array(dofs, dtype=int)
+                push[dof : dof + 2] = self._forward[:2]
+                return push
+            if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE:
+                push[dof] = data.xaxis[j] @ self._forward
+        return push
 
     # ------------------------------------------------------------------ observation
     def _observation_blocks(self) -> list[ObservationBlock]:
         data = self.data
         start = self.body.qpos_observation_start
+        # Row views into MjData, bound once: indexing them per step costs no copies.
+        left_foot, right_foot = (data.xpos[i] for i in self._feet_ids)
+        pelvis = data.xpos[self._pelvis_id]
 
         def com_velocity(out):
             out[:] = self._com_velocity
@@ -252,13 +295,15 @@ class WalkEnv(MuscleEnv):
             out[:] = data.xquat[self._torso_id]
 
         def feet_heights(out):
-            out[:] = data.xpos[self._feet_ids, 2]
+            out[0] = left_foot[2]
+            out[1] = right_foot[2]
 
         def com_height(out):
             out[0] = self._com_height
 
         def feet_relative(out):
-            out.reshape(2, 3)[:] = data.xpos[self._feet_ids] - data.xpos[self._pelvis_id]
+            np.subtract(left_foot, pelvis, out=out[:3], casting="same_kind")
+            np.subtract(right_foot, pelvis, out=out[3:], casting="same_kind")
 
         def phase(out):
             out[0] = self._phase()
@@ -285,24 +330,33 @@ class WalkEnv(MuscleEnv):
 
     # ------------------------------------------------------------------ reward, termination
     def _compute_reward_terms(self, values: np.ndarray) -> None:
+        # Scalar math on a handful of numbers: numpy's per-call overhead would dominate here.
         data = self.data
-        error = self.target_velocity - self._com_velocity
+        forward_error = self.target_velocity[0] - self._com_velocity[0]
+        lateral_error = self.target_velocity[1] - self._com_velocity[1]
         if self.velocity_kernel == "gaussian":
-            values[0] = np.exp(-(error**2)).sum()
+            values[0] = math.exp(-forward_error * forward_error) + math.exp(-lateral_error * lateral_error)
         else:
-            values[0] = np.exp(-np.sqrt(np.abs(error))).sum()
-        angle = 2.0 * np.pi * self._phase()
-        hip_reference = self.hip_amplitude * np.array([np.cos(angle + np.pi), np.cos(angle)])
-        values[1] = np.linalg.norm(hip_reference - data.qpos[self._hip_flexion_qpos])
-        values[2] = np.exp(-np.linalg.norm(5.0 * (data.xquat[self._root_id] - self._root_quat0)))
-        values[3] = np.exp(-5.0 * np.abs(data.qpos[self._hip_regularized_qpos]).mean())
-        values[4] = np.linalg.norm(data.act) / self.n_muscles
+            values[0] = math.exp(-math.sqrt(abs(forward_error))) + math.exp(-math.sqrt(abs(lateral_error)))
+        qpos = data.qpos
+        angle = 2.0 * math.pi * self._phase()
+        hip_left, hip_right = (qpos[i] for i in self._hip_flexion_qpos)
+        values[1] = math.hypot(
+            self.hip_amplitude * math.cos(angle + math.pi) - hip_left,
+            self.hip_amplitude * math.cos(angle) - hip_right,
+        )
+        quat_error = data.xquat[self._root_id] - self._root_quat0
+        values[2] = math.exp(-5.0 * math.sqrt(quat_error @ quat_error))
+        a, b, c, d = self._hip_regularized_qpos
+        values[3] = math.exp(-1.25 * (abs(qpos[a]) + abs(qpos[b]) + abs(qpos[c]) + abs(qpos[d])))  # -5 x mean of 4
+        act = data.act
+        values[4] = math.sqrt(act @ act) / self.n_muscles
         values[5] = float(self._terminated)
 
     def _heading_deviation(self) -> float:
         """|heading · lateral|: sine of the yaw away from the reset heading."""
-        heading = self.data.xmat[self._root_id].reshape(3, 3) @ self._forward_in_root
-        return float(abs(heading @ self._lateral))
+        # lateral · (R f_root) = <R, lateral f_root^T>: one dot with the flat rotation matrix.
+        return abs(float(self.data.xmat[self._root_id] @ self._heading_probe))
 
     def _is_terminated(self) -> bool:
         if self.terrain == "flat":
@@ -335,11 +389,12 @@ class WalkEnv(MuscleEnv):
         qpos[joint_qpos] += self.np_random.uniform(-self.reset_noise_scale, self.reset_noise_scale, joint_qpos.size)
         data.qpos[:] = qpos
         data.qvel[:] = 0.0
-        if self.initial_forward_velocity and self._root_linear_dofs.size == 2:
-            data.qvel[self._root_linear_dofs] = self.initial_forward_velocity * self._forward[:2]
+        if self.initial_forward_velocity:
+            data.qvel[:] = self.initial_forward_velocity * self._root_forward_push
         mujoco.mj_kinematics(model, data)
         self._root_quat0[:] = data.xquat[self._root_id]
         self._forward_in_root[:] = data.xmat[self._root_id].reshape(3, 3).T @ self._forward
+        self._heading_probe = np.outer(self._lateral, self._forward_in_root).ravel()
 
     def _non_root_qpos(self, model: mujoco.MjModel) -> np.ndarray:
         """qpos indices of the hinge joints that are free to perturb.

@@ -1,0 +1,112 @@
+"""env.step against the raw physics it wraps, for every registered environment.
+
+Both sides start from the same reset state and replay the same action sequence, so they
+simulate identical trajectories: the difference is the environment's own work (action
+validation and normalization, observation assembly, reward, termination, instability guard).
+The raw side is ``data.ctrl[:] = excitation; mj_step(model, data, nstep=frame_skip)`` with the
+excitations precomputed. Rounds alternate between the two and the fastest round of each is
+kept, which filters out load from other processes. Target: ratio <= 1.15.
+
+Run as a script (prints a table)::
+
+    python benchmarks/bench_env_step.py [--steps 300] [--rounds 5] [--env ID ...]
+
+or under pytest-benchmark (one benchmark per env, the ratio in ``extra_info``)::
+
+    pytest benchmarks/bench_env_step.py --benchmark-enable --benchmark-only
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+import gymnasium
+import mujoco
+import numpy as np
+
+os.environ.setdefault(
+    "MUSCLEBENCH_ASSETS", os.path.join(os.path.dirname(__file__), "..", "..", "shared", "assets")
+)
+import musclebench  # noqa: E402
+from musclebench import registry  # noqa: E402
+from musclebench.envs.base import normalize_action  # noqa: E402
+
+
+def _actions(n_steps: int, n_muscles: int, seed: int = 0) -> np.ndarray:
+    return np.random.default_rng(seed).uniform(-1, 1, (n_steps, n_muscles)).astype(np.float32)
+
+
+def measure(env_id: str, steps: int = 300, rounds: int = 5) -> dict[str, float]:
+    """Per-step seconds of env.step and of the raw physics, and their ratio."""
+    env = gymnasium.make(env_id).unwrapped
+    model, data = env.model, env.data
+    actions = _actions(steps, env.n_muscles)
+    excitations = normalize_action(actions.astype(np.float64))
+    env.reset(seed=0)
+    state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    start = np.zeros(mujoco.mj_stateSize(model, state_spec))
+    mujoco.mj_getState(model, data, start, state_spec)
+    raw_data = mujoco.MjData(model)
+    best_env = best_raw = np.inf
+    for _ in range(rounds):
+        mujoco.mj_setState(model, raw_data, start, state_spec)
+        mujoco.mj_forward(model, raw_data)
+        tic = time.perf_counter()
+        for excitation in excitations:
+            raw_data.ctrl[env.muscle_ids] = excitation
+            mujoco.mj_step(model, raw_data, nstep=env.frame_skip)
+        best_raw = min(best_raw, (time.perf_counter() - tic) / steps)
+
+        env.reset(seed=0)
+        mujoco.mj_setState(model, data, start, state_spec)
+        mujoco.mj_forward(model, data)
+        tic = time.perf_counter()
+        for action in actions:
+            env.step(action)  # termination ignored: both sides keep simulating the same trajectory
+        best_env = min(best_env, (time.perf_counter() - tic) / steps)
+    env.close()
+    return {"env_us": best_env * 1e6, "raw_us": best_raw * 1e6, "ratio": best_env / best_raw}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=300)
+    parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--env", action="append", help="env id (repeatable); default: every id")
+    parser.add_argument("--include-slow", action="store_true", help="include the 700-muscle FullBody env")
+    args = parser.parse_args(argv)
+    env_ids = args.env or [e.id for e in registry.entries() if args.include_slow or not e.slow]
+    print(f"{'environment':40s} {'env.step us':>12s} {'mj_step us':>12s} {'ratio':>7s}")
+    for env_id in env_ids:
+        result = measure(env_id, args.steps, args.rounds)
+        flag = "" if result["ratio"] <= 1.15 else "  (above the 1.15 target)"
+        print(f"{env_id:40s} {result['env_us']:12.1f} {result['raw_us']:12.1f} {result['ratio']:7.3f}{flag}")
+    return 0
+
+
+try:
+    import pytest
+
+    @pytest.mark.parametrize("entry", [e for e in registry.entries() if not e.slow], ids=lambda e: e.name)
+    def test_env_step_overhead(benchmark, entry):
+        result = measure(entry.id, steps=100, rounds=3)
+        benchmark.extra_info.update(result)
+        env = gymnasium.make(entry.id).unwrapped
+        env.reset(seed=0)
+        actions = _actions(256, env.n_muscles)
+        counter = iter(range(10**9))
+
+        def step():
+            env.step(actions[next(counter) % 256])
+
+        benchmark(step)
+        env.close()
+        print(f"\n{entry.id}: env.step / mj_step = {result['ratio']:.3f}")
+except ImportError:  # pytest is only needed for the benchmark-plugin mode
+    pass
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,253 @@
+"""Arm-Locate: grasp the water bottle and carry it to a random target pose (paper, Appendix B)."""
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from musclebench.envs.base import MuscleEnv, ObservationBlock, RewardTerm
+from musclebench.models import ms_human
+
+OBJECT_BODY = "waterbottle"
+PALM_SITE = "palm_site"
+# The bottle's hinges, nested x then y then z about its own axes. The bottle is (nearly) a body
+# of revolution about its local z axis, so the z hinge is the rotation the task ignores.
+OBJECT_TILT_JOINTS = ("objRx", "objRy")
+
+
+def _wrap_angle(angle: np.ndarray) -> np.ndarray:
+    return np.mod(angle + np.pi, 2.0 * np.pi) - np.pi
+
+
+def tilt_quaternion(tilt_x: float, tilt_y: float) -> np.ndarray:
+    """Quaternion (w, x, y, z) of a rotation by ``tilt_x`` about x, then ``tilt_y`` about the new y.
+
+    This is the orientation the bottle's x and y hinges give it (with its z hinge at 0).
+    """
+    half_x, half_y = 0.5 * tilt_x, 0.5 * tilt_y
+    cx, sx, cy, sy = math.cos(half_x), math.sin(half_x), math.cos(half_y), math.sin(half_y)
+    # (cx + sx i) (cy + sy j) = cx cy + sx cy i + cx sy j + sx sy k
+    return np.array([cx * cy, sx * cy, cx * sy, sx * sy])
+
+
+class LocateEnv(MuscleEnv):
+    """Arm-Locate: the 81-muscle MS-Human-700 Arm grasps a water bottle lying on a table and
+    carries it to a target position and orientation drawn at every reset.
+
+    Observation (442 values, Table A.1; the layout of REFERENCE.md section 5):
+
+    | block | size | content |
+    |---|---|---|
+    | time | 1 | simulation time (s) |
+    | qpos | 48 | joint positions: 42 arm and hand joints, then the bottle's x, y, z slides and x, y, z hinges |
+    | qvel | 48 | joint velocities |
+    | muscle_length, muscle_velocity, muscle_force, muscle_activation | 4 x 81 | muscle state (force x 1e-3) |
+    | object_position | 3 | bottle position, world frame (m) |
+    | target_position | 3 | target position, world frame (m) |
+    | object_orientation | 2 | bottle tilt: its x and y hinge angles (rad) |
+    | target_orientation | 2 | target tilt, same angles (rad) |
+    | position_error | 3 | target - bottle position (m) |
+    | orientation_error | 2 | target - bottle tilt, wrapped to [-π, π) (rad) |
+    | palm_position | 3 | palm site position (m) |
+    | palm_to_object | 3 | bottle - palm position (m) |
+
+    Reward ``R = (w_p R_p) (w_o R_o) + w_r R_r - w_a R_a - w_d R_d`` (paper, Appendix B):
+
+    | term | weight (default) | value |
+    |---|---|---|
+    | position_orientation | +w_p w_o = 50 x 5 | R_p R_o, R_p = exp(-10 sqrt(‖p_target - p_object‖)), R_o = exp(-2 ‖o_target - o_object‖) |
+    | reach | +10 | exp(-10 ‖p_palm - p_object‖) |
+    | action_regularization | -1 | ‖activation‖ / 81 |
+    | done | -0 | 1 on the step the bottle falls off (Table A.2 has no penalty; upstream's is 0) |
+
+    The paper multiplies the weighted factors, so the product is one term whose weight is
+    ``position_weight * orientation_weight``; ``info`` also carries the factors ``position``
+    (R_p) and ``orientation`` (R_o). Orientation is the bottle's tilt as its two outer hinge
+    angles (Euler angles x, y); the rotation about the bottle's own long axis is ignored, as
+    the paper says, because the bottle is symmetric about it. Angle errors are wrapped, so a
+    full turn is no error.
+
+    Reset: the Menagerie model's keyframe (the hand open beside the bottle, which lies on its
+    side on the table), joint angles of the arm optionally perturbed by U(±``reset_noise_scale``)
+    (default 0, as the DynSyn configuration). The target (a semi-transparent bottle without
+    collisions) is placed at the bottle's start position plus an offset drawn uniformly from
+    the Table A.2 bounds, in world axes: x (-0.1, 0.1), y (-0.2, 0.2), z (0.1, 0.3) m (z is up,
+    x points away from the body); its tilt is the bottle's start tilt plus U(±0.4) rad on each
+    of the two angles.
+
+    Termination: the bottle below ``min_object_height`` (0.8 m; the table top is at 0.92 m),
+    i.e. it fell off the table. There is no other termination; episodes last 200 steps.
+    """
+
+    reward_terms = (
+        RewardTerm("position_orientation", +1.0, "R_p x R_o: bottle at the target position and tilt"),
+        RewardTerm("reach", +1.0, "palm close to the bottle"),
+        RewardTerm("action_regularization", -1.0, "norm of the muscle activations / n_muscles"),
+        RewardTerm("done", -1.0, "1 when the bottle falls off the table"),
+    )
+
+    def __init__(
+        self,
+        *,
+        position_weight: float = 50.0,
+        orientation_weight: float = 5.0,
+        reach_weight: float = 10.0,
+        action_regularization_weight: float = 1.0,
+        done_weight: float = 0.0,
+        target_position_low: tuple[float, float, float] = (-0.1, -0.2, 0.1),
+        target_position_high: tuple[float, float, float] = (0.1, 0.2, 0.3),
+        target_orientation_low: tuple[float, float] = (-0.4, -0.4),
+        target_orientation_high: tuple[float, float] = (0.4, 0.4),
+        min_object_height: float = 0.8,
+        reset_noise_scale: float = 0.0,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 480,
+        camera_name: str | None = None,
+    ):
+        self.target_position_low = np.array(target_position_low, dtype=float)
+        self.target_position_high = np.array(target_position_high, dtype=float)
+        self.target_orientation_low = np.array(target_orientation_low, dtype=float)
+        self.target_orientation_high = np.array(target_orientation_high, dtype=float)
+        for name, low, high, size in (
+            ("target_position", self.target_position_low, self.target_position_high, 3),
+            ("target_orientation", self.target_orientation_low, self.target_orientation_high, 2),
+        ):
+            if low.shape != (size,) or high.shape != (size,):
+                raise ValueError(f"{name}_low and {name}_high must have {size} values each, got {low.shape} and {high.shape}")
+            if not np.all(low <= high):
+                raise ValueError(f"{name}_low must not exceed {name}_high, got {low.tolist()} and {high.tolist()}")
+        if reset_noise_scale < 0:
+            raise ValueError(f"reset_noise_scale must be non-negative, got {reset_noise_scale}")
+        self.position_weight = float(position_weight)
+        self.orientation_weight = float(orientation_weight)
+        self.min_object_height = min_object_height
+        self.reset_noise_scale = reset_noise_scale
+
+        model = ms_human.build_arm()
+        self._bind(model)
+        super().__init__(
+            model,
+            reward_weights={
+                "position_orientation": self.position_weight * self.orientation_weight,
+                "reach": reach_weight,
+                "action_regularization": action_regularization_weight,
+                "done": done_weight,
+            },
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            camera_name=camera_name,
+        )
+
+    def _bind(self, model: mujoco.MjModel) -> None:
+        self._object_id = model.body(OBJECT_BODY).id
+        self._palm_id = model.site(PALM_SITE).id
+        self._target_mocap = int(model.body_mocapid[model.body(ms_human.TARGET_BODY).id])
+        self._tilt_qpos = np.array([model.jnt_qposadr[model.joint(j).id] for j in OBJECT_TILT_JOINTS])
+        if model.nkey < 1:
+            raise ValueError("the Arm model has no keyframe to start from")
+        self._initial_qpos = model.key_qpos[0].copy()
+        object_joints = {j for j in range(model.njnt) if model.jnt_bodyid[j] == self._object_id}
+        driven = {int(model.eq_obj1id[e]) for e in range(model.neq) if model.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT}
+        # Joints coupled to another by an equality follow it; perturbing them would violate it.
+        self._noisy_qpos = np.array([
+            model.jnt_qposadr[j] for j in range(model.njnt)
+            if j not in object_joints and j not in driven and model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE
+        ], dtype=int)
+        # Quantities the observation and the reward share, computed once per step.
+        self._object_position = np.zeros(3)
+        self._object_tilt = np.zeros(2)
+        self._target_position = np.zeros(3)
+        self._target_tilt = np.zeros(2)
+        self._position_error = np.zeros(3)
+        self._tilt_error = np.zeros(2)
+        self._palm_position = np.zeros(3)
+        self._palm_to_object = np.zeros(3)
+        self._position_factor = 0.0
+        self._orientation_factor = 0.0
+        self._reach = 0.0
+
+    # ------------------------------------------------------------------ observation
+    def _vector_block(self, name: str, source: np.ndarray, description: str) -> ObservationBlock:
+        def write(out: np.ndarray) -> None:
+            out[:] = source
+
+        return ObservationBlock(name, source.size, write, description)
+
+    def _observation_blocks(self) -> list[ObservationBlock]:
+        return [
+            self.time_block(),
+            self.qpos_block(),
+            self.qvel_block(),
+            *self.muscle_blocks(),
+            self._vector_block("object_position", self._object_position, "bottle position (m)"),
+            self._vector_block("target_position", self._target_position, "target position (m)"),
+            self._vector_block("object_orientation", self._object_tilt, "bottle tilt: x, y hinge angles (rad)"),
+            self._vector_block("target_orientation", self._target_tilt, "target tilt: x, y angles (rad)"),
+            self._vector_block("position_error", self._position_error, "target - bottle position (m)"),
+            self._vector_block("orientation_error", self._tilt_error, "target - bottle tilt, wrapped (rad)"),
+            self._vector_block("palm_position", self._palm_position, "palm position (m)"),
+            self._vector_block("palm_to_object", self._palm_to_object, "bottle - palm position (m)"),
+        ]
+
+    def _after_physics(self) -> None:
+        data = self.data
+        self._object_position[:] = data.xpos[self._object_id]
+        self._object_tilt[:] = data.qpos[self._tilt_qpos]
+        self._palm_position[:] = data.site_xpos[self._palm_id]
+        np.subtract(self._target_position, self._object_position, out=self._position_error)
+        self._tilt_error[:] = _wrap_angle(self._target_tilt - self._object_tilt)
+        np.subtract(self._object_position, self._palm_position, out=self._palm_to_object)
+        error = self._position_error
+        tilt_error = self._tilt_error
+        reach = self._palm_to_object
+        self._position_factor = math.exp(-10.0 * math.sqrt(math.sqrt(error @ error)))
+        self._orientation_factor = math.exp(-2.0 * math.sqrt(tilt_error @ tilt_error))
+        self._reach = math.exp(-10.0 * math.sqrt(reach @ reach))
+
+    # ------------------------------------------------------------------ reward, termination
+    def _compute_reward_terms(self, values: np.ndarray) -> None:
+        act = self.data.act
+        values[0] = self._position_factor * self._orientation_factor
+        values[1] = self._reach
+        values[2] = math.sqrt(act @ act) / self.n_muscles
+        values[3] = float(self._terminated)
+
+    def _is_terminated(self) -> bool:
+        return bool(self._object_position[2] < self.min_object_height)
+
+    def _step_info(self) -> dict:
+        return {
+            "position": self._position_factor,
+            "orientation": self._orientation_factor,
+            "position_distance": float(math.sqrt(self._position_error @ self._position_error)),
+            "orientation_distance": float(math.sqrt(self._tilt_error @ self._tilt_error)),
+            "palm_distance": float(math.sqrt(self._palm_to_object @ self._palm_to_object)),
+        }
+
+    # ------------------------------------------------------------------ reset
+    def _reset_state(self) -> None:
+        model, data = self.model, self.data
+        rng = self.np_random
+        qpos = self._initial_qpos.copy()
+        if self.reset_noise_scale:
+            qpos[self._noisy_qpos] += rng.uniform(-self.reset_noise_scale, self.reset_noise_scale, self._noisy_qpos.size)
+        data.qpos[:] = qpos
+        data.qvel[:] = 0.0
+        mujoco.mj_kinematics(model, data)
+        self._target_position[:] = data.xpos[self._object_id] + rng.uniform(self.target_position_low, self.target_position_high)
+        self._target_tilt[:] = qpos[self._tilt_qpos] + rng.uniform(self.target_orientation_low, self.target_orientation_high)
+        self.set_target(self._target_position, self._target_tilt)
+
+    def set_target(self, position, tilt) -> None:
+        """Place the target marker at ``position`` (m, world) with tilt angles ``tilt`` (rad)."""
+        position = np.asarray(position, dtype=float)
+        tilt = np.asarray(tilt, dtype=float)
+        if position.shape != (3,) or tilt.shape != (2,) or not (np.isfinite(position).all() and np.isfinite(tilt).all()):
+            raise ValueError(f"target needs a finite position (3,) and tilt (2,), got {position!r} and {tilt!r}")
+        self._target_position[:] = position
+        self._target_tilt[:] = tilt
+        self.data.mocap_pos[self._target_mocap] = position
+        self.data.mocap_quat[self._target_mocap] = tilt_quaternion(*tilt)
