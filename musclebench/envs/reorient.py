@@ -64,6 +64,13 @@ class ReorientEnv(MuscleEnv):
     semi-transparent ``target`` marker beside the hand. Unlike MyoSuite, the object's inertia is
     that of the drawn solid shape (MyoSuite keeps its XML capsule's).
 
+    Physics notes (measured, 100 resets): with zero action (excitation 0.076) the fingers curl
+    by themselves (MCP3 flexion about 1 rad after 0.3 s), which pushes the object toward the
+    wrist; no object is dropped within 10 steps, but over the full 50 steps 16 of 29 cylinders
+    and 21 of 23 capsules roll off (boxes and ellipsoids stay). With action -1 (no muscle tone)
+    the 1.2 kg object presses the hand down and every object is dropped by step ~30. The object
+    hinges (three Euler angles) have an armature of 1e-5 kg m^2 against the gimbal lock.
+
     ``info``: ``object_index``, ``object_type``, ``object_size`` (MuJoCo geom size),
     ``orientation_cosine`` (c), ``position_error`` (d), ``is_success`` (c > 0.9 and d < 0.075),
     besides every reward term.
