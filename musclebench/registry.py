@@ -91,7 +91,68 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
         max_episode_steps=50,
     ),
     # -- MS-Human-700 family: Legs-Walk (flat, Fast, Diagnal), Arm-Locate, FullBody-Gait --
+    EnvironmentEntry(
+        name="LegsWalk",
+        paper_name="Legs-Walk",
+        entry_point="musclebench.envs.walk:WalkEnv",
+        model="legs",
+        n_muscles=100,
+        observation_size=488,
+        max_episode_steps=1000,
+        kwargs={"body": "legs", "action_regularization_weight": 0.0},
+    ),
+    EnvironmentEntry(
+        name="LegsWalkFast",
+        paper_name="Legs-Walk-Fast",
+        entry_point="musclebench.envs.walk:WalkEnv",
+        model="legs",
+        n_muscles=100,
+        observation_size=488,
+        max_episode_steps=1000,
+        kwargs={"body": "legs", "action_regularization_weight": 0.0, "target_forward_velocity": 3.0},
+        standard="LegsWalk",
+    ),
+    EnvironmentEntry(
+        name="LegsWalkDiagnal",  # the paper's spelling
+        paper_name="Legs-Walk-Diagnal",
+        entry_point="musclebench.envs.walk:WalkEnv",
+        model="legs",
+        n_muscles=100,
+        observation_size=488,
+        max_episode_steps=1000,
+        kwargs={"body": "legs", "action_regularization_weight": 0.0, "target_lateral_velocity": 1.2},
+        aliases=("LegsWalkDiagonal",),
+        standard="LegsWalk",
+    ),
+    EnvironmentEntry(
+        name="ArmLocate",
+        paper_name="Arm-Locate",
+        entry_point="musclebench.envs.locate:LocateEnv",
+        model="arm",
+        n_muscles=81,
+        observation_size=442,
+        max_episode_steps=200,
+    ),
+    EnvironmentEntry(
+        name="FullBodyGait",
+        paper_name="FullBody-Gait",
+        entry_point="musclebench.envs.gait:GaitEnv",
+        model="fullbody",
+        n_muscles=700,
+        observation_size=2971,
+        max_episode_steps=3000,
+        slow=True,
+    ),
     # -- Ostrich-Run --
+    EnvironmentEntry(
+        name="OstrichRun",
+        paper_name="Ostrich-Run",
+        entry_point="musclebench.envs.ostrich:OstrichRunEnv",
+        model="ostrich",
+        n_muscles=120,
+        observation_size=596,
+        max_episode_steps=1000,
+    ),
 )
 
 

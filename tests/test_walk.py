@@ -183,3 +183,19 @@ def test_terrain_start_lifts_the_body_above_the_ground():
         _, _, terminated, _, info = env.step(np.zeros(80, dtype=np.float32))
         assert not info["sim_unstable"]
     env.close()
+
+
+@pytest.mark.parametrize("env_id", ["musclebench/MyoLegsWalk-v0", "musclebench/LegsWalk-v0"])
+def test_reset_pose_satisfies_the_knee_couplings(env_id):
+    env = gymnasium.make(env_id)
+    env.reset(seed=5)
+    model, data = env.unwrapped.model, env.unwrapped.data
+    mujoco.mj_forward(model, data)
+    joint_rows = [
+        i for i in range(data.nefc)
+        if data.efc_type[i] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+        and model.eq_type[data.efc_id[i]] == mujoco.mjtEq.mjEQ_JOINT
+    ]
+    assert joint_rows, "the model has joint couplings"
+    assert np.abs(data.efc_pos[joint_rows]).max() < 1e-9
+    env.close()

@@ -68,8 +68,8 @@ class LocateEnv(MuscleEnv):
     the paper says, because the bottle is symmetric about it. Angle errors are wrapped, so a
     full turn is no error.
 
-    Reset: the Menagerie model's keyframe (the hand open beside the bottle, which lies on its
-    side on the table), joint angles of the arm optionally perturbed by U(±``reset_noise_scale``)
+    Reset: the Menagerie model's keyframe (the palm at the bottle, which lies on its side on
+    the table), joint angles of the arm optionally perturbed by U(±``reset_noise_scale``)
     (default 0, as the DynSyn configuration). The target (a semi-transparent bottle without
     collisions) is placed at the bottle's start position plus an offset drawn uniformly from
     the Table A.2 bounds, in world axes: x (-0.1, 0.1), y (-0.2, 0.2), z (0.1, 0.3) m (z is up,

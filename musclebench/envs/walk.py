@@ -82,10 +82,33 @@ BODIES: dict[str, WalkBody] = {
 }
 
 
+def satisfy_joint_couplings(model: mujoco.MjModel, qpos: np.ndarray) -> None:
+    """Set every joint driven by a joint equality to the value its polynomial prescribes.
+
+    MuJoCo's joint equality reads ``q1 - q1_0 = c0 + c1 (q2 - q2_0) + ... + c4 (q2 - q2_0)^4``
+    (``_0``: the ``qpos0`` values). The knees of MyoLegs and MS-Human-700 have couplings with a
+    non-zero ``c0``, so ``qpos0`` itself violates them by centimetres; starting from it would
+    make the constraint solver snap the knees on the first step.
+    """
+    for e in range(model.neq):
+        if model.eq_type[e] != mujoco.mjtEq.mjEQ_JOINT or not model.eq_active0[e]:
+            continue
+        driven = model.jnt_qposadr[model.eq_obj1id[e]]
+        coefficients = model.eq_data[e, :5]
+        if model.eq_obj2id[e] < 0:
+            qpos[driven] = model.qpos0[driven] + coefficients[0]
+            continue
+        driver = model.jnt_qposadr[model.eq_obj2id[e]]
+        x = qpos[driver] - model.qpos0[driver]
+        qpos[driven] = model.qpos0[driven] + sum(c * x**k for k, c in enumerate(coefficients))
+
+
 def standing_qpos(model: mujoco.MjModel, root_height_qpos: int, clearance: float = 0.002) -> np.ndarray:
-    """``qpos0`` with the root lowered or raised until the lowest foot touches the floor plane."""
+    """``qpos0`` with its joint couplings satisfied and the root lowered or raised until the
+    lowest foot touches the floor plane."""
     data = mujoco.MjData(model)
     data.qpos[:] = model.qpos0
+    satisfy_joint_couplings(model, data.qpos)
     data.qpos[root_height_qpos] -= 0.1  # start in the ground so the floor contacts exist
     floor_geoms = {
         g for g in range(model.ngeom)
@@ -387,6 +410,7 @@ class WalkEnv(MuscleEnv):
             qpos[self.body.root_height_qpos] += max(terrain_module.height_at(self._heights, 0.0, 0.0, radius=0.4), 0.0)
         joint_qpos = self._non_root_qpos(model)
         qpos[joint_qpos] += self.np_random.uniform(-self.reset_noise_scale, self.reset_noise_scale, joint_qpos.size)
+        satisfy_joint_couplings(model, qpos)
         data.qpos[:] = qpos
         data.qvel[:] = 0.0
         if self.initial_forward_velocity:

@@ -1,0 +1,322 @@
+"""MS-Human-700 tasks: Legs-Walk (and Fast, Diagnal), Arm-Locate, FullBody-Gait, the gait reference."""
+from __future__ import annotations
+
+import math
+
+import gymnasium
+import mujoco
+import numpy as np
+import pytest
+
+import musclebench  # noqa: F401  (registers the ids)
+from musclebench.envs.gait import GaitEnv, GaitReference
+from musclebench.envs.locate import LocateEnv, tilt_quaternion
+from musclebench.envs.walk import WalkEnv
+
+
+@pytest.fixture(scope="module")
+def legs():
+    env = gymnasium.make("musclebench/LegsWalk-v0")
+    yield env.unwrapped
+    env.close()
+
+
+@pytest.fixture(scope="module")
+def arm():
+    env = gymnasium.make("musclebench/ArmLocate-v0")
+    yield env.unwrapped
+    env.close()
+
+
+def _refresh(env) -> None:
+    """Recompute everything derived from a hand-set state, as a step would."""
+    mujoco.mj_forward(env.model, env.data)
+    env._after_physics()
+
+
+def _terms(env) -> dict[str, float]:
+    env._compute_reward_terms(env._reward_values)
+    return {term.name: float(v) for term, v in zip(env.reward_terms, env._reward_values)}
+
+
+# ------------------------------------------------------------------ Legs-Walk
+def test_legs_observation_layout_is_table_a1(legs):
+    obs, _ = legs.reset(seed=0)
+    assert obs.shape == (488,)
+    sizes = {name: sl.stop - sl.start for name, sl in legs.observation_layout.slices.items()}
+    assert sizes["qpos"] == 36 and sizes["qvel"] == 36  # all coordinates, root included
+    assert sum(sizes[n] for n in ("com_velocity", "torso_orientation", "feet_heights", "com_height",
+                                  "feet_relative_positions", "phase")) == 16
+    assert legs.n_muscles == 100 and legs.frame_skip == 5
+    # The observed qpos is the full state, root translation first.
+    np.testing.assert_array_equal(obs[:36], legs.data.qpos.astype(np.float32))
+
+
+def test_legs_forward_is_plus_x_and_lateral_is_plus_y(legs):
+    legs.reset(seed=0)
+    data, model = legs.data, legs.model
+    # The body faces +x: its toes are ahead of its heels.
+    assert data.xpos[model.body("toes_r").id, 0] > data.xpos[model.body("calcn_r").id, 0] + 0.1
+    tx = model.jnt_dofadr[model.joint("pelvis_tx").id]
+    tz = model.jnt_dofadr[model.joint("pelvis_tz").id]
+    data.qvel[:] = 0.0
+    data.qvel[tx] = 1.0
+    _refresh(legs)
+    np.testing.assert_allclose(legs._com_velocity, [1.0, 0.0], atol=1e-9)
+    data.qvel[:] = 0.0
+    data.qvel[tz] = 1.0  # pelvis_tz slides along world -y, the body's right
+    _refresh(legs)
+    np.testing.assert_allclose(legs._com_velocity, [0.0, -1.0], atol=1e-9)
+
+
+def test_legs_reward_terms_match_hand_computation(legs):
+    legs.reset(seed=0)
+    data, model = legs.data, legs.model
+    data.qvel[:] = 0.0
+    data.qvel[model.jnt_dofadr[model.joint("pelvis_tx").id]] = 0.7
+    hip_l = model.jnt_qposadr[model.joint("hip_flexion_l").id]
+    hip_r = model.jnt_qposadr[model.joint("hip_flexion_r").id]
+    data.qpos[hip_l], data.qpos[hip_r] = 0.3, -0.2
+    regularized = [model.jnt_qposadr[model.joint(j).id] for j in
+                   ("hip_adduction_l", "hip_adduction_r", "hip_rotation_l", "hip_rotation_r")]
+    data.qpos[regularized] = [0.1, -0.2, 0.05, 0.0]
+    legs.step_count = 25  # phase 0.25
+    _refresh(legs)
+    legs._terminated = False
+    terms = _terms(legs)
+    assert terms["velocity"] == pytest.approx(math.exp(-(1.2 - 0.7) ** 2) + 1.0, rel=1e-9)
+    hip_reference = 0.8 * np.array([math.cos(0.5 * math.pi + math.pi), math.cos(0.5 * math.pi)])
+    assert terms["cyclic_hip"] == pytest.approx(np.linalg.norm(hip_reference - [0.3, -0.2]), rel=1e-9)
+    assert terms["joint_angle"] == pytest.approx(math.exp(-5.0 * 0.35 / 4), rel=1e-9)
+    assert terms["done"] == 0.0
+    # Legs-Walk has no action regularization (paper, Appendix B).
+    assert legs.reward_weights["action_regularization"] == 0.0
+
+
+def test_legs_variants_differ_only_by_targets():
+    fast = gymnasium.make("musclebench/LegsWalkFast-v0").unwrapped
+    diagonal = gymnasium.make("musclebench/LegsWalkDiagonal-v0").unwrapped  # alias of Diagnal
+    assert isinstance(fast, WalkEnv) and isinstance(diagonal, WalkEnv)
+    np.testing.assert_array_equal(fast.target_velocity, [3.0, 0.0])
+    np.testing.assert_array_equal(diagonal.target_velocity, [1.2, 1.2])
+    diagonal.reset(seed=0)
+    data = diagonal.data
+    data.qvel[:] = 0.0
+    data.qvel[diagonal.model.jnt_dofadr[diagonal.model.joint("pelvis_tz").id]] = -1.2  # +y
+    data.qvel[diagonal.model.jnt_dofadr[diagonal.model.joint("pelvis_tx").id]] = 1.2
+    _refresh(diagonal)
+    diagonal._terminated = False
+    assert _terms(diagonal)["velocity"] == pytest.approx(2.0, abs=1e-9)
+    fast.close()
+    diagonal.close()
+
+
+def test_legs_initial_push_moves_the_root_forward():
+    env = WalkEnv(body="legs", initial_forward_velocity=1.5, action_regularization_weight=0.0)
+    env.reset(seed=0)
+    model, data = env.model, env.data
+    root_dofs = {model.joint(j).name: model.jnt_dofadr[model.joint(j).id] for j in ("pelvis_tx", "pelvis_ty", "pelvis_tz")}
+    assert data.qvel[root_dofs["pelvis_tx"]] == pytest.approx(1.5)
+    assert data.qvel[root_dofs["pelvis_ty"]] == 0.0 and data.qvel[root_dofs["pelvis_tz"]] == 0.0
+    env.close()
+
+
+def test_legs_falls_and_terminates_without_muscle_drive(legs):
+    legs.reset(seed=5)
+    for _ in range(1000):
+        _, reward, terminated, _, info = legs.step(np.full(100, -1.0, dtype=np.float32))
+        if terminated:
+            break
+    assert terminated and not info["sim_unstable"]
+    assert info["com_height"] < 0.8 or abs(legs._heading_deviation()) > 0.8
+    assert info["reward_done"] == -100.0
+
+
+# ------------------------------------------------------------------ Arm-Locate
+def test_arm_observation_layout(arm):
+    obs, _ = arm.reset(seed=0)
+    assert obs.shape == (442,) and arm.n_muscles == 81 and arm.model.nq == 48
+    split = arm.observation_layout.split(obs)
+    np.testing.assert_allclose(split["position_error"], split["target_position"] - split["object_position"], atol=1e-6)
+    np.testing.assert_allclose(split["palm_to_object"], split["object_position"] - split["palm_position"], atol=1e-6)
+    assert split["time"][0] == 0.0
+
+
+def test_arm_targets_are_drawn_within_the_table_a2_bounds(arm):
+    offsets, tilts = [], []
+    for seed in range(20):
+        arm.reset(seed=seed)
+        start = arm.data.xpos[arm._object_id].copy()  # nothing has moved yet
+        offsets.append(arm._target_position - start)
+        tilts.append(arm._target_tilt - arm.data.qpos[arm._tilt_qpos])
+    offsets, tilts = np.array(offsets), np.array(tilts)
+    assert (offsets >= [-0.1, -0.2, 0.1]).all() and (offsets <= [0.1, 0.2, 0.3]).all()
+    assert (np.abs(tilts) <= 0.4).all()
+    assert np.ptp(offsets, axis=0).min() > 0.05 and np.ptp(tilts, axis=0).min() > 0.2  # really random
+    # The marker shows the sampled pose and collides with nothing.
+    mocap = arm._target_mocap
+    np.testing.assert_allclose(arm.data.mocap_pos[mocap], arm._target_position)
+    np.testing.assert_allclose(arm.data.mocap_quat[mocap], tilt_quaternion(*arm._target_tilt))
+    target_geoms = [g for g in range(arm.model.ngeom) if arm.model.geom_bodyid[g] == arm.model.body("target").id]
+    assert target_geoms and all(arm.model.geom_contype[g] == 0 and arm.model.geom_conaffinity[g] == 0 for g in target_geoms)
+
+
+def test_arm_marker_matches_the_bottle_at_equal_pose(arm):
+    arm.reset(seed=0)
+    arm.set_target(arm.data.xpos[arm._object_id].copy(), arm.data.qpos[arm._tilt_qpos].copy())
+    mujoco.mj_kinematics(arm.model, arm.data)
+    target = arm.model.body("target").id
+    np.testing.assert_allclose(arm.data.xpos[target], arm.data.xpos[arm._object_id], atol=1e-12)
+    np.testing.assert_allclose(arm.data.xquat[target], arm.data.xquat[arm._object_id], atol=1e-9)
+
+
+def test_arm_reward_terms_match_hand_computation(arm):
+    arm.reset(seed=0)
+    data = arm.data
+    start = data.xpos[arm._object_id].copy()
+    tilt = data.qpos[arm._tilt_qpos].copy()
+    # Tilt error (0.3, -0.4 + 2π): the full turn is no error, leaving norm 0.5.
+    arm.set_target(start + [0.03, 0.0, 0.04], tilt + [0.3, -0.4 + 2.0 * math.pi])
+    data.act[:] = 0.2
+    _refresh(arm)
+    arm._terminated = False
+    terms = _terms(arm)
+    position = math.exp(-10.0 * math.sqrt(0.05))
+    orientation = math.exp(-2.0 * 0.5)
+    palm = data.site_xpos[arm._palm_id]
+    assert terms["position_orientation"] == pytest.approx(position * orientation, rel=1e-9)
+    assert terms["reach"] == pytest.approx(math.exp(-10.0 * np.linalg.norm(palm - start)), rel=1e-9)
+    assert terms["action_regularization"] == pytest.approx(math.sqrt(81 * 0.04) / 81, rel=1e-9)
+    assert arm.reward_weights == {"position_orientation": 250.0, "reach": 10.0, "action_regularization": 1.0, "done": 0.0}
+    info = arm._step_info()
+    assert info["position"] == pytest.approx(position) and info["orientation"] == pytest.approx(orientation)
+
+
+def test_arm_terminates_when_the_bottle_falls_off(arm):
+    arm.reset(seed=0)
+    assert not arm._is_terminated()
+    data = arm.data
+    data.qpos[arm.model.jnt_qposadr[arm.model.joint("objTz").id]] = -0.3  # 0.64 m: below the table top
+    _refresh(arm)
+    assert arm._is_terminated()
+
+
+def test_arm_rejects_inverted_target_bounds():
+    with pytest.raises(ValueError, match="target_position_low must not exceed"):
+        LocateEnv(target_position_low=(0.1, 0.0, 0.0), target_position_high=(0.0, 0.0, 0.0))
+
+
+# ------------------------------------------------------------------ gait reference (no model)
+def _straight_cycle(n=10, step=0.1, nq=4):
+    """A cycle moving forward along dof 2 by ``step`` per frame; dof 3 oscillates."""
+    qpos = np.zeros((n, nq))
+    qpos[:, 2] = step * np.arange(n)
+    qpos[:, 3] = np.sin(2 * np.pi * np.arange(n) / n)
+    return GaitReference(qpos, framerate=10.0, velocity=1.0, period=n / 10.0)
+
+
+def test_reference_phase_wraps_and_accumulates_the_forward_offset():
+    ref = _straight_cycle()
+    assert ref.period == 1.0
+    np.testing.assert_allclose(ref.cycle_offset, [0.0, 0.0, 1.0, 0.0])  # 0.9 + one more frame
+    assert ref.frame(0.0) == (0, 0) and ref.frame(0.94) == (0, 9) and ref.frame(1.0) == (1, 0)
+    assert ref.frame(2.34) == (2, 3)
+    q = ref.qpos_at(2.3)
+    assert q[2] == pytest.approx(2.3) and q[3] == pytest.approx(math.sin(2 * math.pi * 0.3))
+    # Continuous across the boundary: one frame forward, not back to the start.
+    assert ref.qpos_at(1.0)[2] - ref.qpos_at(0.9)[2] == pytest.approx(0.1)
+    # The velocity at the boundary is the walking speed, not the jump back.
+    np.testing.assert_allclose(ref.qvel_at(0.9)[2], 1.0)
+    np.testing.assert_allclose(ref.qvel_at(1.0)[2], 1.0)
+    out = np.empty(4)
+    assert ref.qpos_at(0.5, out=out) is out
+
+
+def test_reference_rejects_bad_input(tmp_path):
+    with pytest.raises(ValueError, match="period"):
+        GaitReference(np.zeros((10, 3)), framerate=10.0, velocity=1.0, period=1.5)
+    with pytest.raises(ValueError, match="non-negative"):
+        _straight_cycle().frame(-0.1)
+    with pytest.raises(ValueError, match="NaN"):
+        GaitReference(np.full((10, 3), np.nan), framerate=10.0, velocity=1.0)
+    path = tmp_path / "gait.npz"
+    np.savez(path, qpos_traj=np.zeros((10, 3)), framerate=np.array(10.0))
+    with pytest.raises(ValueError, match="lacks the arrays"):
+        GaitReference.from_file(path)
+
+
+def test_reference_from_the_gait_file(shared_assets):
+    ref = GaitReference.from_file()
+    with np.load(shared_assets / "motion" / "walking_gait.npz", allow_pickle=False) as archive:
+        velocity, qpos = float(archive["velocity"]), archive["qpos_traj"]
+    assert ref.velocity == velocity and ref.n_frames == 117 and ref.period == pytest.approx(1.17)
+    np.testing.assert_array_equal(ref.qpos, qpos)
+    # Forward (qpos[2]) and lateral (qpos[0]) accumulate; height and joint angles repeat.
+    assert ref.cycle_offset[2] == pytest.approx(1.205, abs=0.002)
+    assert np.count_nonzero(ref.cycle_offset) == 2 and ref.cycle_offset[1] == 0.0
+    assert ref.qpos_at(1.17 + 0.05)[2] == pytest.approx(qpos[5, 2] + ref.cycle_offset[2])
+    # Frames 116 -> 117 continue at the walking pace (the cycle closes): no joint jumps by
+    # more than its largest frame-to-frame step inside the cycle.
+    step = ref.qpos_at(1.17) - ref.qpos_at(1.16)
+    assert abs(step[2] - 0.0108) < 0.002
+    assert (np.abs(step) <= np.abs(np.diff(qpos, axis=0)).max(axis=0) + 1e-6).all()
+
+
+# ------------------------------------------------------------------ FullBody-Gait (slow: 700 muscles)
+@pytest.fixture(scope="module")
+def fullbody():
+    env = gymnasium.make("musclebench/FullBodyGait-v0")
+    yield env.unwrapped
+    env.close()
+
+
+@pytest.mark.slow
+def test_fullbody_reset_starts_on_the_reference(fullbody):
+    frames = set()
+    for seed in range(4):
+        obs, info = fullbody.reset(seed=seed)
+        data, ref = fullbody.data, fullbody.reference
+        frame = info["reference_frame"]
+        frames.add(frame)
+        assert info["reference_cycle"] == 0 and data.time == pytest.approx(frame / 100.0)
+        expected = ref.qpos[frame].copy()
+        lift = data.qpos[1] - expected[1]
+        assert 0.0 <= lift < 0.03  # raised out of the floor only
+        expected[1] = data.qpos[1]
+        np.testing.assert_allclose(data.qpos, expected, atol=1e-12)
+        np.testing.assert_allclose(data.qvel, ref.qvel[frame], atol=1e-12)
+        assert obs.shape == (2971,) and obs[0] == pytest.approx(data.time)
+    assert len(frames) > 1
+    np.testing.assert_array_equal(fullbody.target_velocity, [ref.velocity, 0.0])
+
+
+@pytest.mark.slow
+def test_fullbody_reward_terms_and_termination(fullbody):
+    fullbody.reset(seed=0)
+    data = fullbody.data
+    data.qpos[10 + np.arange(3)] += [0.03, 0.0, -0.04]  # joint errors of norm 0.05 ...
+    lift = data.qpos[1] - fullbody._reference_qpos[1]
+    data.qvel[:] = 0.0
+    data.qvel[2] = 0.6  # ... and the body sliding forward at 0.6 m/s
+    _refresh(fullbody)
+    fullbody._terminated = False
+    terms = _terms(fullbody)
+    assert terms["position"] == pytest.approx(math.hypot(0.05, lift), rel=1e-9)
+    assert terms["velocity"] == pytest.approx(math.exp(-(0.6 - fullbody.reference.velocity) ** 2) + 1.0, rel=1e-9)
+    assert terms["alive"] == 1.0 and terms["done"] == 0.0
+    assert fullbody.reward_weights == {"velocity": 0.005, "position": 1.0, "alive": 1.0, "done": 10.0}
+    assert not fullbody._is_terminated()
+    data.qpos[1] -= 0.45  # pelvis at about 0.48 m, sternum far below 1 m
+    _refresh(fullbody)
+    assert fullbody._is_terminated()
+
+
+@pytest.mark.slow
+def test_fullbody_richer_observation_carries_the_reference():
+    env = GaitEnv(include_reference=True)
+    obs, _ = env.reset(seed=1)
+    assert obs.shape == (2971 + 85,)
+    np.testing.assert_allclose(obs[-85:], env.reference.qpos_at(env.data.time), atol=1e-6)
+    obs, *_ = env.step(np.zeros(700, dtype=np.float32))
+    np.testing.assert_allclose(obs[-85:], env.reference.qpos_at(env.data.time), atol=1e-6)
+    env.close()
