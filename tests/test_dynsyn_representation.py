@@ -1,0 +1,199 @@
+"""DynSyn representation generation (Algorithm 1): partition, determinism, known structure, errors."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import mujoco
+import numpy as np
+import pytest
+
+from agents.dynsyn import analysis, representation
+from musclebench import registry
+
+# Two independent hinges. Hinge 1 carries two flexors (tendon length grows with the angle, at
+# different moment arms) and two extensors; hinge 2 one flexor and one extensor. Muscles that
+# pull the same way on the same joint have identical normalized lengths, so with four groups
+# the grouping must be {flexors 1}, {extensors 1}, {flexor 2}, {extensor 2}.
+TOY_XML = """
+<mujoco model="toy">
+  <option timestep="0.002"/>
+  <worldbody>
+    <body name="link1" pos="0 0 1">
+      <joint name="hinge1" type="hinge" axis="0 1 0" range="-1 1" limited="true" damping="0.1"/>
+      <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02" mass="0.5"/>
+    </body>
+    <body name="link2" pos="1 0 1">
+      <joint name="hinge2" type="hinge" axis="0 1 0" range="-1 1" limited="true" damping="0.1"/>
+      <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02" mass="0.5"/>
+    </body>
+  </worldbody>
+  <tendon>
+    <fixed name="flexor1a"><joint joint="hinge1" coef="0.10"/></fixed>
+    <fixed name="flexor1b"><joint joint="hinge1" coef="0.05"/></fixed>
+    <fixed name="extensor1a"><joint joint="hinge1" coef="-0.10"/></fixed>
+    <fixed name="extensor1b"><joint joint="hinge1" coef="-0.07"/></fixed>
+    <fixed name="flexor2"><joint joint="hinge2" coef="0.10"/></fixed>
+    <fixed name="extensor2"><joint joint="hinge2" coef="-0.10"/></fixed>
+  </tendon>
+  <actuator>
+    <muscle name="m_flexor1a" tendon="flexor1a"/>
+    <muscle name="m_flexor1b" tendon="flexor1b"/>
+    <muscle name="m_extensor1a" tendon="extensor1a"/>
+    <muscle name="m_extensor1b" tendon="extensor1b"/>
+    <muscle name="m_flexor2" tendon="flexor2"/>
+    <muscle name="m_extensor2" tendon="extensor2"/>
+  </actuator>
+</mujoco>
+"""
+TOY_EXPECTED = [[0, 1], [2, 3], [4], [5]]
+
+
+def toy_provider(seed: int) -> representation.Simulation:
+    return representation.Simulation.from_model(mujoco.MjModel.from_xml_string(TOY_XML), label="toy")
+
+
+def toy(**kwargs) -> representation.Representation:
+    kwargs = {"groups": 4, "steps": 2000, "amplitude": 5.0, "period": 10, "restarts": 5, **kwargs}
+    return representation.generate("toy", model_provider=toy_provider, **kwargs)
+
+
+def test_toy_model_groups_by_joint_and_direction():
+    rep = toy(seed=0)
+    assert rep.groups == TOY_EXPECTED
+    assert rep.muscles == ("m_flexor1a", "m_flexor1b", "m_extensor1a", "m_extensor1b", "m_flexor2", "m_extensor2")
+    assert rep.params["randomized_dofs"] == 2 and rep.params["held_joints"] == []
+
+
+def test_partition_and_canonical_order():
+    rep = toy(groups=3, seed=2)
+    flat = sorted(i for g in rep.groups for i in g)
+    assert flat == list(range(6))
+    assert all(g == sorted(g) for g in rep.groups)
+    assert [g[0] for g in rep.groups] == sorted(g[0] for g in rep.groups)
+    assert all(m in g for m, g in zip(rep.medoids, rep.groups))
+    assert np.array_equal(rep.group_of_muscle[rep.medoids], np.arange(3))
+
+
+def test_same_seed_same_bytes_and_round_trip(tmp_path):
+    a = toy(seed=3).to_json(tmp_path / "a.json")
+    b = toy(seed=3).to_json(tmp_path / "b.json")
+    assert a.read_bytes() == b.read_bytes()
+    loaded = representation.Representation.from_json(a)
+    assert loaded.groups == TOY_EXPECTED and loaded.muscles == toy(seed=3).muscles
+    assert loaded.to_dict() == json.loads(a.read_text())
+
+
+def test_rollout_prefix_property():
+    """A shorter rollout with the same seed is the prefix of a longer one (convergence analysis)."""
+    short, _, _ = representation.rollout("toy", steps=300, seed=4, amplitude=5.0, period=10, model_provider=toy_provider)
+    long, _, _ = representation.rollout("toy", steps=700, seed=4, amplitude=5.0, period=10, model_provider=toy_provider)
+    other, _, _ = representation.rollout("toy", steps=300, seed=5, amplitude=5.0, period=10, model_provider=toy_provider)
+    assert np.array_equal(short, long[:300])
+    assert not np.array_equal(short, other)
+
+
+def test_similarity_matches_the_per_segment_definition():
+    rng = np.random.default_rng(0)
+    lengths = rng.random((1050, 5)).astype(np.float32) + 1.0
+    lengths[:, 4] = lengths[:, 0] * 2 + 3  # same shape as muscle 0: similarity 1
+    got = representation.similarity_matrix(lengths, segment_length=100, chunk_segments=3)
+    used = lengths[:1000]
+    x = (used - used.min(0)) / (used.max(0) - used.min(0))
+    expected = np.zeros((5, 5))
+    for k in range(10):
+        seg = x[k * 100:(k + 1) * 100].astype(np.float64)
+        norms = np.linalg.norm(seg, axis=0)
+        expected += seg.T @ seg / np.outer(norms, norms)
+    expected /= 10
+    np.testing.assert_allclose(got, expected, atol=1e-5)
+    assert got[0, 4] == pytest.approx(1.0, abs=1e-5)
+    distance = representation.distance_matrix(got)
+    assert (distance >= 0).all() and (np.diag(distance) == 0).all()
+
+
+def test_constant_muscle_is_far_from_everything():
+    lengths = np.random.default_rng(1).random((200, 3)).astype(np.float32)
+    lengths[:, 2] = 0.5
+    similarity = representation.similarity_matrix(lengths, segment_length=100)
+    assert np.all(similarity[2] == 0)
+
+
+def test_bad_input_errors():
+    with pytest.raises(KeyError, match="unknown musclebench environment"):
+        representation.generate("musclebench/NoSuchEnv-v0", steps=200)
+    with pytest.raises(ValueError, match="between 1 and the number of muscles \\(6\\)"):
+        toy(groups=7)
+    with pytest.raises(ValueError, match="at least 1"):
+        toy(groups=0)
+    with pytest.raises(ValueError, match="fewer than one segment of 100 frames"):
+        toy(steps=99)
+    with pytest.raises(TypeError, match="integer"):
+        toy(groups=2.5)
+    with pytest.raises(ValueError, match="restarts"):
+        toy(restarts=0)
+    with pytest.raises(ValueError, match="fewer than one segment"):
+        representation.similarity_matrix(np.zeros((50, 3), dtype=np.float32))
+
+
+def test_from_json_rejects_a_broken_partition(tmp_path):
+    data = toy(seed=0).to_dict()
+    data["groups"] = [[0, 1], [2, 3], [4]]  # muscle 5 missing
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError, match="partition"):
+        representation.Representation.from_json(path)
+
+
+def test_symmetry_counts():
+    names = ("a_r", "b_r", "a_l", "b_l", "c_r")
+    assert analysis.symmetry([[0, 1], [2, 3], [4]], names) == {
+        "groups": 3, "groups_with_both_legs": 0, "one_leg_groups": 3, "one_leg_groups_with_mirror": 2}
+    assert analysis.symmetry([[0, 2], [1, 3], [4]], names)["groups_with_both_legs"] == 2
+    order = analysis.display_order(names)
+    assert [names[i] for i in order] == ["a_l", "b_l", "a_r", "b_r", "c_r"]
+
+
+def test_defaults_table_covers_every_registered_model():
+    models = {entry.model for entry in registry.entries()}
+    assert models <= set(representation.MODEL_DEFAULTS)
+    assert representation.MODEL_DEFAULTS["fullbody"].groups == 100
+    assert representation.MODEL_DEFAULTS["myohand"].amplitude == 100.0
+
+
+def test_myolegs_short_generation_is_a_partition_and_holds_the_root(shared_assets):
+    rep = representation.generate("musclebench/MyoLegsWalkHilly-v0", steps=300, seed=0, restarts=2)
+    assert rep.env == "musclebench/MyoLegsWalk-v0" and rep.model == "myolegs"  # the standard task's model
+    assert sorted(i for g in rep.groups for i in g) == list(range(80)) and rep.n_groups == 40
+    assert rep.params["held_joints"] == ["root"] and rep.params["randomized_dofs"] == 28
+    assert "--steps 300" in rep.params["command"]
+
+
+def test_shipped_groupings_load_and_match_the_registry():
+    for model in sorted({entry.model for entry in registry.entries()}):
+        entry = next(e for e in registry.entries() if e.model == model and e.standard is None)
+        if not representation.default_path(model).is_file():
+            continue
+        rep = representation.load_default(entry.id)
+        assert rep.model == model and len(rep.muscles) == entry.n_muscles
+        assert rep.n_groups == rep.params["groups"]
+        assert rep.params["command"].startswith("python -m agents.dynsyn generate")
+
+
+def test_command_line_writes_the_file(tmp_path, shared_assets):
+    out = tmp_path / "g.json"
+    result = subprocess.run(
+        [sys.executable, "-m", "agents.dynsyn", "generate", "--env", "musclebench/MyoLegsWalk-v0", "--steps", "200",
+         "--groups", "10", "--restarts", "2", "--quiet", "--out", str(out)],
+        capture_output=True, text=True, check=False,
+    )
+    assert result.returncode == 0, result.stderr
+    rep = representation.Representation.from_json(out)
+    assert rep.n_groups == 10 and rep.params["steps"] == 200
+    bad = subprocess.run(
+        [sys.executable, "-m", "agents.dynsyn", "generate", "--env", "musclebench/MyoLegsWalk-v0", "--steps", "200",
+         "--groups", "81", "--quiet", "--out", str(tmp_path / "h.json")],
+        capture_output=True, text=True, check=False,
+    )
+    assert bad.returncode == 2 and "number of muscles (80)" in bad.stderr
