@@ -381,6 +381,8 @@ class MuscleEnv(gymnasium.Env):
                 width=self._render_width,
                 height=self._render_height,
                 camera_name=self._camera_name,
+                # Tendon-heavy models (700 muscles) draw thousands of visual geoms.
+                max_geom=10000,
             )
         return self._renderer.render(self.render_mode)
 

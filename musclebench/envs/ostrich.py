@@ -40,9 +40,15 @@ TIME_LIMIT = EPISODE_STEPS * CONTROL_DT  # seconds; dm_control counts episodes i
 REWARD_TERMS = (RewardTerm("velocity", +1.0, "centre-of-mass velocity along world x (m/s)"),)
 
 # Upstream observes these with clipping at ±100 (OstrichRL run.py); activations are in [0, 1]
-# and lengths are small, so only velocities and forces can reach the clip.
-_VELOCITY_CLIP = 100.0
+# and lengths are small, so only velocities and scaled forces can reach the clip.
+_CLIP = 100.0
 _FORCE_SCALE = 1e-3
+
+
+def _clip_into(values: np.ndarray, bound: float, out: np.ndarray) -> None:
+    """``out[:] = clip(values, -bound, bound)``; two ufuncs cost a fraction of ``np.clip``'s wrapper."""
+    np.maximum(values, -bound, out=out, casting="same_kind")
+    np.minimum(out, bound, out=out)
 
 
 class OstrichPhysics(dm_mujoco.Physics):
@@ -215,25 +221,25 @@ class OstrichRun(suite_base.Task):
             out[:] = physics.joint_positions()
 
         def qvel(out):
-            np.clip(physics.joint_velocities(), -_VELOCITY_CLIP, _VELOCITY_CLIP, out=out, casting="same_kind")
+            _clip_into(physics.joint_velocities(), _CLIP, out)
 
         def activation(out):
             out[:] = physics.muscle_activations()
 
         def force(out):
             np.multiply(physics.muscle_forces(), _FORCE_SCALE, out=out, casting="same_kind")
-            np.clip(out, -_VELOCITY_CLIP, _VELOCITY_CLIP, out=out)
+            _clip_into(out, _CLIP, out)
 
         def length(out):
             out[:] = physics.muscle_lengths()
 
         def velocity(out):
-            np.clip(physics.muscle_velocities(), -_VELOCITY_CLIP, _VELOCITY_CLIP, out=out, casting="same_kind")
+            _clip_into(physics.muscle_velocities(), _CLIP, out)
 
         def horizontal_velocity(out):
             out[0] = physics.horizontal_velocity()
 
-        clip = f"clipped to ±{_VELOCITY_CLIP:g}"
+        clip = f"clipped to ±{_CLIP:g}"
         return [
             ObservationBlock("head_height", 1, head_height, "height of the head body (m)"),
             ObservationBlock("pelvis_height", 1, pelvis_height, "height of the pelvis geom (m)"),
@@ -340,9 +346,9 @@ def load(
     ``task_kwargs`` go to :class:`OstrichRun` (weights, thresholds, ``termination_discount``,
     ``normalize_actions``); ``random`` seeds its reset (an int or a ``RandomState``);
     ``environment_kwargs`` go to ``control.Environment`` (e.g. ``flat_observation=True``).
-    ``legacy_step`` defaults to False: dm_control's legacy step adds an ``mj_step1`` and an
-    ``mj_forward`` to every control step (about 1.5 extra physics steps' worth) to refresh
-    kinematics, and would make this path differ from the Gymnasium one.
+    ``legacy_step`` defaults to False: dm_control's legacy step adds an ``mj_forward`` to every
+    control step to refresh the kinematics (about +30 % per control step in plain MuJoCo calls)
+    and would make this path's observations differ from the Gymnasium one's.
     """
     physics = OstrichPhysics.from_mujoco_model(ostrich_model.build())
     task = OstrichRun(random=random, **task_kwargs)
