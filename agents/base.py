@@ -1,0 +1,284 @@
+"""The agent interface the harness calls (see /work/notes/AGENT_API.md) and the SAC machinery shared by all agents.
+
+An :class:`Agent` owns a vectorized env (``agents.vec_env.BatchedSubprocVecEnv``: few processes,
+many envs), SB3's ``VecNormalize`` on observations, and an SB3 ``SAC`` model whose replay memory
+is :class:`agents.replay.CompactReplayBuffer`. Subclasses change only what is theirs: the policy
+class (DynSyn), an action wrapper (SAR), extra callbacks and extra checkpoint state.
+"""
+from __future__ import annotations
+
+import functools
+import random
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+
+import musclebench  # noqa: F401  registers the musclebench ids with Gymnasium
+from stable_baselines3 import SAC
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
+
+from agents.config import config_hash, load_config
+from agents.replay import CompactReplayBuffer
+from agents.vec_env import BatchedSubprocVecEnv
+
+ACTIVATIONS = {"relu": th.nn.ReLU, "tanh": th.nn.Tanh, "elu": th.nn.ELU}
+
+
+class ScheduleByRun:
+    """Learning-rate schedule over the configured run, not over one ``learn()`` call.
+
+    SB3 passes ``progress_remaining``; :class:`MuscleSAC` computes it from the configured
+    horizon so that calling ``learn`` in chunks follows the same schedule as one long call.
+    """
+
+    def __init__(self, initial: float, kind: str):
+        if kind not in ("linear", "constant"):
+            raise ValueError(f"learning_rate_schedule must be 'linear' or 'constant', got {kind!r}")
+        self.initial, self.kind = float(initial), kind
+
+    def __call__(self, progress_remaining: float) -> float:
+        if self.kind == "constant":
+            return self.initial
+        return self.initial * max(progress_remaining, 0.0)
+
+
+class MuscleSAC(SAC):
+    """SB3 SAC whose progress (for the learning-rate schedule) is measured against ``schedule_horizon``."""
+
+    schedule_horizon: int = 0
+
+    def _update_current_progress_remaining(self, num_timesteps: int, total_timesteps: int) -> None:
+        horizon = self.schedule_horizon or total_timesteps
+        self._current_progress_remaining = 1.0 - float(num_timesteps) / float(horizon)
+
+
+def make_env(env_id: str, wrappers: tuple = ()) -> gym.Env:
+    """One training env: ``gymnasium.make`` (which imports ``module:`` prefixes), SB3's Monitor, extra wrappers."""
+    import musclebench  # noqa: F401  registers the ids in worker processes
+
+    env = Monitor(gym.make(env_id))
+    for wrapper in wrappers:
+        env = wrapper(env)
+    return env
+
+
+def make_vec_env(env_id: str, n_envs: int, n_workers: int | None, wrappers: tuple = ()) -> VecEnv:
+    """``n_workers == 0``: all envs in this process (SB3 DummyVecEnv); otherwise worker processes."""
+    env_fns = [functools.partial(make_env, env_id, wrappers) for _ in range(n_envs)]
+    if n_workers == 0:
+        return DummyVecEnv(env_fns)
+    return BatchedSubprocVecEnv(env_fns, n_workers=n_workers)
+
+
+class _CallEveryStep(BaseCallback):
+    def __init__(self, function):
+        super().__init__()
+        self._function = function
+
+    def _on_training_start(self) -> None:
+        self._function(self.model.num_timesteps)
+
+    def _on_step(self) -> bool:
+        self._function(self.model.num_timesteps)
+        return True
+
+
+class Agent:
+    """An agent of the benchmark (AGENT_API.md). Construct through :func:`agents.registry.make_agent`."""
+
+    name = "sac"
+
+    def __init__(
+        self,
+        env_id: str,
+        *,
+        seed: int = 0,
+        config_overrides: dict | None = None,
+        n_envs: int | None = None,
+        log_dir: str | Path | None = None,
+        verbose: int = 0,
+        _config: dict | None = None,
+    ):
+        self.env_id = env_id
+        self.seed = int(seed)
+        self.verbose = verbose
+        self.log_dir = None if log_dir is None else Path(log_dir)
+        if _config is not None:
+            config = dict(_config)
+        else:
+            config = load_config(self.name, env_id, config_overrides)
+            if n_envs is not None:
+                config["n_envs"] = int(n_envs)
+        if config["n_envs"] < 1:
+            raise ValueError(f"n_envs must be >= 1, got {config['n_envs']}")
+        self.config = config
+        self.config_hash = config_hash(config)
+        spec = gym.spec(env_id) if ":" not in env_id else None
+        if spec is None:
+            probe = gym.make(env_id)
+            spec = probe.spec
+            probe.close()
+        self.max_episode_steps = spec.max_episode_steps if spec is not None else None
+        self.checkpoint_dir = None if self.log_dir is None else self.log_dir / "checkpoints"
+        self._last_checkpoint_step = 0
+        self._build()
+
+    # ------------------------------------------------------------------ construction
+    def _build(self) -> None:
+        self.vec_env, self.model = self._build_model(self.config, self._action_wrapper())
+
+    def _action_wrapper(self):
+        """A callable VecEnv -> VecEnv applied under the observation normalization (SAR); None here."""
+        return None
+
+    def _policy(self, venv: VecEnv) -> tuple[Any, dict[str, Any]]:
+        """(SB3 policy class or name, extra policy kwargs) for the model on ``venv``."""
+        return "MlpPolicy", {}
+
+    def _extra_callbacks(self) -> list[BaseCallback]:
+        return []
+
+    def _build_model(self, config: dict, action_wrapper=None, total_timesteps: int | None = None):
+        if config.get("torch_threads"):
+            th.set_num_threads(int(config["torch_threads"]))
+        venv = make_vec_env(self.env_id, config["n_envs"], config["n_workers"])
+        if action_wrapper is not None:
+            venv = action_wrapper(venv)
+        venv = VecNormalize(
+            venv,
+            norm_obs=bool(config["normalize_observation"]),
+            norm_reward=bool(config["normalize_reward"]),
+            clip_obs=float(config["clip_observation"]),
+            gamma=float(config["gamma"]),
+        )
+        policy, policy_kwargs = self._policy(venv)
+        activation = str(config["activation"]).lower()
+        if activation not in ACTIVATIONS:
+            raise ValueError(f"activation must be one of {sorted(ACTIVATIONS)}, got {config['activation']!r}")
+        policy_kwargs = {
+            "net_arch": {"pi": list(config["net_arch"]), "qf": list(config["net_arch"])},
+            "activation_fn": ACTIVATIONS[activation],
+            **policy_kwargs,
+        }
+        ent_coef = config["ent_coef"]
+        model = MuscleSAC(
+            policy,
+            venv,
+            learning_rate=ScheduleByRun(config["learning_rate"], config["learning_rate_schedule"]),
+            buffer_size=int(config["buffer_size"]),
+            learning_starts=int(config["learning_starts"]),
+            batch_size=int(config["batch_size"]),
+            tau=float(config["tau"]),
+            gamma=float(config["gamma"]),
+            train_freq=int(config["train_freq"]),
+            gradient_steps=int(config["gradient_steps"]),
+            target_update_interval=int(config["target_update_interval"]),
+            ent_coef=ent_coef if isinstance(ent_coef, str) else float(ent_coef),
+            target_entropy=config["target_entropy"] if isinstance(config["target_entropy"], str)
+            else float(config["target_entropy"]),
+            replay_buffer_class=CompactReplayBuffer,
+            replay_buffer_kwargs={"min_episode_steps": int(self.max_episode_steps or 1)},
+            optimize_memory_usage=True,
+            policy_kwargs=policy_kwargs,
+            tensorboard_log=None if self.log_dir is None else str(self.log_dir / "tensorboard"),
+            seed=self.seed,
+            device=config["device"],
+            verbose=self.verbose,
+        )
+        model.schedule_horizon = int(total_timesteps if total_timesteps is not None else config["total_timesteps"])
+        return venv, model
+
+    # ------------------------------------------------------------------ API
+    @property
+    def num_timesteps(self) -> int:
+        return int(self.model.num_timesteps)
+
+    def learn(self, steps: int, *, callback=None, progress_bar: bool = False) -> None:
+        """Train for ``steps`` more environment steps (summed over envs); the step counter is never reset."""
+        if steps < 0:
+            raise ValueError(f"steps must be >= 0, got {steps}")
+        if steps == 0:
+            return
+        self._learn_model(self.model, steps, callback, progress_bar)
+
+    def _learn_model(self, model, steps: int, callback, progress_bar: bool) -> None:
+        callbacks: list[BaseCallback] = list(self._extra_callbacks())
+        if self.checkpoint_dir is not None and int(self.config["checkpoint_interval"]) > 0:
+            from agents.checkpoint import PeriodicCheckpoint
+
+            callbacks.append(PeriodicCheckpoint(self, self.checkpoint_dir, int(self.config["checkpoint_interval"])))
+        if callback is not None:
+            callbacks.extend(callback if isinstance(callback, list) else [callback])
+        model.learn(
+            total_timesteps=int(steps),
+            callback=CallbackList(callbacks),
+            reset_num_timesteps=False,
+            progress_bar=progress_bar,
+            log_interval=None if self.verbose == 0 else 10,
+        )
+
+    def _env_action(self, model_action: np.ndarray) -> np.ndarray:
+        return model_action
+
+    def predict(self, observation: np.ndarray, deterministic: bool = True) -> np.ndarray:
+        """Env action in [-1, 1]^n_muscles for one RAW observation (normalization applied here)."""
+        observation = np.asarray(observation, dtype=np.float32)
+        expected = self.vec_env.observation_space.shape
+        if observation.shape != expected:
+            raise ValueError(f"{self.name} on {self.env_id}: observation must have shape {expected}, got {observation.shape}")
+        normalized = self.vec_env.normalize_obs(observation[None])
+        action, _ = self.model.predict(normalized, deterministic=deterministic)
+        return np.clip(self._env_action(action), -1.0, 1.0)[0].astype(np.float32)
+
+    def close(self) -> None:
+        self.vec_env.close()
+
+    # ------------------------------------------------------------------ checkpoints
+    def save_checkpoint(self, directory: str | Path) -> Path:
+        from agents.checkpoint import save_checkpoint
+
+        return save_checkpoint(self, Path(directory))
+
+    @classmethod
+    def load_checkpoint(cls, directory: str | Path) -> Agent:
+        from agents.checkpoint import load_checkpoint
+
+        return load_checkpoint(Path(directory))
+
+    @classmethod
+    def _for_restore(cls, manifest: dict[str, Any], extra: dict[str, Any], **kwargs) -> Agent:
+        """A fresh agent with the checkpoint's config, ready to receive the saved state."""
+        kwargs.setdefault("log_dir", manifest.get("log_dir"))
+        return cls(manifest["env_id"], seed=manifest["seed"], _config=manifest["config"], **kwargs)
+
+    def _extra_state(self) -> dict[str, Any]:
+        """Picklable state a subclass adds to checkpoints."""
+        return {}
+
+    def _restore_extra_state(self, state: dict[str, Any]) -> None:
+        pass
+
+    def _models(self) -> list[tuple[str, Any, VecNormalize]]:
+        """The (name, SB3 model, VecNormalize) triples a checkpoint stores."""
+        return [("main", self.model, self.vec_env)]
+
+
+def rng_states(model) -> dict[str, Any]:
+    return {
+        "python": random.getstate(),
+        "numpy": np.random.get_state(),
+        "torch": th.get_rng_state(),
+        "action_space": model.action_space.np_random.bit_generator.state,
+    }
+
+
+def restore_rng_states(model, states: dict[str, Any]) -> None:
+    random.setstate(states["python"])
+    np.random.set_state(states["numpy"])
+    th.set_rng_state(states["torch"])
+    model.action_space.np_random.bit_generator.state = states["action_space"]

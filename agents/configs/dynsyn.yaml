@@ -1,0 +1,20 @@
+# DynSyn-SAC: the SAC settings of sac.yaml plus the dynamical-synergy parameters of Tables A.3/A.4.
+# c(t) = min(max(k_D (t - a_D), 0), kappa): the bound on the correction weights grows linearly
+# from 0 at t = a_D (REFERENCE.md section 7; the paper's "k_D t + a_D" is a typo).
+default:
+  weight_start: 1000000          # a_D
+  weight_rate: 5.0e-8            # k_D: c reaches kappa = 0.1 at t = a_D + kappa / k_D = 3e6
+  weight_scale: 0.1              # kappa, hard-coded in DS; weight = 1 + clip(kappa tanh(w), -c, c)
+  weight_log_std: 0.5            # fixed, state-independent log std of the weight head (DS)
+  groups: null                   # explicit grouping (list of lists of muscle indices); null = shipped file
+envs:
+  FullBodyGait:
+    weight_start: 30000000
+    weight_rate: 5.0e-9
+  # Table A.4 prints k_D = 5e-6 for the generalization tasks, which would reach the full bound
+  # 20 000 steps after a_D; DS's hilly/rough configs use 5e-8 like the standard tasks. We follow
+  # DS (same schedule as the standard task the representation comes from).
+  LegsWalkFast: {weight_rate: 5.0e-8}
+  LegsWalkDiagnal: {weight_rate: 5.0e-8}
+  MyoLegsWalkHilly: {weight_rate: 5.0e-8}
+  MyoLegsWalkRough: {weight_rate: 5.0e-8}

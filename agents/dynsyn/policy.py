@@ -1,0 +1,143 @@
+"""The DynSyn actor: a group action plus bounded per-muscle corrections (paper Sec. 4.2, REFERENCE.md section 7).
+
+Symbols: N_m muscles, N_g groups (a partition of the muscles), h the actor trunk's latent.
+
+* Group head: a_G = tanh(u), u ~ N(mu_G(h), sigma_G(h)), N_g dimensions (SB3's squashed Gaussian).
+* Weight head: w_hat ~ N(mu_w(h), exp(weight_log_std)), N_m - N_g dimensions, one per muscle that is
+  not the lowest-index member of its group, in group-concatenation order (group 0's members 1..,
+  then group 1's, ...). ``weight_log_std`` is a fixed constant (0.5 upstream), not learned.
+* Muscle m in group g: a_m = a_G[g] for the first member, a_G[g] * (1 + clip(kappa tanh(w_hat), -c, c))
+  for the others; kappa = ``weight_scale`` = 0.1; then a = clip(a, -1, 1) in the env's muscle order.
+* c is the weight bound, a buffer set by the training schedule (agents.dynsyn_sac); with c = 0
+  every muscle takes exactly its group's action.
+* The log-probability (entropy term of SAC) covers the group distribution only.
+
+The expansion is two gathers on precomputed index tensors: no Python loop per step.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import torch as th
+from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution
+from stable_baselines3.sac.policies import LOG_STD_MAX, LOG_STD_MIN, Actor, SACPolicy
+from torch import nn
+
+
+def validate_groups(groups, n_muscles: int) -> list[list[int]]:
+    """Groups as sorted lists of ints, sorted by first member; raises ValueError unless a partition of range(n_muscles)."""
+    try:
+        cleaned = [sorted(int(m) for m in group) for group in groups]
+    except TypeError as error:
+        raise ValueError(f"groups must be a list of lists of muscle indices, got {groups!r}") from error
+    if any(len(group) == 0 for group in cleaned):
+        raise ValueError("groups must not be empty")
+    members = sorted(m for group in cleaned for m in group)
+    if members != list(range(n_muscles)):
+        missing = sorted(set(range(n_muscles)) - set(members))
+        extra = sorted(m for m in set(members) if not 0 <= m < n_muscles or members.count(m) > 1)
+        raise ValueError(
+            f"groups must be a partition of the {n_muscles} muscle indices 0..{n_muscles - 1}; "
+            f"missing {missing[:10]}, out of range or repeated {extra[:10]}"
+        )
+    return sorted(cleaned, key=lambda group: group[0])
+
+
+def expansion_indices(groups: list[list[int]], n_muscles: int) -> tuple[np.ndarray, np.ndarray]:
+    """(group_of_muscle, weight_column) for :meth:`DynSynActor.expand`.
+
+    ``weight_column[m]`` indexes ``[ones(N_g) | weights(N_m - N_g)]``: the first member of group g
+    reads column g (weight 1), the k-th non-first muscle in group-concatenation order reads N_g + k.
+    """
+    group_of_muscle = np.empty(n_muscles, dtype=np.int64)
+    weight_column = np.empty(n_muscles, dtype=np.int64)
+    n_groups = len(groups)
+    k = 0
+    for g, group in enumerate(groups):
+        group_of_muscle[group] = g
+        weight_column[group[0]] = g
+        for m in group[1:]:
+            weight_column[m] = n_groups + k
+            k += 1
+    return group_of_muscle, weight_column
+
+
+class DynSynActor(Actor):
+    """SB3 SAC actor whose action is the DynSyn expansion of a group action (module docstring)."""
+
+    def __init__(self, *args, groups: list[list[int]], weight_scale: float = 0.1, weight_log_std: float = 0.5, **kwargs):
+        super().__init__(*args, **kwargs)
+        if self.use_sde:
+            raise ValueError("DynSynActor does not support gSDE")
+        n_muscles = int(self.action_space.shape[0])
+        self.groups = validate_groups(groups, n_muscles)
+        self.n_groups = len(self.groups)
+        self.n_weights = n_muscles - self.n_groups
+        self.weight_scale = float(weight_scale)
+        self.weight_log_std = float(weight_log_std)
+        last_dim = self.net_arch[-1] if len(self.net_arch) > 0 else self.features_dim
+        # Replace SB3's per-muscle heads with per-group heads, and add the weight head on the same trunk.
+        self.action_dist = SquashedDiagGaussianDistribution(self.n_groups)
+        self.mu = nn.Linear(last_dim, self.n_groups)
+        self.log_std = nn.Linear(last_dim, self.n_groups)
+        self.weight_mu = nn.Linear(last_dim, self.n_weights)
+        group_of_muscle, weight_column = expansion_indices(self.groups, n_muscles)
+        self.register_buffer("group_of_muscle", th.as_tensor(group_of_muscle))
+        self.register_buffer("weight_column", th.as_tensor(weight_column))
+        self.register_buffer("weight_bound", th.zeros(()))
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(groups=self.groups, weight_scale=self.weight_scale, weight_log_std=self.weight_log_std)
+        return data
+
+    def set_weight_bound(self, bound: float) -> None:
+        """c: corrections are clipped to [-c, c]; c = 0 makes every muscle follow its group exactly."""
+        self.weight_bound.fill_(float(bound))
+
+    def expand(self, group_action: th.Tensor, raw_weights: th.Tensor) -> th.Tensor:
+        """Muscle actions (batch, N_m) from group actions (batch, N_g) and unsquashed weights (batch, N_m - N_g)."""
+        bound = self.weight_bound
+        weights = 1.0 + th.clamp(self.weight_scale * th.tanh(raw_weights), -bound, bound)
+        columns = th.cat([th.ones_like(group_action), weights], dim=1)
+        muscle_action = group_action[:, self.group_of_muscle] * columns[:, self.weight_column]
+        return th.clamp(muscle_action, -1.0, 1.0)
+
+    def _heads(self, obs):
+        latent = self.latent_pi(self.extract_features(obs, self.features_extractor))
+        mean = self.mu(latent)
+        log_std = th.clamp(self.log_std(latent), LOG_STD_MIN, LOG_STD_MAX)
+        return mean, log_std, self.weight_mu(latent)
+
+    def _weights(self, weight_mean: th.Tensor, deterministic: bool) -> th.Tensor:
+        if deterministic:
+            return weight_mean
+        return weight_mean + float(np.exp(self.weight_log_std)) * th.randn_like(weight_mean)
+
+    def forward(self, obs, deterministic: bool = False) -> th.Tensor:
+        mean, log_std, weight_mean = self._heads(obs)
+        group_action = self.action_dist.actions_from_params(mean, log_std, deterministic=deterministic)
+        return self.expand(group_action, self._weights(weight_mean, deterministic))
+
+    def action_log_prob(self, obs) -> tuple[th.Tensor, th.Tensor]:
+        mean, log_std, weight_mean = self._heads(obs)
+        group_action, log_prob = self.action_dist.log_prob_from_params(mean, log_std)
+        return self.expand(group_action, self._weights(weight_mean, False)), log_prob
+
+
+class DynSynPolicy(SACPolicy):
+    """SB3 ``SACPolicy`` with a :class:`DynSynActor`; the critics see all N_m muscle actions."""
+
+    def __init__(self, *args, groups: list[list[int]], weight_scale: float = 0.1, weight_log_std: float = 0.5, **kwargs):
+        self._dynsyn_kwargs = {"groups": groups, "weight_scale": weight_scale, "weight_log_std": weight_log_std}
+        super().__init__(*args, **kwargs)
+
+    def make_actor(self, features_extractor=None) -> DynSynActor:
+        actor_kwargs = self._update_features_extractor(self.actor_kwargs, features_extractor)
+        return DynSynActor(**actor_kwargs, **self._dynsyn_kwargs).to(self.device)
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(self._dynsyn_kwargs)
+        return data

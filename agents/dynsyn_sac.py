@@ -1,0 +1,66 @@
+"""DynSyn-SAC: SB3 SAC with the DynSyn actor (agents.dynsyn.policy) and the schedule of the weight bound.
+
+The bound on the per-muscle corrections grows with the training step t (environment steps summed
+over the vectorized envs, as upstream):
+
+    c(t) = min(max(k_D (t - a_D), 0), kappa)      a_D = ``weight_start``, k_D = ``weight_rate``
+
+It is set before every environment step and therefore before every training call (upstream sets
+it in ``train()``; with train_freq 1 the two coincide). Before a_D each muscle takes exactly its
+group's action. ``predict`` uses the bound of the agent's current step (after a full paper run,
+kappa, which is what upstream evaluates with).
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from agents.base import Agent, _CallEveryStep
+from agents.dynsyn.policy import DynSynPolicy, validate_groups
+
+
+def weight_bound(step: int, start: float, rate: float, scale: float) -> float:
+    """c(t) of the module docstring."""
+    return min(max(rate * (step - start), 0.0), scale)
+
+
+def resolve_groups(config: dict[str, Any], env_id: str) -> list[list[int]]:
+    """The config's explicit ``groups``, else the shipped representation of the env's model."""
+    if config.get("groups") is not None:
+        return config["groups"]
+    try:
+        from agents.dynsyn.representation import load_default
+    except ImportError as error:
+        raise FileNotFoundError(
+            f"DynSyn on {env_id}: no explicit 'groups' in the config and agents.dynsyn.representation "
+            f"is not available ({error}); pass config_overrides={{'groups': [[...], ...]}}"
+        ) from error
+    return load_default(env_id).groups
+
+
+class DynSynAgent(Agent):
+    """DynSyn-SAC (paper Sec. 4, Tables A.3/A.4); the config's ``groups`` or the shipped grouping."""
+
+    name = "dynsyn"
+
+    def _policy(self, venv):
+        n_muscles = int(venv.action_space.shape[0])
+        groups = validate_groups(resolve_groups(self.config, self.env_id), n_muscles)
+        self.groups = groups
+        return DynSynPolicy, {
+            "groups": groups,
+            "weight_scale": float(self.config["weight_scale"]),
+            "weight_log_std": float(self.config["weight_log_std"]),
+        }
+
+    def current_weight_bound(self, step: int | None = None) -> float:
+        config = self.config
+        return weight_bound(
+            self.num_timesteps if step is None else step,
+            float(config["weight_start"]), float(config["weight_rate"]), float(config["weight_scale"]),
+        )
+
+    def _set_bound(self, step: int) -> None:
+        self.model.policy.actor.set_weight_bound(self.current_weight_bound(step))
+
+    def _extra_callbacks(self):
+        return [_CallEveryStep(self._set_bound)]

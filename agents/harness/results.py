@@ -1,0 +1,180 @@
+"""From per-seed records to the result entry, the curve CSV and the figure."""
+from __future__ import annotations
+
+import csv
+import datetime as _dt
+import functools
+import hashlib
+import io
+import subprocess
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import musclebench
+from musclebench import assets, registry
+from musclebench.leaderboard import (
+    SCHEMA_VERSION,
+    ValidationError,
+    asset_tree_digest,
+    entry_series,
+    load_yaml,
+    plot_learning_curves,
+    validate_entry,
+    write_text_atomic,
+    write_yaml_atomic,
+)
+
+from agents.harness.protocol import Layout, RunSpec, seed_final_return
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+_CODE_PATHS = ("musclebench", "agents", "assets", "pyproject.toml", "setup.py")
+
+# Third-party asset folders each model key is built from (myo-sim models are handled apart).
+MODEL_ASSETS: dict[str, tuple[str, ...]] = {
+    "legs": ("ms_human_700",),
+    "arm": ("ms_human_700",),
+    "fullbody": ("ms_human_700", "motion"),
+    "ostrich": ("ostrich",),
+}
+
+
+@functools.cache
+def git_state() -> tuple[str, bool]:
+    """(commit, dirty) of the source tree the harness runs from; ("unknown", False) outside git.
+
+    Dirty means uncommitted changes (untracked files included) under the code paths, not in
+    result folders that may sit inside the checkout.
+    """
+    def git(*args: str) -> str:
+        return subprocess.run(["git", "-C", str(REPO_ROOT), *args], capture_output=True, text=True,
+                              check=True, timeout=30).stdout.strip()
+
+    try:
+        commit = git("rev-parse", "HEAD")
+        dirty = bool(git("status", "--porcelain", "--", *_CODE_PATHS))
+    except (OSError, subprocess.SubprocessError):
+        return "unknown", False
+    return commit, dirty
+
+
+@functools.cache
+def model_provenance(env_id: str) -> dict[str, Any]:
+    """Checksums of what the environment is built from (see docs/harness.md).
+
+    * ``env_model_sha256`` (added by :func:`build_entry` from the seeds' evaluation envs): sha256
+      of the compiled model of ``gymnasium.make(env_id)`` saved as MJB bytes
+      (``mujoco.mj_saveModel``): the musculoskeletal model plus what the task adds (floor,
+      terrain, targets). It depends on the MuJoCo version, recorded beside it.
+    * myo-sim models: the myo-sim version and the sha256 of the model's XML as MuJoCo writes
+      it (``MjSpec.to_xml()`` of ``assets.load_myo_sim_spec``).
+    * downloaded assets: file count and :func:`musclebench.leaderboard.asset_tree_digest` of
+      ``assets.asset_checksums(name)``.
+    """
+    import mujoco
+
+    entry = registry.get(env_id)
+    info: dict[str, Any] = {"model": entry.model, "mujoco_version": mujoco.__version__}
+    if entry.model in assets.MYO_SIM_MODELS:
+        import myo_sim
+
+        xml = assets.load_myo_sim_spec(entry.model).to_xml()
+        info[entry.model] = {
+            "source": "myo-sim",
+            "myo_sim_version": getattr(myo_sim, "__version__", "unknown"),
+            "model_xml_sha256": hashlib.sha256(xml.encode()).hexdigest(),
+        }
+    for name in MODEL_ASSETS.get(entry.model, ()):
+        checksums = assets.asset_checksums(name)
+        info[name] = {"source": "musclebench.assets", "files": len(checksums),
+                      "tree_sha256": asset_tree_digest(checksums)}
+    return info
+
+
+def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """The leaderboard entry of one (agent, env) from its seeds' records, in seed order."""
+    finals = [seed_final_return(r) for r in records]
+    n_points = min(len(r["curve"]) for r in records)
+    curve = []
+    for i in range(n_points):
+        per_seed = [float(np.mean(r["curve"][i]["returns"])) for r in records]
+        curve.append({"step": int(records[0]["curve"][i]["step"]),
+                      "mean": float(np.mean(per_seed)), "std": float(np.std(per_seed))})
+    throughput = [r["trained_steps"] / r["train_seconds"] for r in records if r["train_seconds"] > 0]
+    hashes = {r["agent_config_hash"] for r in records}
+    if len(hashes) != 1:
+        raise RuntimeError(f"seeds of {spec.agent} on {env_id} ran with different configs: {sorted(hashes)}")
+    model_hashes = {r["env_model_sha256"] for r in records}
+    if len(model_hashes) != 1:
+        raise RuntimeError(f"seeds of {spec.agent} on {env_id} ran on different compiled models: {sorted(model_hashes)}")
+    commit, dirty = git_state()
+    nodes = sorted({r["hardware"]["node"] for r in records})
+    machine = dict(records[0]["hardware"])
+    if len(nodes) > 1:
+        machine["nodes"] = nodes
+    entry = {
+        "schema_version": SCHEMA_VERSION,
+        "agent": spec.agent,
+        "agent_config_hash": records[0]["agent_config_hash"],
+        "agent_config": records[0]["agent_config"],
+        "env": registry.get(env_id).id,
+        "musclebench_version": musclebench.__version__,
+        "git_commit": commit,
+        "git_dirty": dirty,
+        "steps": int(spec.steps),
+        "seeds": [int(r["seed"]) for r in records],
+        "final_returns": finals,
+        "mean": float(np.mean(finals)),
+        "std": float(np.std(finals)),
+        "curve": curve,
+        "protocol": {
+            "eval_every": spec.eval_every,
+            "eval_episodes": spec.eval_episodes,
+            "eval_seeds": spec.eval_seeds,
+            "deterministic": True,
+            "n_envs": records[0]["agent_config"].get("n_envs", spec.n_envs)
+            if isinstance(records[0]["agent_config"], dict) else spec.n_envs,
+            "backend": spec.backend,
+            "trained_steps": [int(r["curve"][-1]["step"]) for r in records],
+        },
+        "steps_per_second": float(np.mean(throughput)) if throughput else 0.0,
+        "wall_seconds": float(sum(r["wall_seconds"] for r in records)),
+        "hardware": machine,
+        "date": _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0).isoformat(),
+        "assets": {**model_provenance(env_id), "env_model_sha256": model_hashes.pop()},
+    }
+    if spec.notes:
+        entry["notes"] = spec.notes
+    problems = validate_entry(entry, path=str(Layout(spec.out).result(spec.agent, env_id)))
+    if problems:  # the harness must never write what the leaderboard would refuse
+        raise ValidationError(problems)
+    return entry
+
+
+def write_outputs(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    layout = Layout(spec.out)
+    entry = build_entry(spec, env_id, records)
+    write_yaml_atomic(layout.result(spec.agent, env_id), entry)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    seeds = [r["seed"] for r in records]
+    writer.writerow(["step", "mean", "std", *(f"seed_{s}" for s in seeds)])
+    for i, point in enumerate(entry["curve"]):
+        writer.writerow([point["step"], repr(point["mean"]), repr(point["std"]),
+                         *(repr(float(np.mean(r["curve"][i]["returns"]))) for r in records)])
+    write_text_atomic(layout.curve_csv(spec.agent, env_id), buffer.getvalue())
+    plot_out_folder(spec.out, env_id)
+    return entry
+
+
+def plot_out_folder(out: Path, env_id: str) -> Path:
+    """The figure of every agent whose result for ``env_id`` is in the out folder."""
+    layout = Layout(out)
+    name = Layout.env_name(env_id)
+    series = []
+    for path in sorted((Path(out) / "results").glob(f"*__{name}.yaml")):
+        entry = load_yaml(path)
+        series.append(entry_series(entry, f"{entry['agent']} ({len(entry['seeds'])} seeds)"))
+    return plot_learning_curves(series, layout.figure(env_id), title=registry.get(env_id).paper_name)

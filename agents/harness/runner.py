@@ -1,0 +1,289 @@
+"""Run a :class:`RunSpec`: check the request, run every (env, seed) on a backend, write results.
+
+Backends differ only in where :func:`agents.harness.protocol.run_seed` runs: ``local`` runs
+the seeds one after another in this process; ``ray`` submits one task per (env, seed) to a
+local Ray instance (``ray.init(num_cpus=2, include_dashboard=False)``) or to the cluster at
+``address``. Tasks return their records to this process, which alone writes the result
+entries, CSVs and figures, so the out folder looks the same for both. A failed seed is
+reported with its env and seed; the other seeds still finish and are kept for ``--resume``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import sys
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+from musclebench import registry
+
+from agents.harness.protocol import (
+    CHECKPOINT_DIR,
+    RUN_FILE,
+    HarnessError,
+    Layout,
+    RunSpec,
+    check_finite,
+    run_seed,
+    write_json_atomic,
+)
+
+
+@dataclasses.dataclass
+class SeedFailure:
+    env_id: str
+    seed: int
+    error: str
+    details: str = ""
+
+    def __str__(self) -> str:
+        return f"seed {self.seed} on {self.env_id} failed: {self.error}"
+
+
+@dataclasses.dataclass
+class RunReport:
+    entries: dict[str, dict[str, Any]]  # env id -> result entry
+    failures: list[SeedFailure]
+    result_paths: list[Path]
+    videos: list[Path]
+    wall_seconds: float
+
+    @property
+    def ok(self) -> bool:
+        return not self.failures
+
+
+# ------------------------------------------------------------------------------- checking
+
+
+def prepare(spec: RunSpec, source: Any) -> RunSpec:
+    """Check the request before anything is written; returns the spec with canonical env ids.
+
+    Raises:
+        HarnessError: unknown agent or env, a budget below one evaluation interval, or an out
+            folder holding this agent's results for an env without ``resume`` (or with a
+            resume whose settings differ).
+    """
+    known = source.names()
+    if spec.agent not in known:
+        raise HarnessError(f"unknown agent {spec.agent!r}; known agents: {', '.join(known)}")
+    env_ids = []
+    for env_id in spec.env_ids:
+        try:
+            env_ids.append(registry.get(env_id).id)
+        except registry.UnknownEnvironmentError as exc:
+            raise HarnessError(str(exc)) from None
+    if len(set(env_ids)) != len(env_ids):
+        raise HarnessError(f"an environment is listed twice: {', '.join(spec.env_ids)}")
+    spec = dataclasses.replace(spec, env_ids=tuple(env_ids))
+    if spec.eval_every <= 0 or spec.eval_episodes <= 0:
+        raise HarnessError(f"--eval-every and --eval-episodes must be positive, got "
+                           f"{spec.eval_every} and {spec.eval_episodes}")
+    if spec.steps < spec.eval_every:
+        raise HarnessError(f"the budget of {spec.steps} steps is smaller than one evaluation interval "
+                           f"({spec.eval_every}); raise --steps or lower --eval-every")
+    if not spec.seeds:
+        raise HarnessError("no seeds given")
+    if len(set(spec.seeds)) != len(spec.seeds):
+        raise HarnessError(f"a seed is listed twice: {list(spec.seeds)}")
+    if spec.n_envs is not None and spec.n_envs <= 0:
+        raise HarnessError(f"--n-envs must be positive, got {spec.n_envs}")
+    if spec.backend not in ("local", "ray"):
+        raise HarnessError(f"unknown backend {spec.backend!r}; use local or ray")
+    if spec.out.exists() and not spec.out.is_dir():
+        raise HarnessError(f"--out {spec.out} exists and is not a folder")
+    layout = Layout(spec.out)
+    for env_id in spec.env_ids:
+        run_dir, result = layout.run_dir(spec.agent, env_id), layout.result(spec.agent, env_id)
+        if not (run_dir.exists() or result.exists()):
+            continue
+        if not spec.resume:
+            raise HarnessError(
+                f"{spec.out} already holds results of {spec.agent} on {env_id} "
+                f"({result if result.exists() else run_dir}); pass --resume to continue that run, "
+                "or choose another --out")
+        manifest = run_dir / RUN_FILE
+        if manifest.is_file():
+            previous = json.loads(manifest.read_text())
+            mine = spec.fingerprint(env_id)
+            differing = [k for k in mine if k != "steps" and previous.get(k) != mine[k]]
+            if differing:
+                raise HarnessError(
+                    f"--resume: the run in {run_dir} used different settings ("
+                    + "; ".join(f"{k}: was {previous.get(k)!r}, now {mine[k]!r}" for k in differing)
+                    + "); rerun with the same options or choose another --out")
+            if spec.steps < previous["steps"]:
+                raise HarnessError(f"--resume: --steps {spec.steps} is below the run's budget "
+                                   f"{previous['steps']}; a budget can only grow")
+    return spec
+
+
+# -------------------------------------------------------------------------------- running
+
+
+def run(spec: RunSpec, source: Any | None = None) -> RunReport:
+    """Check, run and write. Returns what was written and which seeds failed."""
+    from agents.harness.results import write_outputs
+    from agents.harness.sources import RegistrySource
+
+    source = source or RegistrySource()
+    started = time.perf_counter()
+    spec = prepare(spec, source)
+    layout = Layout(spec.out)
+    for env_id in spec.env_ids:
+        write_json_atomic(layout.run_dir(spec.agent, env_id) / RUN_FILE, spec.fingerprint(env_id))
+    tasks = [(env_id, seed) for env_id in spec.env_ids for seed in spec.seeds]
+    if spec.backend == "ray":
+        records, failures = _run_ray(spec, tasks, source)
+    else:
+        records, failures = _run_local(spec, tasks, source)
+    entries, paths, videos = {}, [], []
+    failed_envs = {f.env_id for f in failures}
+    for env_id in spec.env_ids:
+        if env_id in failed_envs:
+            continue
+        env_records = [records[(env_id, seed)] for seed in spec.seeds]
+        entries[env_id] = write_outputs(spec, env_id, env_records)
+        paths.append(layout.result(spec.agent, env_id))
+        if spec.video:
+            video = record_video(spec, env_id, source)
+            if video is not None:
+                videos.append(video)
+    return RunReport(entries, failures, paths, videos, time.perf_counter() - started)
+
+
+def _run_one(spec: RunSpec, env_id: str, seed: int, source: Any, position: int) -> dict[str, Any]:
+    record = run_seed(spec, env_id, seed, source, bar_position=position)
+    check_finite(record)
+    return record
+
+
+def _failure(env_id: str, seed: int, exc: BaseException) -> SeedFailure:
+    return SeedFailure(env_id, seed, f"{type(exc).__name__}: {exc}",
+                       "".join(traceback.format_exception(exc)))
+
+
+def _run_local(spec, tasks, source):
+    records, failures = {}, []
+    for position, (env_id, seed) in enumerate(tasks):
+        try:
+            records[(env_id, seed)] = _run_one(spec, env_id, seed, source, 0)
+        except KeyboardInterrupt:
+            raise
+        except Exception as exc:  # noqa: BLE001 - one seed's failure must not lose the others
+            failure = _failure(env_id, seed, exc)
+            print(f"error: {failure}", file=sys.stderr)
+            failures.append(failure)
+    return records, failures
+
+
+def _ray_task(spec: RunSpec, env_id: str, seed: int, source: Any) -> dict[str, Any]:
+    # Each task gets one CPU; torch would otherwise start a thread per core in every task.
+    try:
+        import torch
+
+        torch.set_num_threads(1)
+    except ImportError:
+        pass
+    return _run_one(spec, env_id, seed, source, 0)
+
+
+def _run_ray(spec, tasks, source):
+    try:
+        import ray
+    except ImportError as exc:
+        raise HarnessError(f"--backend ray needs Ray: pip install 'musclebench[ray]' ({exc})") from None
+    started_here = False
+    if not ray.is_initialized():
+        if spec.address:
+            ray.init(address=spec.address, log_to_driver=True)
+        else:
+            ray.init(num_cpus=2, include_dashboard=False, log_to_driver=True)
+        started_here = True
+    records, failures = {}, []
+    try:
+        remote = ray.remote(num_cpus=1, max_retries=0)(_ray_task)
+        quiet = dataclasses.replace(spec, progress_bar=False)  # bars from workers interleave
+        pending = {remote.remote(quiet, env_id, seed, source): (env_id, seed) for env_id, seed in tasks}
+        while pending:
+            done, _ = ray.wait(list(pending), num_returns=1)
+            ref = done[0]
+            env_id, seed = pending.pop(ref)
+            try:
+                record = ray.get(ref)
+            except Exception as exc:  # noqa: BLE001 - RayTaskError, worker crash, ...
+                cause = getattr(exc, "cause", None) or exc
+                failure = _failure(env_id, seed, cause)
+                print(f"error: {failure}", file=sys.stderr)
+                failures.append(failure)
+                continue
+            records[(env_id, seed)] = record
+            final = record["curve"][-1]
+            print(f"done: {spec.agent} on {env_id} seed {seed}: step {final['step']}, "
+                  f"return {sum(final['returns']) / len(final['returns']):.2f}", file=sys.stderr)
+    finally:
+        if started_here:
+            ray.shutdown()
+    return records, failures
+
+
+# ---------------------------------------------------------------------------------- video
+
+
+def record_video(spec: RunSpec, env_id: str, source: Any, *, max_steps: int = 500,
+                 frame_every: int = 2) -> Path | None:
+    """One deterministic episode of the first seed's final policy (first evaluation seed).
+
+    MP4 when imageio has an FFmpeg or PyAV plugin, GIF otherwise. Without an offscreen GL
+    backend it prints why and returns None (set MUJOCO_GL=egl or MUJOCO_GL=osmesa).
+    """
+    import gymnasium
+    import numpy as np
+
+    layout = Layout(spec.out)
+    checkpoint = layout.seed_dir(spec.agent, env_id, spec.seeds[0]) / CHECKPOINT_DIR
+    try:
+        try:
+            env = gymnasium.make(env_id, render_mode="rgb_array", width=320, height=240)
+        except TypeError:  # an env without a frame-size argument renders at its own size
+            env = gymnasium.make(env_id, render_mode="rgb_array")
+        observation, _ = env.reset(seed=spec.eval_seeds[0])
+        first = env.render()
+    except Exception as exc:  # noqa: BLE001 - GL problems surface as many exception types
+        print(f"video skipped: offscreen rendering is unavailable ({type(exc).__name__}: {exc}). "
+              f"Set MUJOCO_GL=egl (GPU/EGL) or MUJOCO_GL=osmesa (software) and rerun with --video "
+              f"(MUJOCO_GL is {os.environ.get('MUJOCO_GL')!r}).", file=sys.stderr)
+        return None
+    agent = source.load(spec.agent, checkpoint)
+    frames = [np.asarray(first)]
+    try:
+        for step in range(max_steps):
+            action = agent.predict(observation, deterministic=True)
+            observation, _, terminated, truncated, _ = env.step(action)
+            if step % frame_every == frame_every - 1:
+                frames.append(np.asarray(env.render()))
+            if terminated or truncated:
+                break
+    finally:
+        env.close()
+        agent.close()
+    fps = max(1, round(1.0 / (env.unwrapped.dt * frame_every)))
+    return _write_frames(layout, spec.agent, env_id, frames, fps)
+
+
+def _write_frames(layout: Layout, agent: str, env_id: str, frames, fps: int) -> Path:
+    import imageio.v3 as iio
+
+    mp4 = layout.video(agent, env_id, ".mp4")
+    mp4.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        iio.imwrite(mp4, frames, fps=fps)
+        return mp4
+    except Exception:  # noqa: BLE001 - no FFmpeg/PyAV plugin installed: fall back to GIF
+        mp4.unlink(missing_ok=True)
+    gif = layout.video(agent, env_id, ".gif")
+    iio.imwrite(gif, frames, duration=1000 / fps, loop=0)
+    return gif

@@ -1,0 +1,29 @@
+"""The reference agents by name (AGENT_API.md)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from agents.base import Agent
+from agents.dynsyn_sac import DynSynAgent
+from agents.sac import SACAgent
+from agents.sar import SARAgent
+
+AGENTS: dict[str, type[Agent]] = {"sac": SACAgent, "dynsyn": DynSynAgent, "sar": SARAgent}
+
+
+def make_agent(
+    name: str,
+    env_id: str,
+    *,
+    seed: int = 0,
+    config_overrides: dict | None = None,
+    n_envs: int | None = None,
+    log_dir: str | Path | None = None,
+    verbose: int = 0,
+) -> Agent:
+    """Build agent ``name`` ("sac", "dynsyn", "sar") for ``env_id`` with its Table A.3/A.4 config."""
+    if name not in AGENTS:
+        raise KeyError(f"unknown agent {name!r}; known agents: {', '.join(AGENTS)}")
+    return AGENTS[name](
+        env_id, seed=seed, config_overrides=config_overrides, n_envs=n_envs, log_dir=log_dir, verbose=verbose
+    )

@@ -1,0 +1,274 @@
+"""SAR (Berg et al. 2023), the paper's synergy baseline (Table A.3, REFERENCE.md section 9).
+
+1. Play phase: plain SAC for ``play_timesteps`` (M) environment steps.
+2. Collection: the play policy (stochastic) runs ``preview_episodes`` episodes; the
+   ``return_percentile``-th percentile of their returns is the threshold. Then
+   ``collection_episodes`` more episodes run, and the per-step muscle activations of those whose
+   return exceeds the threshold are kept.
+3. Fit (scikit-learn): PCA(``synergy_dim``) -> FastICA (defaults) -> MinMaxScaler to [-1, 1].
+4. Training phase: a new SAC on the action [a_syn (synergy_dim), a_orig (n_muscles)], mapped to
+   the env by ``blend_weight * synergy_inverse(a_syn) + (1 - blend_weight) * a_orig``, clipped
+   to [-1, 1] (a :class:`SynergyVecWrapper` under the observation normalization).
+
+The three inverse transforms are affine, so ``synergy_inverse`` is one precomputed matrix product
+``a_syn @ W + b`` (exactly equal to scikit-learn's chained ``inverse_transform``).
+As in the SAR tutorial, activations (in [0, 1]) are decoded straight into the policy's action
+space ([-1, 1], before the env's sigmoid).
+Generalization tasks (``play_timesteps`` 0, Table A.4) load the synergies of their standard task
+from ``synergy_path``. ``num_timesteps`` counts play and training steps, not collection steps.
+"""
+from __future__ import annotations
+
+import dataclasses
+import pickle
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env import VecEnvWrapper
+
+from agents.base import Agent, make_vec_env
+
+
+@dataclasses.dataclass
+class Synergies:
+    """A fitted SAR representation: scikit-learn transforms and their composed affine inverse."""
+
+    pca: Any
+    ica: Any
+    scaler: Any
+    matrix: np.ndarray  # (synergy_dim, n_muscles)
+    offset: np.ndarray  # (n_muscles,)
+    params: dict[str, Any] = dataclasses.field(default_factory=dict)
+
+    @property
+    def dim(self) -> int:
+        return int(self.matrix.shape[0])
+
+    @property
+    def n_muscles(self) -> int:
+        return int(self.matrix.shape[1])
+
+    @classmethod
+    def fit(cls, activations: np.ndarray, dim: int, seed: int = 0, **params) -> Synergies:
+        from sklearn.decomposition import PCA, FastICA
+        from sklearn.preprocessing import MinMaxScaler
+
+        activations = np.asarray(activations, dtype=np.float64)
+        if activations.ndim != 2 or activations.shape[0] < dim or activations.shape[1] < dim:
+            raise ValueError(
+                f"SAR needs at least synergy_dim={dim} samples and muscles, got activations of shape {activations.shape}"
+            )
+        pca = PCA(n_components=dim, random_state=seed).fit(activations)
+        components = pca.transform(activations)
+        ica = FastICA(random_state=seed).fit(components)
+        sources = ica.transform(components)
+        scaler = MinMaxScaler(feature_range=(-1, 1)).fit(sources)
+        # scaler^-1: s = (a - min_) / scale_ ; ica^-1: z = s @ mixing.T + mean ; pca^-1: x = z @ components + mean
+        inverse_scale = 1.0 / scaler.scale_
+        ica_map = inverse_scale[:, None] * ica.mixing_.T
+        matrix = ica_map @ pca.components_
+        offset = ((-scaler.min_ * inverse_scale) @ ica.mixing_.T + ica.mean_) @ pca.components_ + pca.mean_
+        return cls(pca, ica, scaler, matrix.astype(np.float32), offset.astype(np.float32),
+                   {"dim": dim, "seed": seed, "samples": int(activations.shape[0]), **params})
+
+    def transform(self, activations: np.ndarray) -> np.ndarray:
+        """Activations -> synergy actions (the forward chain; used to check round trips)."""
+        return self.scaler.transform(self.ica.transform(self.pca.transform(activations)))
+
+    def inverse(self, synergy_action: np.ndarray) -> np.ndarray:
+        return synergy_action @ self.matrix + self.offset
+
+    def save(self, path: str | Path) -> None:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with open(path, "wb") as handle:
+            pickle.dump(self, handle)
+
+    @classmethod
+    def load(cls, path: str | Path) -> Synergies:
+        with open(path, "rb") as handle:
+            synergies = pickle.load(handle)
+        if not isinstance(synergies, cls):
+            raise TypeError(f"{path} does not hold SAR synergies")
+        return synergies
+
+
+class SynergyVecWrapper(VecEnvWrapper):
+    """Action space [a_syn, a_orig] in [-1, 1]^(synergy_dim + n_muscles) -> blended muscle action."""
+
+    def __init__(self, venv, synergies: Synergies, blend_weight: float):
+        n_muscles = int(venv.action_space.shape[0])
+        if synergies.n_muscles != n_muscles:
+            raise ValueError(f"synergies are for {synergies.n_muscles} muscles, the env has {n_muscles}")
+        action_space = gym.spaces.Box(-1.0, 1.0, (synergies.dim + n_muscles,), dtype=np.float32)
+        super().__init__(venv, action_space=action_space)
+        self.synergies, self.blend_weight = synergies, float(blend_weight)
+        self._matrix = synergies.matrix * self.blend_weight
+        self._offset = synergies.offset * self.blend_weight
+        self._out = np.empty((venv.num_envs, n_muscles), dtype=np.float32)
+
+    def blend(self, actions: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        actions = np.asarray(actions, dtype=np.float32).reshape(-1, self.action_space.shape[0])
+        out = np.empty((actions.shape[0], self._matrix.shape[1]), dtype=np.float32) if out is None else out
+        dim = self.synergies.dim
+        np.matmul(actions[:, :dim], self._matrix, out=out)
+        out += self._offset
+        out += (1.0 - self.blend_weight) * actions[:, dim:]
+        np.clip(out, -1.0, 1.0, out=out)
+        return out
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self.venv.step_async(self.blend(actions, self._out))
+
+    def reset(self):
+        return self.venv.reset()
+
+    def step_wait(self):
+        return self.venv.step_wait()
+
+
+class ActivationInfo(gym.Wrapper):
+    """Adds ``info["muscle_activation"]`` (a copy) after each step, for the collection rollouts."""
+
+    def __init__(self, env):
+        super().__init__(env)
+        base = env.unwrapped
+        if hasattr(base, "muscle_activations"):
+            self._read = base.muscle_activations
+        elif hasattr(base, "data") and hasattr(base, "muscle_ids"):
+            act_ids = base.model.actuator_actadr[base.muscle_ids]
+            self._read = lambda: base.data.act[act_ids].copy()
+        else:
+            raise TypeError(f"SAR cannot read muscle activations from {type(base).__name__}")
+
+    def step(self, action):
+        observation, reward, terminated, truncated, info = self.env.step(action)
+        info["muscle_activation"] = self._read()
+        return observation, reward, terminated, truncated, info
+
+
+def collect_activations(agent: Agent, model, vec_normalize, config: dict) -> tuple[np.ndarray, dict[str, Any]]:
+    """Steps 2 of the module docstring; returns (activations (samples, n_muscles), statistics)."""
+    n_envs = min(int(config["n_envs"]), int(config["preview_episodes"]) + int(config["collection_episodes"]))
+    venv = make_vec_env(agent.env_id, n_envs, config["n_workers"], wrappers=(ActivationInfo,))
+    try:
+        venv.seed(agent.seed + 1_000_003)
+        observation = venv.reset()
+        returns = np.zeros(n_envs)
+        episode_activations: list[list[np.ndarray]] = [[] for _ in range(n_envs)]
+        preview_returns: list[float] = []
+        kept: list[np.ndarray] = []
+        threshold = None
+        collected = steps = 0
+        target_preview, target_collect = int(config["preview_episodes"]), int(config["collection_episodes"])
+        while collected < target_collect:
+            action, _ = model.predict(vec_normalize.normalize_obs(observation), deterministic=False)
+            observation, rewards, dones, infos = venv.step(action)
+            steps += n_envs
+            returns += rewards
+            for i in range(n_envs):
+                episode_activations[i].append(infos[i]["muscle_activation"])
+                if not dones[i]:
+                    continue
+                if threshold is None:
+                    preview_returns.append(float(returns[i]))
+                    if len(preview_returns) >= target_preview:
+                        threshold = float(np.percentile(preview_returns, config["return_percentile"]))
+                else:
+                    collected += 1
+                    if returns[i] > threshold:
+                        kept.append(np.asarray(episode_activations[i]))
+                returns[i] = 0.0
+                episode_activations[i] = []
+        if not kept:
+            raise RuntimeError(
+                f"SAR: no collection episode beat the {config['return_percentile']}th-percentile return "
+                f"{threshold}; increase collection_episodes"
+            )
+        stats = {"threshold": threshold, "kept_episodes": len(kept), "collection_steps": steps}
+        return np.concatenate(kept), stats
+    finally:
+        venv.close()
+
+
+class SARAgent(Agent):
+    """SAR: SAC play phase, synergies from the best rollouts, SAC on [synergies, muscles]."""
+
+    name = "sar"
+
+    def _build(self) -> None:
+        self.play_timesteps = int(self.config["play_timesteps"])
+        self.synergies: Synergies | None = None
+        self.collection_stats: dict[str, Any] = {}
+        self._play_steps_done = 0
+        if self.play_timesteps > 0:
+            self.phase = "play"
+            self.vec_env, self.model = self._build_model(self.config, total_timesteps=self.play_timesteps)
+        else:
+            path = self.config["synergy_path"]
+            if path is None:
+                raise FileNotFoundError(
+                    f"SAR on {self.env_id}: play_timesteps is 0 (Table A.4), so the synergies of the standard "
+                    f"task are needed; train SAR on it and pass config_overrides={{'synergy_path': ...}} "
+                    f"(agent.synergies.save(path) writes one)"
+                )
+            self._start_training_phase(Synergies.load(path))
+
+    def _start_training_phase(self, synergies: Synergies) -> None:
+        self.synergies = synergies
+        self.phase = "train"
+        blend = float(self.config["blend_weight"])
+        self.vec_env, self.model = self._build_model(
+            self.config, action_wrapper=lambda venv: SynergyVecWrapper(venv, synergies, blend)
+        )
+        self._synergy_wrapper = self.vec_env.venv
+
+    def _end_play_phase(self) -> None:
+        activations, self.collection_stats = collect_activations(self, self.model, self.vec_env, self.config)
+        synergies = Synergies.fit(activations, int(self.config["synergy_dim"]), seed=self.seed, **self.collection_stats)
+        self._play_steps_done = self.model.num_timesteps
+        self.vec_env.close()
+        self._start_training_phase(synergies)
+
+    @property
+    def num_timesteps(self) -> int:
+        return self._play_steps_done + int(self.model.num_timesteps)
+
+    def learn(self, steps: int, *, callback=None, progress_bar: bool = False) -> None:
+        if steps < 0:
+            raise ValueError(f"steps must be >= 0, got {steps}")
+        remaining = int(steps)
+        if self.phase == "play" and remaining > 0:
+            play_left = self.play_timesteps - int(self.model.num_timesteps)
+            chunk = min(remaining, play_left)
+            if chunk > 0:
+                before = int(self.model.num_timesteps)
+                self._learn_model(self.model, chunk, callback, progress_bar)
+                remaining -= int(self.model.num_timesteps) - before
+            if int(self.model.num_timesteps) >= self.play_timesteps:
+                self._end_play_phase()
+        if self.phase == "train" and remaining > 0:
+            self._learn_model(self.model, remaining, callback, progress_bar)
+
+    def _env_action(self, model_action: np.ndarray) -> np.ndarray:
+        if self.phase == "play":
+            return model_action
+        return self._synergy_wrapper.blend(model_action)
+
+    def _extra_state(self) -> dict[str, Any]:
+        return {"phase": self.phase, "synergies": self.synergies, "play_steps_done": self._play_steps_done,
+                "collection_stats": self.collection_stats}
+
+    @classmethod
+    def _for_restore(cls, manifest, extra, **kwargs):
+        agent = super()._for_restore(manifest, extra, **kwargs)
+        if extra["phase"] == "train" and agent.phase == "play":
+            agent.vec_env.close()
+            agent._start_training_phase(extra["synergies"])
+        return agent
+
+    def _restore_extra_state(self, state: dict[str, Any]) -> None:
+        self._play_steps_done = int(state["play_steps_done"])
+        self.collection_stats = state["collection_stats"]

@@ -1,0 +1,65 @@
+"""A tiny muscle-driven task for testing the agents in seconds.
+
+``agents.toy_task:PointMassMuscles-v0``: a point mass in the plane pulled by six "muscles". Muscles
+``i`` and ``i + 3`` pull along the same direction (0, 120 and 240 degrees) with gains 1.0 and
+0.7, so the task has a real synergy structure (``GROUPS``). Each muscle has the paper's sigmoid
+excitation ``1 / (1 + exp(-5 (a - 0.5)))`` and first-order activation dynamics; muscles only pull.
+
+| obs slice | content |
+|---|---|
+| 0:2 | position (target at the origin) |
+| 2:4 | velocity |
+| 4:10 | muscle activations |
+
+Reward: ``-|position|`` per step; 50 steps per episode (time limit, no termination). A policy
+that does not steer (zero net force) scores about -38 on average, a good one about -10.
+"""
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+GROUPS = [[0, 3], [1, 4], [2, 5]]
+ENV_ID = "agents.toy_task:PointMassMuscles-v0"
+MAX_EPISODE_STEPS = 50
+
+
+class PointMassMuscles(gym.Env):
+    metadata = {"render_modes": []}
+
+    def __init__(self, max_force: float = 4.0, damping: float = 2.0, dt: float = 0.05):
+        angles = np.deg2rad([0.0, 120.0, 240.0, 0.0, 120.0, 240.0])
+        gains = np.array([1.0, 1.0, 1.0, 0.7, 0.7, 0.7])
+        self._pull = (np.stack([np.cos(angles), np.sin(angles)], axis=1) * gains[:, None] * max_force)
+        self.damping, self.dt = damping, dt
+        self.n_muscles = 6
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (6,), dtype=np.float32)
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (10,), dtype=np.float32)
+        self._state = np.zeros(10)
+
+    def muscle_activations(self) -> np.ndarray:
+        return self._state[4:].copy()
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self._state[:] = 0.0
+        self._state[:2] = self.np_random.uniform(-1.0, 1.0, 2)
+        return self._state.astype(np.float32), {}
+
+    def step(self, action):
+        action = np.asarray(action, dtype=np.float64)
+        if action.shape != (6,) or not np.isfinite(action).all():
+            raise ValueError(f"PointMassMuscles: action must be 6 finite numbers, got {action!r}")
+        excitation = 1.0 / (1.0 + np.exp(-5.0 * (action - 0.5)))
+        activation = self._state[4:]
+        activation += 0.5 * (excitation - activation)
+        force = activation @ self._pull
+        velocity = self._state[2:4]
+        velocity += self.dt * (force - self.damping * velocity)
+        self._state[:2] += self.dt * velocity
+        reward = -float(np.linalg.norm(self._state[:2]))
+        return self._state.astype(np.float32), reward, False, False, {}
+
+
+if "PointMassMuscles-v0" not in gym.registry:
+    gym.register("PointMassMuscles-v0", entry_point=PointMassMuscles, max_episode_steps=MAX_EPISODE_STEPS)

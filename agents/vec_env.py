@@ -1,0 +1,245 @@
+"""A vectorized env with few worker processes, each stepping several environments.
+
+The paper trains with 80 environments. SB3's ``SubprocVecEnv`` would start 80 processes, which
+on a machine with a few cores costs memory (80 MuJoCo models and Python interpreters) and
+context switches without adding throughput. :class:`BatchedSubprocVecEnv` starts at most one
+worker per usable core; worker ``k`` owns a contiguous block of environments and steps them in
+a loop. Actions, observations, rewards and done flags travel through shared memory (one array
+each, every worker writing its own rows); the pipe carries only the command and the ``info``
+dicts. Behaviour matches SB3's vec envs: auto-reset, ``info["terminal_observation"]``,
+``info["TimeLimit.truncated"]``, ``reset_infos``, seeds and options from ``seed()``/``set_options()``.
+"""
+from __future__ import annotations
+
+import ctypes
+import multiprocessing as mp
+import os
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper, VecEnv, VecEnvIndices
+
+
+def usable_cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+def _as_array(raw, dtype, shape) -> np.ndarray:
+    return np.frombuffer(raw, dtype=dtype).reshape(shape)
+
+
+def _worker(remote, parent_remote, env_fns_wrapper, start, buffers, layout) -> None:
+    from stable_baselines3.common.env_util import is_wrapped
+
+    parent_remote.close()
+    envs = [fn() for fn in env_fns_wrapper.var]
+    stop = start + len(envs)
+    obs_all = _as_array(buffers["obs"], *layout["obs"])
+    actions = _as_array(buffers["actions"], *layout["actions"])[start:stop]
+    rewards = _as_array(buffers["rewards"], *layout["rewards"])[start:stop]
+    dones = _as_array(buffers["dones"], *layout["dones"])[start:stop]
+    observations = obs_all[start:stop]
+    reset_infos: list[dict] = [{} for _ in envs]
+    try:
+        while True:
+            cmd, data = remote.recv()
+            if cmd == "step":
+                infos = []
+                reset_done = []
+                for i, env in enumerate(envs):
+                    observation, reward, terminated, truncated, info = env.step(actions[i])
+                    done = terminated or truncated
+                    info["TimeLimit.truncated"] = truncated and not terminated
+                    if done:
+                        info["terminal_observation"] = observation
+                        observation, reset_infos[i] = env.reset()
+                        reset_done.append((i, reset_infos[i]))
+                    observations[i] = observation
+                    rewards[i] = reward
+                    dones[i] = done
+                    infos.append(info)
+                remote.send((infos, reset_done))
+            elif cmd == "reset":
+                for i, (env, (seed, options)) in enumerate(zip(envs, data, strict=True)):
+                    kwargs = {"options": options} if options else {}
+                    observations[i], reset_infos[i] = env.reset(seed=seed, **kwargs)
+                remote.send(list(reset_infos))
+            elif cmd == "get_attr":
+                index, name = data
+                remote.send(envs[index].get_wrapper_attr(name))
+            elif cmd == "has_attr":
+                try:
+                    envs[0].get_wrapper_attr(data)
+                    remote.send(True)
+                except AttributeError:
+                    remote.send(False)
+            elif cmd == "set_attr":
+                index, name, value = data
+                remote.send(setattr(envs[index], name, value))
+            elif cmd == "env_method":
+                index, name, args, kwargs = data
+                remote.send(envs[index].get_wrapper_attr(name)(*args, **kwargs))
+            elif cmd == "is_wrapped":
+                index, wrapper_class = data
+                remote.send(is_wrapped(envs[index], wrapper_class))
+            elif cmd == "render":
+                remote.send(envs[data].render())
+            elif cmd == "close":
+                for env in envs:
+                    env.close()
+                remote.close()
+                break
+            else:
+                raise NotImplementedError(f"BatchedSubprocVecEnv worker: unknown command {cmd!r}")
+    except (EOFError, KeyboardInterrupt, BrokenPipeError):
+        pass
+
+
+class BatchedSubprocVecEnv(VecEnv):
+    """SB3 ``VecEnv`` over ``len(env_fns)`` environments stepped by ``n_workers`` processes.
+
+    ``n_workers`` defaults to ``min(len(env_fns), usable CPU cores)``. ``start_method`` defaults
+    to ``forkserver`` (thread-safe with torch in the parent, as SB3's ``SubprocVecEnv``).
+    One env is built in the calling process to read the spaces, then closed.
+    """
+
+    def __init__(
+        self,
+        env_fns: Sequence[Callable[[], gym.Env]],
+        n_workers: int | None = None,
+        start_method: str | None = None,
+    ):
+        n_envs = len(env_fns)
+        if n_envs == 0:
+            raise ValueError("BatchedSubprocVecEnv needs at least one env function")
+        n_workers = min(n_envs, usable_cores()) if n_workers is None else int(n_workers)
+        if not 1 <= n_workers <= n_envs:
+            raise ValueError(f"n_workers must be between 1 and the number of envs ({n_envs}), got {n_workers}")
+        probe = env_fns[0]()
+        observation_space, action_space = probe.observation_space, probe.action_space
+        render_mode = getattr(probe, "render_mode", None)
+        probe.close()
+        if not isinstance(observation_space, gym.spaces.Box) or not isinstance(action_space, gym.spaces.Box):
+            raise TypeError("BatchedSubprocVecEnv supports Box observation and action spaces only")
+
+        if start_method is None:
+            start_method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
+        ctx = mp.get_context(start_method)
+        self._layout = {
+            "obs": (observation_space.dtype, (n_envs, *observation_space.shape)),
+            "actions": (action_space.dtype, (n_envs, *action_space.shape)),
+            "rewards": (np.float64, (n_envs,)),
+            "dones": (np.bool_, (n_envs,)),
+        }
+        self._buffers = {
+            key: ctx.RawArray(ctypes.c_char, int(np.dtype(dtype).itemsize * np.prod(shape)))
+            for key, (dtype, shape) in self._layout.items()
+        }
+        self._obs = _as_array(self._buffers["obs"], *self._layout["obs"])
+        self._actions = _as_array(self._buffers["actions"], *self._layout["actions"])
+        self._rewards = _as_array(self._buffers["rewards"], *self._layout["rewards"])
+        self._dones = _as_array(self._buffers["dones"], *self._layout["dones"])
+
+        bounds = np.linspace(0, n_envs, n_workers + 1).round().astype(int)
+        self._slices = [(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+        self._owner = np.concatenate([np.full(b - a, k) for k, (a, b) in enumerate(self._slices)])
+        self.remotes, work_remotes = zip(*[ctx.Pipe() for _ in range(n_workers)], strict=True)
+        self.processes = []
+        for (start, stop), work_remote, remote in zip(self._slices, work_remotes, self.remotes, strict=True):
+            args = (work_remote, remote, CloudpickleWrapper(list(env_fns[start:stop])), start,
+                    self._buffers, self._layout)
+            process = ctx.Process(target=_worker, args=args, daemon=True)
+            process.start()
+            self.processes.append(process)
+            work_remote.close()
+        self.n_workers = n_workers
+        self.waiting = False
+        self.closed = False
+        super().__init__(n_envs, observation_space, action_space)
+        self.render_mode = render_mode
+        self.reset_infos = [{} for _ in range(n_envs)]
+
+    # ------------------------------------------------------------------ stepping
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions[...] = np.asarray(actions).reshape(self._actions.shape)
+        for remote in self.remotes:
+            remote.send(("step", None))
+        self.waiting = True
+
+    def step_wait(self):
+        infos: list[dict] = []
+        for k, remote in enumerate(self.remotes):
+            worker_infos, resets = remote.recv()
+            infos.extend(worker_infos)
+            start = self._slices[k][0]
+            for i, reset_info in resets:
+                self.reset_infos[start + i] = reset_info
+        self.waiting = False
+        return self._obs.copy(), self._rewards.astype(np.float32), self._dones.copy(), infos
+
+    def reset(self):
+        for k, remote in enumerate(self.remotes):
+            start, stop = self._slices[k]
+            remote.send(("reset", [(self._seeds[i], self._options[i]) for i in range(start, stop)]))
+        for k, remote in enumerate(self.remotes):
+            start, stop = self._slices[k]
+            self.reset_infos[start:stop] = remote.recv()
+        self._reset_seeds()
+        self._reset_options()
+        return self._obs.copy()
+
+    def close(self) -> None:
+        if self.closed:
+            return
+        if self.waiting:
+            for remote in self.remotes:
+                remote.recv()
+        for remote in self.remotes:
+            try:
+                remote.send(("close", None))
+            except BrokenPipeError:
+                pass
+        for process in self.processes:
+            process.join(timeout=10)
+            if process.is_alive():
+                process.terminate()
+        self.closed = True
+
+    # ------------------------------------------------------------------ attributes
+    def _targets(self, indices: VecEnvIndices) -> list[tuple[int, int]]:
+        """(worker, local index) of each requested env."""
+        result = []
+        for i in self._get_indices(indices):
+            worker = int(self._owner[i])
+            result.append((worker, i - self._slices[worker][0]))
+        return result
+
+    def _ask(self, indices: VecEnvIndices, make_message: Callable[[int], tuple[str, Any]]) -> list[Any]:
+        targets = self._targets(indices)
+        for worker, local in targets:
+            self.remotes[worker].send(make_message(local))
+        return [self.remotes[worker].recv() for worker, _ in targets]
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        return self._ask(indices, lambda local: ("get_attr", (local, attr_name)))
+
+    def has_attr(self, attr_name: str) -> bool:
+        self.remotes[0].send(("has_attr", attr_name))
+        return bool(self.remotes[0].recv())
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        self._ask(indices, lambda local: ("set_attr", (local, attr_name, value)))
+
+    def env_method(self, method_name: str, *method_args, indices: VecEnvIndices = None, **method_kwargs) -> list[Any]:
+        return self._ask(indices, lambda local: ("env_method", (local, method_name, method_args, method_kwargs)))
+
+    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices: VecEnvIndices = None) -> list[bool]:
+        return self._ask(indices, lambda local: ("is_wrapped", (local, wrapper_class)))
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        return self._ask(None, lambda local: ("render", local))

@@ -1,0 +1,2 @@
+env: musclebench/ArmLocate-v0
+entries: []

@@ -1,0 +1,2 @@
+env: musclebench/FullBodyGait-v0
+entries: []

@@ -1,0 +1,2 @@
+env: musclebench/LegsWalk-v0
+entries: []

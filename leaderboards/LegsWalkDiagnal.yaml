@@ -1,0 +1,2 @@
+env: musclebench/LegsWalkDiagnal-v0
+entries: []

@@ -1,0 +1,2 @@
+env: musclebench/LegsWalkFast-v0
+entries: []

@@ -1,0 +1,2 @@
+env: musclebench/MyoHandReorient100-v0
+entries: []

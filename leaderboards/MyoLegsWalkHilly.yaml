@@ -1,0 +1,2 @@
+env: musclebench/MyoLegsWalkHilly-v0
+entries: []

@@ -1,0 +1,2 @@
+env: musclebench/MyoLegsWalkRough-v0
+entries: []

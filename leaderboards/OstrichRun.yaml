@@ -1,0 +1,2 @@
+env: musclebench/OstrichRun-v0
+entries: []

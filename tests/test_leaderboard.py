@@ -1,0 +1,229 @@
+"""Leaderboard schema, validation, submission and rendering (musclebench.leaderboard)."""
+from __future__ import annotations
+
+import copy
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from musclebench import leaderboard, registry
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+ENV = "musclebench/MyoLegsWalk-v0"
+
+
+def make_entry(**changes):
+    returns = [10.0, 14.0]
+    entry = {
+        "schema_version": leaderboard.SCHEMA_VERSION,
+        "agent": "sac",
+        "agent_config_hash": "0123456789ab",
+        "env": ENV,
+        "musclebench_version": "0.1.0",
+        "git_commit": "f" * 40,
+        "git_dirty": False,
+        "steps": 2000,
+        "seeds": [0, 1],
+        "final_returns": returns,
+        "mean": 12.0,
+        "std": 2.0,
+        "curve": [{"step": 0, "mean": 3.0, "std": 1.0}, {"step": 2000, "mean": 12.0, "std": 2.0}],
+        "protocol": {"eval_every": 1000, "eval_episodes": 2, "eval_seeds": [10000, 10001], "n_envs": 4,
+                     "deterministic": True, "backend": "local"},
+        "steps_per_second": 120.5,
+        "wall_seconds": 33.0,
+        "hardware": {"cpu": "test cpu", "logical_cores": 2},
+        "date": "2026-01-02T03:04:05+00:00",
+        "assets": {"model": "myolegs"},
+    }
+    entry.update(changes)
+    return entry
+
+
+def write(path: Path, data) -> Path:
+    path.write_text(data if isinstance(data, str) else yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def board(path: Path, *entries) -> Path:
+    return write(path, {"env": ENV, "entries": list(entries)})
+
+
+def problems_of(path: Path) -> str:
+    return "\n".join(str(p) for p in leaderboard.validate_paths([path]))
+
+
+# ---------------------------------------------------------------------------- validation
+
+
+def test_valid_board_and_result_pass(tmp_path, capsys):
+    first = board(tmp_path / "MyoLegsWalk.yaml", make_entry(), make_entry(agent="dynsyn"))
+    single = write(tmp_path / "result.yaml", make_entry(seeds=[5, 6]))
+    assert leaderboard.validate_paths([first, single]) == []
+    assert leaderboard.main(["validate", str(first), str(single)]) == 0
+    assert "2 file(s) valid" in capsys.readouterr().out
+
+
+def test_not_yaml_is_rejected_naming_the_file(tmp_path, capsys):
+    path = write(tmp_path / "broken.yaml", "entries: [unclosed\n  - : :")
+    assert leaderboard.main(["validate", str(path)]) == 1
+    err = capsys.readouterr().err
+    assert str(path) in err and "not valid YAML" in err
+
+
+def test_python_object_tag_is_rejected_and_never_constructed(tmp_path):
+    marker = tmp_path / "executed"
+    path = write(tmp_path / "evil.yaml",
+                 f"!!python/object/apply:os.system ['touch {marker}']\n")
+    text = problems_of(path)
+    assert "!!python/object" in text and str(path) in text
+    assert not marker.exists()
+    # also inside an otherwise valid entry
+    entry_text = yaml.safe_dump(make_entry()).replace("agent: sac", "agent: !!python/object:builtins.object {}")
+    assert "refused" in problems_of(write(tmp_path / "evil2.yaml", entry_text))
+
+
+@pytest.mark.parametrize(
+    ("changes", "field", "message"),
+    [
+        ({"env": "musclebench/NoSuchEnv-v0"}, "env", "unknown musclebench environment"),
+        ({"mean": float("nan")}, "mean", "finite"),
+        ({"std": float("inf")}, "std", "finite"),
+        ({"final_returns": [10.0, float("-inf")]}, "final_returns[1]", "finite"),
+        ({"curve": [{"step": 0, "mean": float("nan"), "std": 0.0}]}, "curve[0].mean", "finite"),
+        ({"seeds": [], "final_returns": []}, "seeds", "at least one seed"),
+        ({"seeds": [1, 1]}, "seeds", "repeats"),
+        ({"steps": "2000"}, "steps", "must be int"),
+        ({"steps": True}, "steps", "must be int"),
+        ({"mean": 99.0}, "mean", "mean of final_returns"),
+        ({"final_returns": [1.0]}, "final_returns", "1 values for 2 seeds"),
+        ({"curve": [{"step": 5, "mean": 1.0, "std": 0.0}, {"step": 5, "mean": 1.0, "std": 0.0}]}, "curve[1].step", "increase"),
+        ({"date": "yesterday"}, "date", "ISO 8601"),
+        ({"protocol": {"eval_every": 0, "eval_episodes": 2, "eval_seeds": [1]}}, "protocol.eval_every", "positive"),
+        ({"colour": "red"}, "colour", "unknown field"),
+    ],
+)
+def test_malformed_entries_name_file_entry_and_field(tmp_path, changes, field, message):
+    path = board(tmp_path / "MyoLegsWalk.yaml", make_entry(agent="good"), make_entry(**changes))
+    problems = leaderboard.validate_paths([path])
+    assert problems, changes
+    text = "\n".join(map(str, problems))
+    assert f"field {field!r}" in text and message in text
+    assert all(p.path == str(path) for p in problems)
+    assert any(p.entry and p.entry.startswith("entry 1 ") for p in problems)  # the bad one, not entry 0
+
+
+@pytest.mark.parametrize("field", [f.name for f in leaderboard.FIELDS if f.required])
+def test_every_required_field_is_required(tmp_path, field):
+    entry = make_entry()
+    del entry[field]
+    text = problems_of(write(tmp_path / "r.yaml", entry))
+    assert f"field {field!r}: missing (required)" in text
+
+
+def test_nan_written_as_yaml_is_caught(tmp_path):
+    text = yaml.safe_dump(make_entry()).replace("mean: 12.0", "mean: .nan")
+    assert "field 'mean': must be a finite number" in problems_of(write(tmp_path / "r.yaml", text))
+
+
+def test_duplicates_are_found_within_and_across_files(tmp_path, capsys):
+    path = board(tmp_path / "MyoLegsWalk.yaml", make_entry(), make_entry(date="2027-01-01T00:00:00"))
+    assert "duplicate of" in problems_of(path)
+    # different seeds order is the same identity; a different commit is not
+    assert leaderboard.entry_identity(make_entry(seeds=[1, 0], final_returns=[14.0, 10.0])) == \
+        leaderboard.entry_identity(make_entry())
+    assert leaderboard.entry_identity(make_entry(git_commit="a" * 40)) != leaderboard.entry_identity(make_entry())
+    other = board(tmp_path / "other.yaml", make_entry())
+    single = write(tmp_path / "single.yaml", make_entry())
+    assert leaderboard.main(["validate", str(other), str(single)]) == 1
+    assert "duplicate of" in capsys.readouterr().err
+
+
+def test_entry_env_must_match_the_board(tmp_path):
+    path = write(tmp_path / "b.yaml", {"env": "musclebench/MyoLegsWalkRough-v0", "entries": [make_entry()]})
+    assert "but the board is for" in problems_of(path)
+
+
+# ----------------------------------------------------------------------- submit, render
+
+
+def test_submit_merges_into_the_right_board_and_refuses_duplicates(tmp_path, capsys):
+    boards = tmp_path / "leaderboards"
+    leaderboard.init_boards(boards)
+    assert sorted(p.name for p in boards.glob("*.yaml")) == sorted(f"{e.name}.yaml" for e in registry.entries())
+    result = write(tmp_path / "result.yaml", make_entry(env="MyoLegsWalkRough"))
+    assert leaderboard.main(["--boards", str(boards), "submit", str(result)]) == 0
+    data = yaml.safe_load((boards / "MyoLegsWalkRough.yaml").read_text())
+    assert data["env"] == "musclebench/MyoLegsWalkRough-v0"
+    assert [e["env"] for e in data["entries"]] == ["musclebench/MyoLegsWalkRough-v0"]
+    assert yaml.safe_load((boards / "MyoLegsWalk.yaml").read_text())["entries"] == []
+    before = (boards / "MyoLegsWalkRough.yaml").read_bytes()
+    assert leaderboard.main(["--boards", str(boards), "submit", str(result)]) == 1
+    assert "already on the board" in capsys.readouterr().err
+    assert (boards / "MyoLegsWalkRough.yaml").read_bytes() == before
+    bad = write(tmp_path / "bad.yaml", make_entry(mean=float("nan")))
+    assert leaderboard.main(["--boards", str(boards), "submit", str(bad)]) == 1
+    assert (boards / "MyoLegsWalkRough.yaml").read_bytes() == before
+    assert not list(boards.glob(".*tmp"))  # atomic writes leave no temporary files
+
+
+def test_render_lists_every_entry_best_first_with_figures(tmp_path):
+    boards, docs = tmp_path / "leaderboards", tmp_path / "docs"
+    boards.mkdir()
+    entries = [make_entry(agent="sac"),
+               make_entry(agent="dynsyn", final_returns=[30.0, 40.0], mean=35.0, std=5.0),
+               make_entry(agent="sar", steps=4000, final_returns=[1.0, 2.0], mean=1.5, std=0.5)]
+    board(boards / "MyoLegsWalk.yaml", *entries)
+    out = leaderboard.render(boards, docs)
+    text = out.read_text()
+    rows = [line for line in text.splitlines() if line.startswith("| ") and line[2].isdigit()]
+    assert [row.split("|")[2].strip() for row in rows] == ["dynsyn", "sac", "sar"]
+    assert "35.00 ± 5.00" in rows[0] and "4,000" in rows[2] and "2 (0, 1)" in rows[1]
+    for entry in registry.entries():
+        assert f"`{entry.id}`" in text
+    assert "No results yet." in text
+    figure = docs / "figures" / "leaderboards" / "MyoLegsWalk.png"
+    assert figure.stat().st_size > 1000 and "figures/leaderboards/MyoLegsWalk.png" in text
+    assert not (docs / "figures" / "leaderboards" / "MyoLegsWalkRough.png").exists()
+
+
+def test_render_refuses_an_invalid_board(tmp_path):
+    boards = tmp_path / "leaderboards"
+    boards.mkdir()
+    board(boards / "MyoLegsWalk.yaml", make_entry(std=float("nan")))
+    with pytest.raises(leaderboard.ValidationError, match="std"):
+        leaderboard.render(boards, tmp_path / "docs")
+    assert not (tmp_path / "docs" / "leaderboards.md").exists()
+
+
+# ------------------------------------------------------------------------- the shipped boards
+
+
+def test_shipped_boards_cover_the_registry_and_validate():
+    boards = REPO_ROOT / "leaderboards"
+    paths = sorted(boards.glob("*.yaml"))
+    missing = {e.name for e in registry.entries()} - {p.stem for p in paths}
+    assert not missing, f"no board for {sorted(missing)}: run python -m musclebench.leaderboard init"
+    assert [str(p) for p in leaderboard.validate_paths(paths)] == []
+
+
+def test_leaderboard_needs_neither_torch_nor_sb3(tmp_path):
+    path = write(tmp_path / "r.yaml", make_entry())
+    code = ("import sys; sys.modules['torch'] = None; sys.modules['stable_baselines3'] = None; "
+            "sys.modules['agents'] = None\n"
+            "from musclebench import leaderboard\n"
+            f"sys.exit(leaderboard.main(['validate', {str(path)!r}]))")
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, timeout=120).returncode == 0
+
+
+def test_dump_round_trips_numpy_scalars(tmp_path):
+    import numpy as np
+
+    entry = make_entry(mean=np.float64(12.0), steps=np.int64(2000))
+    path = leaderboard.write_yaml_atomic(tmp_path / "r.yaml", entry)
+    loaded = leaderboard.load_yaml(path)
+    assert loaded == make_entry() and leaderboard.validate_paths([path]) == []
+    assert copy.deepcopy(loaded)["steps"] == 2000
