@@ -5,7 +5,8 @@ simulate identical trajectories: the difference is the environment's own work (a
 validation and normalization, observation assembly, reward, termination, instability guard).
 The raw side is ``data.ctrl[:] = excitation; mj_step(model, data, nstep=frame_skip)`` with the
 excitations precomputed. Rounds alternate between the two and the fastest round of each is
-kept, which filters out load from other processes. Target: ratio <= 1.15.
+kept; time is the thread's CPU time (``time.thread_time``), so a core shared with other
+processes inflates neither side. Target: ratio <= 1.15.
 
 Run as a script (prints a table)::
 
@@ -53,19 +54,19 @@ def measure(env_id: str, steps: int = 300, rounds: int = 5) -> dict[str, float]:
     for _ in range(rounds):
         mujoco.mj_setState(model, raw_data, start, state_spec)
         mujoco.mj_forward(model, raw_data)
-        tic = time.perf_counter()
+        tic = time.thread_time()
         for excitation in excitations:
             raw_data.ctrl[env.muscle_ids] = excitation
             mujoco.mj_step(model, raw_data, nstep=env.frame_skip)
-        best_raw = min(best_raw, (time.perf_counter() - tic) / steps)
+        best_raw = min(best_raw, (time.thread_time() - tic) / steps)
 
         env.reset(seed=0)
         mujoco.mj_setState(model, data, start, state_spec)
         mujoco.mj_forward(model, data)
-        tic = time.perf_counter()
+        tic = time.thread_time()
         for action in actions:
             env.step(action)  # termination ignored: both sides keep simulating the same trajectory
-        best_env = min(best_env, (time.perf_counter() - tic) / steps)
+        best_env = min(best_env, (time.thread_time() - tic) / steps)
     env.close()
     return {"env_us": best_env * 1e6, "raw_us": best_raw * 1e6, "ratio": best_env / best_raw}
 
