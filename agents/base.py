@@ -170,7 +170,7 @@ class Agent:
             policy,
             venv,
             learning_rate=ScheduleByRun(config["learning_rate"], config["learning_rate_schedule"]),
-            buffer_size=int(config["buffer_size"]),
+            buffer_size=self._replay_capacity(config, total_timesteps),
             learning_starts=int(config["learning_starts"]),
             batch_size=int(config["batch_size"]),
             tau=float(config["tau"]),
@@ -192,6 +192,15 @@ class Agent:
         )
         model.schedule_horizon = int(total_timesteps if total_timesteps is not None else config["total_timesteps"])
         return venv, model
+
+    def _replay_capacity(self, config: dict, total_timesteps: int | None) -> int:
+        """The configured buffer, capped at the transitions the run can collect.
+
+        A buffer longer than the run is never filled; allocating it (3e6 x 403 floats) costs
+        seconds and gigabytes for nothing in short runs. The cap changes no sample the agent sees.
+        """
+        horizon = int(total_timesteps if total_timesteps is not None else config["total_timesteps"])
+        return max(1, min(int(config["buffer_size"]), horizon + int(config["n_envs"])))
 
     # ------------------------------------------------------------------ API
     @property

@@ -390,3 +390,17 @@ def test_make_agent_rejects_unknown_names():
     assert set(AGENTS) == {"sac", "dynsyn", "sar"}
     with pytest.raises(KeyError, match="known agents"):
         make_agent("ppo", TOY)
+
+
+def test_replay_capacity_is_capped_at_the_run_length():
+    agent = SACAgent(TOY, seed=0, config_overrides={**TOY_CONFIG, "total_timesteps": 300}, n_envs=2)
+    try:
+        assert agent.model.buffer_size == 302  # 300 transitions + one vec step of slack
+        assert agent.config["buffer_size"] == TOY_CONFIG["buffer_size"]  # the config keeps the paper's value
+    finally:
+        agent.close()
+    agent = SACAgent(TOY, seed=0, config_overrides={**TOY_CONFIG, "total_timesteps": 10**7}, n_envs=2)
+    try:
+        assert agent.model.buffer_size == TOY_CONFIG["buffer_size"]
+    finally:
+        agent.close()

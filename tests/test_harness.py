@@ -206,7 +206,8 @@ def test_result_entry_follows_the_protocol_and_validates(reference_run):
     assert entry["steps_per_second"] > 0 and entry["wall_seconds"] > 0
     assert entry["assets"]["myolegs"]["source"] == "myo-sim"
     assert len(entry["assets"]["env_model_sha256"]) == 64
-    assert entry["agent_config_hash"] == LinearRandomSearch(ENV, seed=0).config_hash
+    # The harness passes the run budget as the training length (learning-rate schedule, buffer cap).
+    assert entry["agent_config_hash"] == LinearRandomSearch(ENV, seed=0, config_overrides={"total_timesteps": 100}).config_hash
     csv_lines = layout.curve_csv("linear", ENV).read_text().splitlines()
     assert csv_lines[0] == "step,mean,std,seed_0,seed_1" and len(csv_lines) == 4
     assert layout.figure(ENV).stat().st_size > 1000

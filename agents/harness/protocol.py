@@ -256,7 +256,10 @@ def run_seed(spec: RunSpec, env_id: str, seed: int, source: Any, *, bar_position
         # has a checkpoint ahead of the curve (evaluated again below) -- never behind it.
         progress["curve"] = [p for p in progress["curve"] if p["step"] <= agent.num_timesteps]
     else:
-        agent = source.make(spec.agent, env_id, seed=seed, config_overrides=spec.config_overrides or None,
+        # The run's budget is the training length: the learning-rate schedule spans it and the
+        # replay buffer holds at most that many transitions (both recorded in the config hash).
+        overrides = {"total_timesteps": spec.steps, **(spec.config_overrides or {})}
+        agent = source.make(spec.agent, env_id, seed=seed, config_overrides=overrides,
                             n_envs=spec.n_envs, log_dir=log_dir)
         progress = {
             "agent": spec.agent, "env": env_id, "seed": seed, "curve": [],
