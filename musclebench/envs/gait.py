@@ -14,7 +14,7 @@ import numpy as np
 
 from musclebench import assets
 from musclebench.envs.base import MuscleEnv, ObservationBlock, RewardTerm
-from musclebench.models import ms_human
+from musclebench.models import ground, ms_human
 
 GAIT_FILE = "walking_gait.npz"
 _REQUIRED_ARRAYS = ("qpos_traj", "framerate", "velocity", "period")
@@ -225,10 +225,7 @@ class GaitEnv(MuscleEnv):
         self._pelvis_id = model.body("pelvis").id
         self._sternum_id = model.body("sternum").id
         self._root_height_qpos = model.jnt_qposadr[model.joint("pelvis_ty").id]
-        self._floor_geoms = np.array([
-            g for g in range(model.ngeom)
-            if model.geom_bodyid[g] == 0 and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE
-        ])
+        self._floor_geoms = ground.floor_geoms(model)
         self._reference_qpos = np.zeros(model.nq)
         self._position_error = np.zeros(model.nq)
         self._com_velocity = np.zeros(2)
@@ -299,13 +296,7 @@ class GaitEnv(MuscleEnv):
 
     def _lift_to_ground(self) -> float:
         """How far to raise the root so the lowest floor contact is ``ground_clearance`` above it."""
-        model, data = self.model, self.data
-        mujoco.mj_forward(model, data)
-        deepest = math.inf
-        contact = data.contact
-        for i in range(data.ncon):
-            if contact.geom1[i] in self._floor_geoms or contact.geom2[i] in self._floor_geoms:
-                deepest = min(deepest, float(contact.dist[i]))
-        if deepest == math.inf or deepest >= self.ground_clearance:
+        deepest = ground.deepest_floor_contact(self.model, self.data, self._floor_geoms)
+        if deepest is None or deepest >= self.ground_clearance:
             return 0.0
         return self.ground_clearance - deepest

@@ -13,6 +13,7 @@ import mujoco
 import numpy as np
 
 from musclebench.envs.base import MuscleEnv, ObservationBlock, RewardTerm
+from musclebench.models import ground
 from musclebench.models import terrain as terrain_module
 
 
@@ -106,25 +107,10 @@ def satisfy_joint_couplings(model: mujoco.MjModel, qpos: np.ndarray) -> None:
 def standing_qpos(model: mujoco.MjModel, root_height_qpos: int, clearance: float = 0.002) -> np.ndarray:
     """``qpos0`` with its joint couplings satisfied and the root lowered or raised until the
     lowest foot touches the floor plane."""
-    data = mujoco.MjData(model)
-    data.qpos[:] = model.qpos0
-    satisfy_joint_couplings(model, data.qpos)
-    data.qpos[root_height_qpos] -= 0.1  # start in the ground so the floor contacts exist
-    floor_geoms = {
-        g for g in range(model.ngeom)
-        if model.geom_bodyid[g] == 0 and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE
-    }
-    for _ in range(3):
-        mujoco.mj_forward(model, data)
-        distances = [
-            data.contact.dist[i] for i in range(data.ncon)
-            if data.contact.geom1[i] in floor_geoms or data.contact.geom2[i] in floor_geoms
-        ]
-        if distances:
-            data.qpos[root_height_qpos] -= min(distances) - clearance
-            return data.qpos.copy()
-        data.qpos[root_height_qpos] -= 0.1
-    raise RuntimeError("could not find the floor contact of the model's feet")
+    qpos = model.qpos0.copy()
+    satisfy_joint_couplings(model, qpos)
+    qpos[root_height_qpos] += ground.height_to_touch_floor(model, qpos, root_height_qpos, clearance)
+    return qpos
 
 
 class WalkEnv(MuscleEnv):
