@@ -181,3 +181,12 @@ def test_make_with_module_prefix_needs_no_prior_import():
 
 def test_version_is_exposed():
     assert isinstance(musclebench.__version__, str) and musclebench.__version__
+
+
+def test_huge_but_finite_action_is_accepted():
+    env = gymnasium.make("musclebench/MyoLegsWalk-v0").unwrapped
+    env.reset(seed=0)
+    action = np.full(env.n_muscles, 1e308)  # finite, but its sum overflows to inf
+    env.step(action)  # the sigmoid saturates: every excitation is 1
+    np.testing.assert_allclose(env.data.ctrl, 1.0)
+    env.close()

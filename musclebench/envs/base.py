@@ -21,6 +21,7 @@ termination and its reset distribution.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, ClassVar
 
@@ -159,6 +160,7 @@ class MuscleEnv(gymnasium.Env):
         self._ctrl_is_muscles = self.n_muscles == model.nu
         self.muscle_names = tuple(model.actuator(int(i)).name for i in self.muscle_ids)
         self.action_space = gymnasium.spaces.Box(-1.0, 1.0, shape=(self.n_muscles,), dtype=np.float32)
+        self._action_shape = (self.n_muscles,)
         self._excitation = np.zeros(self.n_muscles)
 
         unknown = set(reward_weights) - {term.name for term in self.reward_terms}
@@ -300,14 +302,16 @@ class MuscleEnv(gymnasium.Env):
     def validate_action(self, action: Any) -> np.ndarray:
         """Return the action as an array, or raise ``ValueError`` naming the env and the problem."""
         array = np.asarray(action)
-        if array.shape != (self.n_muscles,):
+        if array.shape != self._action_shape:
             raise ValueError(
                 f"{self._env_name()}: action must have shape ({self.n_muscles},) "
                 f"(one value per muscle), got shape {array.shape}"
             )
         if array.dtype.kind not in "fiub":
             raise ValueError(f"{self._env_name()}: action must be real numbers, got dtype {array.dtype}")
-        if not np.isfinite(array).all():
+        # One reduction answers the common case; NaN and inf make the sum non-finite. A finite
+        # but huge action can overflow the sum, so a non-finite sum is confirmed element-wise.
+        if not math.isfinite(np.add.reduce(array, dtype=np.float64)) and not np.isfinite(array).all():
             bad = np.flatnonzero(~np.isfinite(array))
             raise ValueError(
                 f"{self._env_name()}: action contains NaN or inf at muscle indices {bad[:10].tolist()}"
@@ -407,7 +411,8 @@ class MuscleEnv(gymnasium.Env):
 
     def _instability_warning_count(self) -> int:
         counts = self._warning_counts
-        return int(sum(counts[i] for i in self._instability_ids))
+        first, second, third = self._instability_ids
+        return int(counts[first] + counts[second] + counts[third])
 
     def _unstable_step(self):
         """End the episode after a diverged physics step, returning the last finite state."""

@@ -1,6 +1,8 @@
 """The reorient task: MyoHand-Reorient100 (paper, Appendix B; MyoSuite ``reorient_sar_v0``)."""
 from __future__ import annotations
 
+import math
+
 from typing import Any
 
 import mujoco
@@ -194,15 +196,20 @@ class ReorientEnv(MuscleEnv):
         ]
 
     def _after_physics(self) -> None:
+        # math.sqrt of a dot product: np.linalg.norm costs several microseconds per call.
         data, scene = self.data, self.scene
         site = data.site_xpos
-        np.subtract(site[scene.object_top_site], site[scene.object_bottom_site], out=self._object_axis)
-        self._object_axis /= np.linalg.norm(self._object_axis)
-        np.subtract(site[scene.target_top_site], site[scene.target_bottom_site], out=self._target_axis)
-        self._target_axis /= np.linalg.norm(self._target_axis)
-        np.subtract(data.xpos[scene.object_body], site[scene.eps_ball_site], out=self._position_error)
-        self._distance = float(np.linalg.norm(self._position_error))
-        self._cosine = float(self._object_axis @ self._target_axis)
+        axis = self._object_axis
+        np.subtract(site[scene.object_top_site], site[scene.object_bottom_site], out=axis)
+        axis /= math.sqrt(axis @ axis)
+        if self.step_count == 0:  # the target is a mocap body: its axis changes only at reset
+            target = self._target_axis
+            np.subtract(site[scene.target_top_site], site[scene.target_bottom_site], out=target)
+            target /= math.sqrt(target @ target)
+        error = self._position_error
+        np.subtract(data.xpos[scene.object_body], site[scene.eps_ball_site], out=error)
+        self._distance = math.sqrt(error @ error)
+        self._cosine = float(axis @ self._target_axis)
 
     # ------------------------------------------------------------------ reward, termination
     def _compute_reward_terms(self, values: np.ndarray) -> None:
