@@ -2,7 +2,7 @@ env: musclebench/MyoLegsWalk-v0
 entries:
 - schema_version: 1
   agent: sac
-  agent_config_hash: 5257286e69c1
+  agent_config_hash: d1b72b2b9862
   agent_config:
     learning_rate: 0.001
     learning_rate_schedule: linear
@@ -19,7 +19,7 @@ entries:
     target_entropy: auto
     net_arch: [256, 256]
     activation: relu
-    total_timesteps: 3000000
+    total_timesteps: 2000
     normalize_observation: true
     clip_observation: 10.0
     normalize_reward: false
@@ -30,17 +30,17 @@ entries:
     torch_threads: 1
   env: musclebench/MyoLegsWalk-v0
   musclebench_version: 0.1.0
-  git_commit: 928bb8eb55d4c834ff3ae4c9e3793661d807db76
-  git_dirty: true
+  git_commit: d4b429dfc77db9aeb7291893aa27e89bfed31611
+  git_dirty: false
   steps: 2000
   seeds: [0, 1]
-  final_returns: [-48.18015468859417, -8.08032199573082]
-  mean: -28.130238342162496
-  std: 20.049916346431676
+  final_returns: [-140.66041057207315, -90.57665615558497]
+  mean: -115.61853336382906
+  std: 25.041877208244088
   curve:
   - {step: 0, mean: 81.26881170858441, std: 2.312951883779803}
-  - {step: 1000, mean: -32.63833728583056, std: 13.120007365142811}
-  - {step: 2000, mean: -28.130238342162496, std: 20.049916346431676}
+  - {step: 1000, mean: -135.9667634399194, std: 96.69842782013652}
+  - {step: 2000, mean: -115.61853336382906, std: 25.041877208244088}
   protocol:
     eval_every: 1000
     eval_episodes: 2
@@ -49,11 +49,11 @@ entries:
     n_envs: 4
     backend: local
     trained_steps: [2000, 2000]
-  steps_per_second: 22.22229937412964
-  wall_seconds: 225.14613536699972
+  steps_per_second: 36.69798772554655
+  wall_seconds: 123.25227108099989
   hardware: {node: vm, platform: Linux-6.18.44-fc-v1607-x86_64-with-glibc2.36, python: 3.11.7, cpu: AMD
       EPYC, logical_cores: 2, memory_gib: 23.5, torch: 2.13.0+cpu, torch_threads: 1, gpu: null}
-  date: '2026-12-13T14:27:01+00:00'
+  date: '2026-12-13T15:11:55+00:00'
   assets:
     model: myolegs
     mujoco_version: 4.0.1
@@ -61,7 +61,7 @@ entries:
     env_model_sha256: 81583c3f80d71c1a5158bf69f12150a028561d3872877d581aeaa10ab67da04a
 - schema_version: 1
   agent: dynsyn
-  agent_config_hash: 8ffe4360d75a
+  agent_config_hash: 33f828199610
   agent_config:
     learning_rate: 0.001
     learning_rate_schedule: linear
@@ -78,7 +78,7 @@ entries:
     target_entropy: auto
     net_arch: [256, 256]
     activation: relu
-    total_timesteps: 3000000
+    total_timesteps: 2000
     normalize_observation: true
     clip_observation: 10.0
     normalize_reward: false
@@ -94,17 +94,17 @@ entries:
     groups: null
   env: musclebench/MyoLegsWalk-v0
   musclebench_version: 0.1.0
-  git_commit: 928bb8eb55d4c834ff3ae4c9e3793661d807db76
-  git_dirty: true
+  git_commit: d4b429dfc77db9aeb7291893aa27e89bfed31611
+  git_dirty: false
   steps: 2000
   seeds: [0, 1]
-  final_returns: [-137.4709116562059, -181.19988109281257]
-  mean: -159.33539637450923
-  std: 21.86448471830333
+  final_returns: [-256.5923926252656, -39.06822422012789]
+  mean: -147.83030842269673
+  std: 108.76208420256884
   curve:
-  - {step: 0, mean: 81.9517950091344, std: 1.314050775354218}
-  - {step: 1000, mean: -62.08352028004239, std: 28.278439546412784}
-  - {step: 2000, mean: -159.33539637450923, std: 21.86448471830333}
+  - {step: 0, mean: 68.13558865075547, std: 19.525561439703523}
+  - {step: 1000, mean: -114.13960508928704, std: 45.745406838863886}
+  - {step: 2000, mean: -147.83030842269673, std: 108.76208420256884}
   protocol:
     eval_every: 1000
     eval_episodes: 2
@@ -113,11 +113,11 @@ entries:
     n_envs: 4
     backend: local
     trained_steps: [2000, 2000]
-  steps_per_second: 25.010283624228475
-  wall_seconds: 192.73962982299963
+  steps_per_second: 35.506144208315774
+  wall_seconds: 125.68456446300024
   hardware: {node: vm, platform: Linux-6.18.44-fc-v1607-x86_64-with-glibc2.36, python: 3.11.7, cpu: AMD
       EPYC, logical_cores: 2, memory_gib: 23.5, torch: 2.13.0+cpu, torch_threads: 1, gpu: null}
-  date: '2026-12-13T14:30:52+00:00'
+  date: '2026-12-13T15:14:05+00:00'
   assets:
     model: myolegs
     mujoco_version: 4.0.1
@@ -125,7 +125,7 @@ entries:
     env_model_sha256: 81583c3f80d71c1a5158bf69f12150a028561d3872877d581aeaa10ab67da04a
 - schema_version: 1
   agent: sar
-  agent_config_hash: 1fe9f7860068
+  agent_config_hash: e6442b3444c5
   agent_config:
     learning_rate: 0.001
     learning_rate_schedule: linear
@@ -142,7 +142,7 @@ entries:
     target_entropy: auto
     net_arch: [256, 256]
     activation: relu
-    total_timesteps: 1500000
+    total_timesteps: 2000
     normalize_observation: true
     clip_observation: 10.0
     normalize_reward: false
@@ -160,8 +160,8 @@ entries:
     synergy_path: null
   env: musclebench/MyoLegsWalk-v0
   musclebench_version: 0.1.0
-  git_commit: 97594023dce633cc983ec27071bf0bed4c9369b9
-  git_dirty: true
+  git_commit: d4b429dfc77db9aeb7291893aa27e89bfed31611
+  git_dirty: false
   steps: 2000
   seeds: [0, 1]
   final_returns: [-182.63231389460844, -111.67672350758797]
@@ -179,11 +179,11 @@ entries:
     n_envs: 4
     backend: local
     trained_steps: [2000, 2000]
-  steps_per_second: 25.674087597156237
-  wall_seconds: 190.8458382140002
+  steps_per_second: 36.09300190703267
+  wall_seconds: 124.2880518969996
   hardware: {node: vm, platform: Linux-6.18.44-fc-v1607-x86_64-with-glibc2.36, python: 3.11.7, cpu: AMD
       EPYC, logical_cores: 2, memory_gib: 23.5, torch: 2.13.0+cpu, torch_threads: 1, gpu: null}
-  date: '2026-12-13T14:37:18+00:00'
+  date: '2026-12-13T15:16:14+00:00'
   assets:
     model: myolegs
     mujoco_version: 4.0.1
