@@ -44,9 +44,12 @@ def measure(env_id: str, steps: int = 300, rounds: int = 5) -> dict[str, float]:
     env = gymnasium.make(env_id).unwrapped
     model, data = env.model, env.data
     actions = _actions(steps, env.n_muscles)
-    excitations = normalize_action(actions.astype(np.float64))
+    # Row by row from the float32 actions: the same arithmetic as env.step, bit for bit.
+    excitations = np.stack([normalize_action(action) for action in actions])
     env.reset(seed=0)
-    state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    # The whole integration state, the solver's warm start included: without it the two sides'
+    # trajectories drift apart (contacts, solver iterations) and so does their cost.
+    state_spec = mujoco.mjtState.mjSTATE_INTEGRATION
     start = np.zeros(mujoco.mj_stateSize(model, state_spec))
     mujoco.mj_getState(model, data, start, state_spec)
     raw_data = mujoco.MjData(model)
@@ -67,6 +70,8 @@ def measure(env_id: str, steps: int = 300, rounds: int = 5) -> dict[str, float]:
         for action in actions:
             env.step(action)  # termination ignored: both sides keep simulating the same trajectory
         best_env = min(best_env, (time.thread_time() - tic) / steps)
+        if not np.array_equal(raw_data.qpos, data.qpos):
+            raise RuntimeError(f"{env_id}: the env and the raw physics simulated different trajectories")
     env.close()
     return {"env_us": best_env * 1e6, "raw_us": best_raw * 1e6, "ratio": best_env / best_raw}
 
