@@ -17,13 +17,16 @@ from __future__ import annotations
 
 import argparse
 import gc
+import os
 import time
 
 import gymnasium
 import mujoco
 import numpy as np
 
-import musclebench  # noqa: F401  (registers the ids)
+# Like the other benchmarks: the local asset mirror beside the repository unless told otherwise.
+os.environ.setdefault("MUSCLEBENCH_ASSETS", os.path.join(os.path.dirname(__file__), "..", "..", "shared", "assets"))
+import musclebench  # noqa: E402,F401  (registers the ids)
 import musclebench.envs.gait  # noqa: F401  (import cost is not the environment's memory)
 
 ENV_ID = "musclebench/FullBodyGait-v0"
