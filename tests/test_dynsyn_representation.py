@@ -113,6 +113,51 @@ def test_similarity_matches_the_per_segment_definition():
     assert (distance >= 0).all() and (np.diag(distance) == 0).all()
 
 
+def test_pearson_similarity_is_the_mean_segment_correlation():
+    rng = np.random.default_rng(2)
+    lengths = rng.random((1000, 4)).astype(np.float32)
+    lengths[:, 3] = 5.0 - 2.0 * lengths[:, 1]  # antagonist of muscle 1: correlation -1
+    got = representation.similarity_matrix(lengths, segment_length=100, chunk_segments=4, kind="pearson")
+    expected = np.mean([np.corrcoef(lengths[k * 100:(k + 1) * 100].T.astype(np.float64)) for k in range(10)], axis=0)
+    np.testing.assert_allclose(got, expected, atol=1e-5)
+    assert got[1, 3] == pytest.approx(-1.0, abs=1e-5)
+    assert representation.distance_matrix(got)[1, 3] == pytest.approx(2.0, abs=1e-5)
+
+
+def test_pearson_separates_muscles_that_only_share_an_end_of_their_range():
+    """Two independent muscles that each sit near the top of their range most of the time:
+    the non-centred cosine calls them alike, the centred correlation does not."""
+    rng = np.random.default_rng(3)
+    frames = 2000
+    dips = rng.random((frames, 2)) < 0.1  # short independent excursions away from the top
+    lengths = np.where(dips, rng.random((frames, 2)), 1.0).astype(np.float32)
+    lengths[0], lengths[1] = 0.0, 1.0  # both span [0, 1]
+    cosine = representation.similarity_matrix(lengths, segment_length=100)
+    pearson = representation.similarity_matrix(lengths, segment_length=100, kind="pearson")
+    assert cosine[0, 1] > 0.8
+    assert abs(pearson[0, 1]) < 0.2
+
+
+def test_pearson_keeps_the_toy_structure_and_records_itself():
+    rep = toy(seed=0, similarity="pearson")
+    assert rep.groups == TOY_EXPECTED
+    assert "Pearson" in rep.params["similarity"]
+    assert toy(seed=0).params["similarity"].startswith("mean over segments of the non-centred cosine")
+    with pytest.raises(ValueError, match="unknown similarity 'spearman'"):
+        toy(similarity="spearman")
+    with pytest.raises(ValueError, match="unknown similarity"):
+        representation.similarity_matrix(np.zeros((200, 2), dtype=np.float32), kind="cos")
+
+
+def test_centred_still_segment_contributes_zero():
+    lengths = np.random.default_rng(4).random((300, 2)).astype(np.float32)
+    lengths[100:200, 1] = 0.7  # muscle 1 does not move in the second segment
+    pearson = representation.similarity_matrix(lengths, segment_length=100, kind="pearson")
+    first = np.corrcoef(lengths[:100].T)[0, 1]
+    third = np.corrcoef(lengths[200:].T)[0, 1]
+    assert pearson[0, 1] == pytest.approx((first + third) / 3, abs=1e-5)
+
+
 def test_constant_muscle_is_far_from_everything():
     lengths = np.random.default_rng(1).random((200, 3)).astype(np.float32)
     lengths[:, 2] = 0.5

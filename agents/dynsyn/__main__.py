@@ -22,7 +22,8 @@ def _generate(args: argparse.Namespace) -> int:
     with tqdm(total=steps, unit="frame", desc=f"rollout {args.env}", disable=args.quiet, mininterval=1.0) as bar:
         rep = representation.generate(
             args.env, groups=args.groups, steps=args.steps, seed=args.seed, amplitude=args.amplitude,
-            period=args.period, restarts=args.restarts, action=args.action, progress=bar.update,
+            period=args.period, restarts=args.restarts, action=args.action, similarity=args.similarity,
+            progress=bar.update,
         )
     path = rep.to_json(args.out)
     print(
@@ -37,7 +38,8 @@ def _analyze(args: argparse.Namespace) -> int:
 
     summary = analysis.analyze(
         args.env, args.out, max_steps=args.steps, seeds=args.seeds, workers=args.workers, groups=args.groups,
-        k_max=args.k_max, criterion_restarts=args.criterion_restarts, progress=not args.quiet,
+        k_max=args.k_max, criterion_restarts=args.criterion_restarts, similarity=args.similarity,
+        progress=not args.quiet,
     )
     print(analysis.summary_markdown(summary))
     return 0
@@ -62,6 +64,8 @@ def main(argv: list[str] | None = None) -> int:
     gen.add_argument("--period", type=int, default=None, help="frames between velocity draws T (default 10)")
     gen.add_argument("--restarts", type=int, default=20, help="k-medoids restarts (lowest loss kept)")
     gen.add_argument("--action", type=float, default=0.0, help="policy action held on every muscle (default 0: excitation 0.0759)")
+    gen.add_argument("--similarity", choices=("cosine", "pearson"), default="cosine",
+                     help="cosine: Equation 3 (default); pearson: lengths centred per segment first")
     gen.add_argument("--out", required=True, help="output JSON file")
     gen.add_argument("--quiet", action="store_true", help="no progress bar")
     gen.set_defaults(func=_generate)
@@ -75,6 +79,7 @@ def main(argv: list[str] | None = None) -> int:
     ana.add_argument("--groups", type=int, default=None)
     ana.add_argument("--k-max", type=int, default=None, help="largest K of the cluster-count criterion (default n_muscles - 1)")
     ana.add_argument("--criterion-restarts", type=int, default=5)
+    ana.add_argument("--similarity", choices=("cosine", "pearson"), default="cosine")
     ana.add_argument("--quiet", action="store_true")
     ana.set_defaults(func=_analyze)
 

@@ -108,7 +108,7 @@ def _seed_job(job: dict[str, Any]) -> dict[str, Any]:
     distance = None
     upstream_rule_same = None
     for n in job["sizes"]:
-        distance = representation.distance_matrix(representation.similarity_matrix(lengths[:n]))
+        distance = representation.distance_matrix(representation.similarity_matrix(lengths[:n], kind=job["similarity"]))
         last = n == job["sizes"][-1]
         clustering = representation.cluster(distance, job["groups"], restarts=job["restarts"], seed=job["seed"], keep_all=last)
         groups_by_size[n] = clustering.groups
@@ -146,6 +146,7 @@ def analyze(
     k_max: int | None = None,
     criterion_restarts: int = 5,
     restarts: int = representation.RESTARTS,
+    similarity: str = "cosine",
     progress: bool = True,
 ) -> dict[str, Any]:
     from musclebench import registry
@@ -157,6 +158,8 @@ def analyze(
     representation.check_group_count(groups, entry.n_muscles, env_id)
     if seeds < 1:
         raise ValueError(f"seeds must be at least 1, got {seeds}")
+    if similarity not in representation.SIMILARITIES:
+        raise ValueError(f"unknown similarity {similarity!r}; choose one of: {', '.join(representation.SIMILARITIES)}")
     sizes = sample_sizes(max_steps)
     k_max = entry.n_muscles - 1 if k_max is None else min(k_max, entry.n_muscles - 1)
     k_values = list(range(2, k_max + 1))
@@ -164,7 +167,7 @@ def analyze(
     out_dir.mkdir(parents=True, exist_ok=True)
     jobs = [
         {"env": env_id, "seed": s, "max_steps": max_steps, "sizes": sizes, "groups": groups, "restarts": restarts,
-         "k_values": k_values, "criterion_restarts": criterion_restarts}
+         "k_values": k_values, "criterion_restarts": criterion_restarts, "similarity": similarity}
         for s in range(seeds)
     ]
     start = time.perf_counter()
@@ -198,6 +201,7 @@ def analyze(
         "model": entry.model,
         "n_muscles": n_muscles,
         "groups": groups,
+        "similarity": similarity,
         "seeds": seeds,
         "largest_sample_size": sizes[-1],
         "sample_sizes": sizes,
@@ -222,6 +226,7 @@ def analyze(
             f"python -m agents.dynsyn analyze --env {env_id} --out {out_dir} --steps {max_steps} --seeds {seeds} "
             f"--workers {workers} --groups {groups} --criterion-restarts {criterion_restarts}"
             + (f" --k-max {k_max}" if k_max != entry.n_muscles - 1 else "")
+            + (f" --similarity {similarity}" if similarity != "cosine" else "")
         ),
     }
     _figures(out_dir, summary, grouping, seed0, names)

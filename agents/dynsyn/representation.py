@@ -12,6 +12,8 @@
    rollout, the rollout is cut into ``N = N_s // L`` segments of ``L`` frames, and
    ``R_ij`` is the mean over segments of the (non-centred) cosine similarity of the two
    muscles' normalized lengths. Distance ``D = max(1 - R, 0)`` with a zero diagonal.
+   ``similarity="pearson"`` (not the paper's) centres each segment first; see
+   :func:`similarity_matrix` and docs/dynsyn_representation.md for what it changes.
 3. **Clustering.** FasterPAM k-medoids (``kmedoids`` package) on the precomputed ``D`` with
    ``restarts`` random initializations (seeds ``seed, seed + 1, ...``); the run with the lowest
    loss is kept (ties: the first).
@@ -285,12 +287,28 @@ def rollout_muscle_lengths(
 
 
 # ---------------------------------------------------------------------------- similarity
-def similarity_matrix(lengths: np.ndarray, segment_length: int = SEGMENT_LENGTH, chunk_segments: int = 64) -> np.ndarray:
+SIMILARITIES = {
+    "cosine": "mean over segments of the non-centred cosine similarity (Equation 3)",
+    "pearson": "mean over segments of the Pearson correlation (cosine of the segment-centred lengths)",
+}
+
+
+def similarity_matrix(
+    lengths: np.ndarray, segment_length: int = SEGMENT_LENGTH, chunk_segments: int = 64, *, kind: str = "cosine",
+) -> np.ndarray:
     """Equation 3: mean over segments of the cosine similarity of min-max normalized lengths.
 
     ``lengths`` is ``(frames, n_muscles)``; only the first ``(frames // segment_length) *
     segment_length`` frames are used. Returns the float64 ``(n_muscles, n_muscles)`` matrix.
+
+    ``kind="pearson"`` centres each muscle's normalized length within each segment before the
+    cosine (the segment's Pearson correlation). The non-centred cosine of Equation 3 rates two
+    muscles alike whenever both sit near the same end of their range, even if they never move
+    together; the centred one compares only how the lengths change. A muscle that does not move
+    within a segment contributes 0 there, as a constant muscle does in the cosine.
     """
+    if kind not in SIMILARITIES:
+        raise ValueError(f"unknown similarity {kind!r}; choose one of: {', '.join(SIMILARITIES)}")
     lengths = np.asarray(lengths)
     if lengths.ndim != 2:
         raise ValueError(f"muscle lengths must be a (frames, muscles) array, got shape {lengths.shape}")
@@ -308,6 +326,7 @@ def similarity_matrix(lengths: np.ndarray, segment_length: int = SEGMENT_LENGTH,
     constant = span == 0
     span[constant] = 1.0  # normalizes to all zeros: similarity 0 with everything
     n_muscles = used.shape[1]
+    still_norm = 1e-6 * math.sqrt(segment_length) if kind == "pearson" else 0.0
     total = np.zeros((n_muscles, n_muscles))
     chunk = np.empty((chunk_segments * segment_length, n_muscles), dtype=np.float32)
     for start in range(0, n_segments, chunk_segments):
@@ -316,9 +335,14 @@ def similarity_matrix(lengths: np.ndarray, segment_length: int = SEGMENT_LENGTH,
         np.subtract(used[start * segment_length:(start + count) * segment_length], low, out=block)
         block /= span
         segments = block.reshape(count, segment_length, n_muscles)
+        if kind == "pearson":
+            segments -= segments.mean(axis=1, keepdims=True)
         norms = np.sqrt(np.einsum("slm,slm->sm", segments, segments))
-        np.divide(1.0, norms, out=norms, where=norms > 0)
-        norms[norms == 0] = 0.0  # segments that are all zero stay zero
+        # segments that are all zero stay zero; a centred constant segment leaves float32 residue
+        # around 1e-8 that the threshold keeps from being scaled up into noise
+        still = norms <= still_norm
+        np.divide(1.0, norms, out=norms, where=~still)
+        norms[still] = 0.0
         segments *= norms[:, None, :]
         total += block.T @ block
     similarity = total / n_segments
@@ -600,14 +624,18 @@ def generate(
     period: int | None = None,
     restarts: int = RESTARTS,
     action: float = 0.0,
+    similarity: str = "cosine",
     model_provider: Callable[[int], Simulation] | None = None,
     progress: Callable[[int], Any] | None = None,
 ) -> Representation:
     """Algorithm 1 on the model of ``env_id`` (its standard task); a pure function of the seed.
 
     Parameters left ``None`` take the model's defaults from :data:`MODEL_DEFAULTS`.
+    ``similarity="pearson"`` centres the lengths per segment (see :func:`similarity_matrix`).
     ``model_provider(seed) -> Simulation`` replaces the env's model (tests, custom models).
     """
+    if similarity not in SIMILARITIES:
+        raise ValueError(f"unknown similarity {similarity!r}; choose one of: {', '.join(SIMILARITIES)}")
     if groups is not None:  # type and lower bound before the rollout, upper bound once the model is known
         if not isinstance(groups, (int, np.integer)) or isinstance(groups, bool):
             raise TypeError(f"the number of groups must be an integer, got {groups!r}")
@@ -621,8 +649,9 @@ def generate(
     )
     n_groups = resolve_parameters(sim.model_key, groups=groups, steps=1, amplitude=0.0, period=1).groups
     check_group_count(n_groups, lengths.shape[1], sim.label)
-    similarity = similarity_matrix(lengths, SEGMENT_LENGTH)
-    clustering = cluster(distance_matrix(similarity), n_groups, restarts=restarts, seed=seed)
+    clustering = cluster(
+        distance_matrix(similarity_matrix(lengths, SEGMENT_LENGTH, kind=similarity)), n_groups, restarts=restarts, seed=seed,
+    )
     extra: dict[str, Any] = {}
     if amplitude is not None:
         extra["amplitude"] = info["amplitude"]
@@ -632,6 +661,8 @@ def generate(
         extra["restarts"] = restarts
     if action != 0.0:
         extra["action"] = float(action)
+    if similarity != "cosine":
+        extra["similarity"] = similarity
     n_segments = lengths.shape[0] // SEGMENT_LENGTH
     params = {
         **info,
@@ -641,7 +672,7 @@ def generate(
         "segments": n_segments,
         "frames_used": n_segments * SEGMENT_LENGTH,
         "normalization": "min-max per muscle over all frames",
-        "similarity": "mean over segments of the non-centred cosine similarity (Equation 3)",
+        "similarity": SIMILARITIES[similarity],
         "distance": "max(1 - R, 0), zero diagonal",
         "clustering": "kmedoids.fasterpam, init random, random_state seed + restart, n_cpu 1",
         "restarts": restarts,
