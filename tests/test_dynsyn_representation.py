@@ -242,3 +242,33 @@ def test_command_line_writes_the_file(tmp_path, shared_assets):
         capture_output=True, text=True, check=False,
     )
     assert bad.returncode == 2 and "number of muscles (80)" in bad.stderr
+
+
+@pytest.mark.parametrize("similarity", ["cosine", "pearson"])
+def test_analyze_writes_figures_and_a_consistent_summary(tmp_path, shared_assets, similarity):
+    out = tmp_path / similarity
+    summary = analysis.analyze(
+        "musclebench/MyoLegsWalk-v0", out, max_steps=300, seeds=2, workers=1, k_max=5,
+        criterion_restarts=1, restarts=2, similarity=similarity, progress=False,
+    )
+    for name in ("grouping_matrix", "grouping_matrix_sizes", "convergence", "cluster_count", "tsne"):
+        assert (out / f"{name}.png").stat().st_size > 1000, name
+    assert json.loads((out / "summary.json").read_text()) == json.loads(json.dumps(summary))
+    assert summary["sample_sizes"] == [100, 200, 300] and summary["frobenius_to_largest"][-1] == 0.0
+    assert summary["similarity"] == similarity and summary["n_muscles"] == 80
+    assert summary["criterion_k"] == [2, 3, 4, 5] and len(summary["criterion_max_mean"]) == 4
+    assert all(hi >= lo for hi, lo in zip(summary["criterion_max_mean"], summary["criterion_min_mean"]))
+    assert len(summary["groups_with_both_legs_per_seed"]) == 2
+    assert ("--similarity pearson" in summary["command"]) == (similarity == "pearson")
+
+
+def test_analyze_in_parallel_gives_the_serial_result(tmp_path, shared_assets):
+    kwargs = {"max_steps": 200, "seeds": 2, "k_max": 3, "criterion_restarts": 1, "restarts": 2, "progress": False}
+    serial = analysis.analyze("musclebench/MyoLegsWalk-v0", tmp_path / "serial", workers=1, **kwargs)
+    parallel = analysis.analyze("musclebench/MyoLegsWalk-v0", tmp_path / "parallel", workers=2, **kwargs)
+    for key in ("frobenius_to_largest", "criterion_max_mean", "criterion_min_mean", "groups_with_both_legs_per_seed"):
+        assert serial[key] == parallel[key], key
+    with pytest.raises(ValueError, match="seeds must be at least 1"):
+        analysis.analyze("musclebench/MyoLegsWalk-v0", tmp_path / "bad", max_steps=200, seeds=0)
+    with pytest.raises(ValueError, match="at least 100 frames"):
+        analysis.analyze("musclebench/MyoLegsWalk-v0", tmp_path / "bad", max_steps=50, seeds=1)
