@@ -259,6 +259,7 @@ def test_analyze_writes_figures_and_a_consistent_summary(tmp_path, shared_assets
     assert summary["criterion_k"] == [2, 3, 4, 5] and len(summary["criterion_max_mean"]) == 4
     assert all(hi >= lo for hi, lo in zip(summary["criterion_max_mean"], summary["criterion_min_mean"]))
     assert len(summary["groups_with_both_legs_per_seed"]) == 2
+    assert sorted(i for g in summary["groups_seed0"] for i in g) == list(range(80)) and len(summary["muscles"]) == 80
     assert ("--similarity pearson" in summary["command"]) == (similarity == "pearson")
 
 

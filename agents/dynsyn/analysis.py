@@ -211,6 +211,8 @@ def analyze(
         "seeds_with_grouping_identical_to_seed0": int(identical),
         "upstream_restart_rule_agrees": [bool(r["upstream_rule_same"]) for r in results],
         "symmetry_seed0": symmetry_seed0,
+        "muscles": list(names),
+        "groups_seed0": seed0["groups_by_size"][sizes[-1]],
         "groups_with_both_legs_per_seed": [s["groups_with_both_legs"] for s in symmetry_all],
         "mirrored_groups_per_seed": [s["one_leg_groups_with_mirror"] for s in symmetry_all],
         "criterion_k": k_values,
