@@ -12,6 +12,8 @@ kappa, which is what upstream evaluates with).
 """
 from __future__ import annotations
 
+import os
+from pathlib import Path
 from typing import Any
 
 from agents.base import Agent, _CallEveryStep
@@ -24,9 +26,17 @@ def weight_bound(step: int, start: float, rate: float, scale: float) -> float:
 
 
 def resolve_groups(config: dict[str, Any], env_id: str) -> list[list[int]]:
-    """The config's explicit ``groups``, else the shipped representation of the env's model."""
-    if config.get("groups") is not None:
-        return config["groups"]
+    """The config's ``groups``, else the shipped representation of the env's model.
+
+    ``groups`` is a list of lists of muscle indices, or the path of a representation JSON
+    written by ``python -m agents.dynsyn generate`` (e.g. one made with ``--similarity pearson``),
+    which must belong to the env's model.
+    """
+    groups = config.get("groups")
+    if isinstance(groups, (str, os.PathLike)):
+        return _groups_from_file(Path(groups), env_id)
+    if groups is not None:
+        return groups
     try:
         from agents.dynsyn.representation import load_default
     except ImportError as error:
@@ -35,6 +45,22 @@ def resolve_groups(config: dict[str, Any], env_id: str) -> list[list[int]]:
             f"is not available ({error}); pass config_overrides={{'groups': [[...], ...]}}"
         ) from error
     return load_default(env_id).groups
+
+
+def _groups_from_file(path: Path, env_id: str) -> list[list[int]]:
+    from agents.dynsyn.representation import Representation
+    from musclebench import registry
+
+    if not path.is_file():
+        raise FileNotFoundError(f"DynSyn on {env_id}: the groups file {path} does not exist")
+    rep = Representation.from_json(path)
+    entry = registry.get(env_id)
+    if rep.model != entry.model or len(rep.muscles) != entry.n_muscles:
+        raise ValueError(
+            f"DynSyn on {env_id}: {path} groups the {len(rep.muscles)} muscles of model {rep.model!r}, "
+            f"but the env uses model {entry.model!r} with {entry.n_muscles} muscles"
+        )
+    return rep.groups
 
 
 class DynSynAgent(Agent):

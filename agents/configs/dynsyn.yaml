@@ -6,7 +6,7 @@ default:
   weight_rate: 5.0e-8            # k_D: c reaches kappa = 0.1 at t = a_D + kappa / k_D = 3e6
   weight_scale: 0.1              # kappa, hard-coded in DS; weight = 1 + clip(kappa tanh(w), -c, c)
   weight_log_std: 0.5            # fixed, state-independent log std of the weight head (DS)
-  groups: null                   # explicit grouping (list of lists of muscle indices); null = shipped file
+  groups: null                   # list of lists of muscle indices, or a generated JSON's path; null = shipped file
 envs:
   FullBodyGait:
     weight_start: 30000000
