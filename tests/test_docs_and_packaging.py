@@ -63,3 +63,15 @@ def test_wheel_carries_the_assets_folder(tmp_path):
     assert shipped, "assets/ holds no data files"
     assert shipped <= names, f"missing from the wheel: {sorted(shipped - names)}"
     assert "musclebench/envs/base.py" in names and "agents/__init__.py" in names
+
+
+def test_quoted_analysis_summaries_match_the_files_analyze_wrote():
+    """docs/dynsyn_representation.md quotes each summary.md between markers; no number typed in."""
+    import re
+
+    page = (REPO / "docs" / "dynsyn_representation.md").read_text()
+    quoted = re.findall(r"<!-- begin (\S+) -->\n(.*?)\n<!-- end \1 -->", page, flags=re.S)
+    assert len(quoted) >= 2, "the analysis sections quote no summary"
+    for relative, text in quoted:
+        source = (REPO / "docs" / relative).read_text()
+        assert text.strip() and text.strip() in source, f"the quote of {relative} differs from the file"

@@ -39,8 +39,9 @@ Choices and where they come from (REFERENCE.md section 6 for upstream's):
 * *Segments.* ``L = 100`` frames, as upstream (5 000 segments of 100 frames at ``N_s = 5e5``);
   trailing frames that do not fill a segment are not used (``params["frames_used"]``).
 * *Restart selection.* Upstream keeps the loss value that occurs most often among its 20 runs;
-  here the lowest loss, which is the objective k-medoids minimizes. The two rules picked the
-  same grouping for 7 of 10 seeds on MyoLegs at 12 800 frames (docs/dynsyn_representation.md).
+  here the lowest loss, which is the objective k-medoids minimizes. At ``N_s = 5e5`` the two
+  rules picked the same grouping for 7 of 10 seeds on Legs and 4 of 10 on MyoLegs
+  (docs/dynsyn_representation.md).
 
 The computation of ``R``: the cosine of two segments is the dot product of the segments scaled
 to unit norm, so ``sum_k cos_k = X^T X`` where ``X`` is the whole normalized rollout with each
