@@ -166,11 +166,15 @@ class Agent:
             **policy_kwargs,
         }
         ent_coef = config["ent_coef"]
+        # The run's length: the learning-rate schedule spans it, and the replay buffer is capped
+        # at the transitions it can collect. A longer buffer is never filled, and allocating it
+        # (3e6 x 403 floats) costs seconds and gigabytes in short runs; no sample changes.
+        horizon = int(total_timesteps if total_timesteps is not None else config["total_timesteps"])
         model = MuscleSAC(
             policy,
             venv,
             learning_rate=ScheduleByRun(config["learning_rate"], config["learning_rate_schedule"]),
-            buffer_size=self._replay_capacity(config, total_timesteps),
+            buffer_size=max(1, min(int(config["buffer_size"]), horizon + int(config["n_envs"]))),
             learning_starts=int(config["learning_starts"]),
             batch_size=int(config["batch_size"]),
             tau=float(config["tau"]),
@@ -190,17 +194,8 @@ class Agent:
             device=config["device"],
             verbose=self.verbose,
         )
-        model.schedule_horizon = int(total_timesteps if total_timesteps is not None else config["total_timesteps"])
+        model.schedule_horizon = horizon
         return venv, model
-
-    def _replay_capacity(self, config: dict, total_timesteps: int | None) -> int:
-        """The configured buffer, capped at the transitions the run can collect.
-
-        A buffer longer than the run is never filled; allocating it (3e6 x 403 floats) costs
-        seconds and gigabytes for nothing in short runs. The cap changes no sample the agent sees.
-        """
-        horizon = int(total_timesteps if total_timesteps is not None else config["total_timesteps"])
-        return max(1, min(int(config["buffer_size"]), horizon + int(config["n_envs"])))
 
     # ------------------------------------------------------------------ API
     @property

@@ -273,3 +273,9 @@ def test_analyze_in_parallel_gives_the_serial_result(tmp_path, shared_assets):
         analysis.analyze("musclebench/MyoLegsWalk-v0", tmp_path / "bad", max_steps=200, seeds=0)
     with pytest.raises(ValueError, match="at least 100 frames"):
         analysis.analyze("musclebench/MyoLegsWalk-v0", tmp_path / "bad", max_steps=50, seeds=1)
+
+
+def test_command_line_offers_every_similarity():
+    from agents.dynsyn import __main__ as cli
+
+    assert cli.SIMILARITY_CHOICES == tuple(representation.SIMILARITIES)

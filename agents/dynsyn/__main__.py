@@ -10,6 +10,9 @@ import sys
 import time
 import warnings
 
+# The keys of agents.dynsyn.representation.SIMILARITIES, without importing MuJoCo for --help.
+SIMILARITY_CHOICES = ("cosine", "pearson")
+
 
 def _generate(args: argparse.Namespace) -> int:
     from tqdm import tqdm
@@ -64,7 +67,7 @@ def main(argv: list[str] | None = None) -> int:
     gen.add_argument("--period", type=int, default=None, help="frames between velocity draws T (default 10)")
     gen.add_argument("--restarts", type=int, default=20, help="k-medoids restarts (lowest loss kept)")
     gen.add_argument("--action", type=float, default=0.0, help="policy action held on every muscle (default 0: excitation 0.0759)")
-    gen.add_argument("--similarity", choices=("cosine", "pearson"), default="cosine",
+    gen.add_argument("--similarity", choices=SIMILARITY_CHOICES, default="cosine",
                      help="cosine: Equation 3 (default); pearson: lengths centred per segment first")
     gen.add_argument("--out", required=True, help="output JSON file")
     gen.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -79,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
     ana.add_argument("--groups", type=int, default=None)
     ana.add_argument("--k-max", type=int, default=None, help="largest K of the cluster-count criterion (default n_muscles - 1)")
     ana.add_argument("--criterion-restarts", type=int, default=5)
-    ana.add_argument("--similarity", choices=("cosine", "pearson"), default="cosine")
+    ana.add_argument("--similarity", choices=SIMILARITY_CHOICES, default="cosine")
     ana.add_argument("--quiet", action="store_true")
     ana.set_defaults(func=_analyze)
 

@@ -158,8 +158,7 @@ def analyze(
     representation.check_group_count(groups, entry.n_muscles, env_id)
     if seeds < 1:
         raise ValueError(f"seeds must be at least 1, got {seeds}")
-    if similarity not in representation.SIMILARITIES:
-        raise ValueError(f"unknown similarity {similarity!r}; choose one of: {', '.join(representation.SIMILARITIES)}")
+    representation.check_similarity(similarity)
     sizes = sample_sizes(max_steps)
     k_max = entry.n_muscles - 1 if k_max is None else min(k_max, entry.n_muscles - 1)
     k_values = list(range(2, k_max + 1))

@@ -294,6 +294,12 @@ SIMILARITIES = {
 }
 
 
+def check_similarity(kind: str) -> None:
+    """Raise ``ValueError`` naming the choices unless ``kind`` is a key of :data:`SIMILARITIES`."""
+    if kind not in SIMILARITIES:
+        raise ValueError(f"unknown similarity {kind!r}; choose one of: {', '.join(SIMILARITIES)}")
+
+
 def similarity_matrix(
     lengths: np.ndarray, segment_length: int = SEGMENT_LENGTH, chunk_segments: int = 64, *, kind: str = "cosine",
 ) -> np.ndarray:
@@ -308,8 +314,7 @@ def similarity_matrix(
     together; the centred one compares only how the lengths change. A muscle that does not move
     within a segment contributes 0 there, as a constant muscle does in the cosine.
     """
-    if kind not in SIMILARITIES:
-        raise ValueError(f"unknown similarity {kind!r}; choose one of: {', '.join(SIMILARITIES)}")
+    check_similarity(kind)
     lengths = np.asarray(lengths)
     if lengths.ndim != 2:
         raise ValueError(f"muscle lengths must be a (frames, muscles) array, got shape {lengths.shape}")
@@ -635,8 +640,7 @@ def generate(
     ``similarity="pearson"`` centres the lengths per segment (see :func:`similarity_matrix`).
     ``model_provider(seed) -> Simulation`` replaces the env's model (tests, custom models).
     """
-    if similarity not in SIMILARITIES:
-        raise ValueError(f"unknown similarity {similarity!r}; choose one of: {', '.join(SIMILARITIES)}")
+    check_similarity(similarity)  # before the rollout, not after it
     if groups is not None:  # type and lower bound before the rollout, upper bound once the model is known
         if not isinstance(groups, (int, np.integer)) or isinstance(groups, bool):
             raise TypeError(f"the number of groups must be an integer, got {groups!r}")
