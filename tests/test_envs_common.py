@@ -12,7 +12,7 @@ from gymnasium.utils.env_checker import check_env
 
 import musclebench
 from musclebench import registry
-from musclebench.envs.base import normalize_action
+from musclebench.envs.base import UnstableEpisodeError, normalize_action
 
 ENTRIES = [
     pytest.param(entry, id=entry.name, marks=[pytest.mark.slow] if entry.slow else [])
@@ -130,11 +130,34 @@ def test_unstable_simulation_ends_episode_with_finite_observation(entry, envs):
     env = envs(entry)
     env.reset(seed=3)
     data = env.unwrapped.data
+    _, _, _, _, stable_info = env.step(np.zeros(entry.n_muscles, dtype=np.float32))
+    assert stable_info["sim_unstable"] is False
     data.qvel[:] = 1e12  # no integrator survives this
     obs, reward, terminated, truncated, info = env.step(np.zeros(entry.n_muscles, dtype=np.float32))
     assert info["sim_unstable"] is True
     assert terminated is True
     assert np.isfinite(obs).all() and np.isfinite(reward)
+    # The unstable step's info has the task's keys too (issue 13, item 4), all finite.
+    assert set(info) == set(stable_info)
+    assert all(np.isfinite(v) for v in info.values() if isinstance(v, float))
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_stepping_after_an_unstable_end_without_reset_is_refused(entry, envs):
+    env = envs(entry)
+    base = env.unwrapped
+    env.reset(seed=3)
+    base.data.qvel[:] = 1e12
+    *_, info = env.step(np.zeros(entry.n_muscles, dtype=np.float32))
+    assert info["sim_unstable"] is True
+    state = _state(env)
+    with pytest.raises(UnstableEpisodeError, match=r"step\(\) after the episode ended on an unstable simulation.*call reset\(\)"):
+        base.step(np.zeros(entry.n_muscles, dtype=np.float32))
+    for before, after in zip(state, _state(env)):
+        np.testing.assert_array_equal(before, after)  # the refused step touched nothing
+    env.reset(seed=3)  # reset clears the flag
+    *_, info = env.step(np.zeros(entry.n_muscles, dtype=np.float32))
+    assert info["sim_unstable"] is False
 
 
 @pytest.mark.parametrize("entry", ENTRIES)
@@ -190,3 +213,40 @@ def test_huge_but_finite_action_is_accepted():
     env.step(action)  # the sigmoid saturates: every excitation is 1
     np.testing.assert_allclose(env.data.ctrl, 1.0)
     env.close()
+
+
+def test_actions_near_the_float64_maximum_raise_no_numpy_warning():
+    env = gymnasium.make("musclebench/MyoLegsWalk-v0").unwrapped
+    env.reset(seed=0)
+    biggest = np.finfo(np.float64).max
+    action = np.where(np.arange(env.n_muscles) % 2 == 0, biggest, -biggest)
+    with np.errstate(all="raise"):  # an overflow anywhere in the env's own arithmetic raises
+        env.validate_action(action)
+        excitation = normalize_action(action)
+    np.testing.assert_array_equal(excitation, np.where(action > 0, 1.0, 0.0))
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        env.step(action)
+    np.testing.assert_array_equal(env.data.ctrl, np.where(action > 0, 1.0, 0.0))
+    env.close()
+
+
+@pytest.mark.parametrize("dtype", [np.float16, np.float32, np.int8])
+def test_low_precision_actions_are_normalized_in_float64(dtype):
+    values = np.linspace(-1.0, 1.0, 2001).astype(dtype) if dtype != np.int8 else np.array([-3, -1, 0, 1, 2], dtype)
+    exact = 1.0 / (1.0 + np.exp(-5.0 * (values.astype(np.float64) - 0.5)))
+    np.testing.assert_allclose(normalize_action(values), exact, rtol=1e-15, atol=1e-17)
+
+
+def test_observation_layout_prints_as_its_table(envs):
+    entry = registry.get("musclebench/ArmLocate-v0")
+    layout = envs(entry).unwrapped.observation_layout
+    text = repr(layout)
+    assert " object at 0x" not in text
+    lines = text.splitlines()
+    assert lines[0] == f"ObservationLayout({layout.size} values, {len(layout.blocks)} blocks)"
+    assert len(lines) == 2 + len(layout.blocks)
+    for line, (name, size, indices, description) in zip(lines[2:], layout.table()):
+        assert line.split()[:3] == [name, str(size), indices] and line.rstrip().endswith(description)

@@ -12,7 +12,9 @@ The base owns what the tasks share (see ``docs/design.md``):
   muscle forces, lengths, velocities and activations -- are provided here);
 * the reward as a weighted sum of named terms, every term reported in ``info``;
 * the instability guard: a MuJoCo warning (bad qacc, qpos, qvel) or a non-finite state ends
-  the episode with ``info["sim_unstable"] = True`` and a finite observation;
+  the episode with ``info["sim_unstable"] = True``, a finite observation and the task's usual
+  ``info`` keys (of the last finite state); stepping again without ``reset()`` raises
+  :class:`UnstableEpisodeError`;
 * seeding and rendering.
 
 A task subclass declares only what is its own: its observation blocks, its reward terms, its
@@ -35,6 +37,8 @@ CONTROL_DT = 0.01
 
 SIGMOID_STEEPNESS = 5.0
 SIGMOID_CENTER = 0.5
+SATURATION = 1000.0
+"""|a - 0.5| beyond which the excitation is exactly 0.0 or 1.0 in float64 (expit(±5000))."""
 
 _INSTABILITY_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQACC,
@@ -48,13 +52,24 @@ def normalize_action(action: np.ndarray, out: np.ndarray | None = None) -> np.nd
 
     ``f(a) = 1 / (1 + exp(-5 (a - 0.5)))``: f(-1) = 5.5e-4, f(0) = 0.076, f(1) = 0.924. The map
     is defined for every real number, so actions outside [-1, 1] are not clipped.
+
+    The arithmetic is float64 whatever the action's dtype (a float16 action is widened exactly
+    before the map, never rounded by float16 arithmetic). ``a - 0.5`` is limited to
+    ±:data:`SATURATION` first: beyond it f is exactly 0.0 or 1.0 in float64 anyway, and the
+    limit keeps ``5 (a - 0.5)`` from overflowing for actions near the float64 maximum.
     """
     out = np.empty(np.shape(action), dtype=np.float64) if out is None else out
-    # expit(5a - 2.5) is the same function in three ufunc calls (this runs every step).
-    np.multiply(action, SIGMOID_STEEPNESS, out=out)
-    np.subtract(out, SIGMOID_STEEPNESS * SIGMOID_CENTER, out=out)
+    # Five ufunc calls with no temporaries (this runs every step); dtype= selects the float64 loop.
+    np.subtract(action, SIGMOID_CENTER, out=out, dtype=np.float64)
+    np.minimum(out, SATURATION, out=out)
+    np.maximum(out, -SATURATION, out=out)
+    np.multiply(out, SIGMOID_STEEPNESS, out=out)
     expit(out, out=out)
     return out
+
+
+class UnstableEpisodeError(RuntimeError):
+    """``step()`` was called after an unstable termination without ``reset()``."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -100,6 +115,16 @@ class ObservationLayout:
             (b.name, b.size, f"{self.slices[b.name].start}:{self.slices[b.name].stop}", b.description)
             for b in self.blocks
         ]
+
+    def __repr__(self) -> str:
+        """The table: one line per block (name, size, index range, description)."""
+        rows = self.table()
+        name_width = max(len("block"), *(len(r[0]) for r in rows))
+        range_width = max(len("indices"), *(len(r[2]) for r in rows))
+        lines = [f"ObservationLayout({self.size} values, {len(rows)} blocks)",
+                 f"  {'block':<{name_width}}  {'size':>5}  {'indices':<{range_width}}  content"]
+        lines += [f"  {n:<{name_width}}  {k:>5}  {r:<{range_width}}  {d}" for n, k, r, d in rows]
+        return "\n".join(lines)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -192,6 +217,8 @@ class MuscleEnv(gymnasium.Env):
         self._state_spec = mujoco.mjtState.mjSTATE_INTEGRATION
         self._saved_state = np.zeros(mujoco.mj_stateSize(model, self._state_spec))
         self.step_count = 0
+        self._terminated = False
+        self._ended_unstable = False
         self.render_mode = render_mode
         self._render_width, self._render_height = width, height
         self._camera_name = camera_name
@@ -309,9 +336,11 @@ class MuscleEnv(gymnasium.Env):
             )
         if array.dtype.kind not in "fiub":
             raise ValueError(f"{self._env_name()}: action must be real numbers, got dtype {array.dtype}")
-        # One reduction answers the common case; NaN and inf make the sum non-finite. A finite
-        # but huge action can overflow the sum, so a non-finite sum is confirmed element-wise.
-        if not math.isfinite(np.add.reduce(array, dtype=np.float64)) and not np.isfinite(array).all():
+        # NaN propagates through maximum and minimum and inf is their result, so two reductions
+        # answer the common case; unlike a sum they cannot overflow (no warning for huge actions).
+        if array.dtype.kind == "f" and not (
+            math.isfinite(np.maximum.reduce(array)) and math.isfinite(np.minimum.reduce(array))
+        ):
             bad = np.flatnonzero(~np.isfinite(array))
             raise ValueError(
                 f"{self._env_name()}: action contains NaN or inf at muscle indices {bad[:10].tolist()}"
@@ -320,6 +349,11 @@ class MuscleEnv(gymnasium.Env):
         return array
 
     def step(self, action):
+        if self._ended_unstable:
+            raise UnstableEpisodeError(
+                f"{self._env_name()}: step() after the episode ended on an unstable simulation "
+                "(info['sim_unstable'] was True); call reset() before stepping again"
+            )
         action = self.validate_action(action)
         data, model = self.data, self.model
         warnings_before = self._instability_warning_count()
@@ -359,6 +393,7 @@ class MuscleEnv(gymnasium.Env):
         mujoco.mj_resetData(self.model, self.data)
         self.step_count = 0
         self._terminated = False
+        self._ended_unstable = False
         self._reset_state()
         mujoco.mj_forward(self.model, self.data)
         self._after_physics()
@@ -424,7 +459,12 @@ class MuscleEnv(gymnasium.Env):
         self._reward_values[:] = 0.0
         info = self._reward_info(self._reward_values)
         info["sim_unstable"] = True
+        # The task's own entries, of the restored (last finite) state, so that every step's
+        # info has the same keys.
+        for key, value in self._step_info().items():
+            info[key] = value if not isinstance(value, float) or math.isfinite(value) else 0.0
         self._terminated = True
+        self._ended_unstable = True
         return self._observation.copy(), 0.0, True, False, info
 
     def reward_table(self) -> list[tuple[str, float, str]]:
