@@ -10,7 +10,7 @@ import pytest
 
 import musclebench  # noqa: F401  (registers the ids)
 from musclebench.envs.gait import GaitEnv, GaitReference
-from musclebench.envs.locate import LocateEnv, tilt_quaternion
+from musclebench.envs.locate import LocateEnv, tilt_angles, tilt_quaternion, yaw_angle
 from musclebench.envs.walk import WalkEnv
 
 
@@ -148,7 +148,7 @@ def test_arm_targets_are_drawn_within_the_table_a2_bounds(arm):
         arm.reset(seed=seed)
         start = arm.data.xpos[arm._object_id].copy()  # nothing has moved yet
         offsets.append(arm._target_position - start)
-        tilts.append(arm._target_tilt - arm.data.qpos[arm._tilt_qpos])
+        tilts.append(arm._target_tilt - tilt_angles(arm.data.xmat[arm._object_id]))
     offsets, tilts = np.array(offsets), np.array(tilts)
     assert (offsets >= [-0.1, -0.2, 0.1]).all() and (offsets <= [0.1, 0.2, 0.3]).all()
     assert (np.abs(tilts) <= 0.4).all()
@@ -156,14 +156,15 @@ def test_arm_targets_are_drawn_within_the_table_a2_bounds(arm):
     # The marker shows the sampled pose and collides with nothing.
     mocap = arm._target_mocap
     np.testing.assert_allclose(arm.data.mocap_pos[mocap], arm._target_position)
-    np.testing.assert_allclose(arm.data.mocap_quat[mocap], tilt_quaternion(*arm._target_tilt))
+    yaw = yaw_angle(arm.data.xmat[arm._object_id])
+    np.testing.assert_allclose(arm.data.mocap_quat[mocap], tilt_quaternion(*arm._target_tilt, yaw=yaw))
     target_geoms = [g for g in range(arm.model.ngeom) if arm.model.geom_bodyid[g] == arm.model.body("target").id]
     assert target_geoms and all(arm.model.geom_contype[g] == 0 and arm.model.geom_conaffinity[g] == 0 for g in target_geoms)
 
 
 def test_arm_marker_matches_the_bottle_at_equal_pose(arm):
     arm.reset(seed=0)
-    arm.set_target(arm.data.xpos[arm._object_id].copy(), arm.data.qpos[arm._tilt_qpos].copy())
+    arm.set_target(arm.data.xpos[arm._object_id].copy(), tilt_angles(arm.data.xmat[arm._object_id]))
     mujoco.mj_kinematics(arm.model, arm.data)
     target = arm.model.body("target").id
     np.testing.assert_allclose(arm.data.xpos[target], arm.data.xpos[arm._object_id], atol=1e-12)
@@ -174,7 +175,7 @@ def test_arm_reward_terms_match_hand_computation(arm):
     arm.reset(seed=0)
     data = arm.data
     start = data.xpos[arm._object_id].copy()
-    tilt = data.qpos[arm._tilt_qpos].copy()
+    tilt = np.array(tilt_angles(data.xmat[arm._object_id]))
     # Tilt error (0.3, -0.4 + 2π): the full turn is no error, leaving norm 0.5.
     arm.set_target(start + [0.03, 0.0, 0.04], tilt + [0.3, -0.4 + 2.0 * math.pi])
     data.act[:] = 0.2
@@ -190,6 +191,90 @@ def test_arm_reward_terms_match_hand_computation(arm):
     assert arm.reward_weights == {"position_orientation": 250.0, "reach": 10.0, "action_regularization": 1.0, "done": 0.0}
     info = arm._step_info()
     assert info["position"] == pytest.approx(position) and info["orientation"] == pytest.approx(orientation)
+
+
+def _rotate_bottle(arm, rotation: np.ndarray) -> None:
+    """Turn the bottle by the world rotation ``rotation`` (3 x 3) about its own origin, through its hinges."""
+    from scipy.spatial.transform import Rotation
+
+    model, data = arm.model, arm.data
+    turned = rotation @ data.xmat[arm._object_id].reshape(3, 3)
+    # The hinges objRx, objRy, objRz are nested about the bottle's own axes: intrinsic x-y-z.
+    hinges = Rotation.from_matrix(turned).as_euler("XYZ")
+    for name, angle in zip(("objRx", "objRy", "objRz"), hinges):
+        data.qpos[model.jnt_qposadr[model.joint(name).id]] = angle
+    _refresh(arm)
+    np.testing.assert_allclose(data.xmat[arm._object_id].reshape(3, 3), turned, atol=1e-9)
+
+
+def _axis_rotation(axis, angle: float) -> np.ndarray:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_rotvec(angle * np.asarray(axis, dtype=float) / np.linalg.norm(axis)).as_matrix()
+
+
+def _orientation_readout(arm) -> tuple[float, np.ndarray, np.ndarray, float]:
+    arm._write_observation()
+    obs = arm.observation_layout.split(arm._observation.copy())
+    return arm._orientation_factor, obs["orientation_error"].copy(), obs["object_orientation"].copy(), _terms(arm)["position_orientation"]
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_arm_orientation_ignores_rotation_about_the_world_vertical(arm, seed):
+    """Paper, Appendix B: the orientation leaves out "the rotation of the bottle around the vertical axis"."""
+    arm.reset(seed=seed)
+    _refresh(arm)
+    arm._terminated = False
+    factor, error, tilt, term = _orientation_readout(arm)
+    assert 0.0 < factor < 1.0 and np.abs(error).max() > 0.01  # a non-trivial target
+    for angle in (0.4, -1.0, 2.5):
+        arm.reset(seed=seed)
+        _rotate_bottle(arm, _axis_rotation([0, 0, 1], angle))
+        turned = _orientation_readout(arm)
+        assert turned[0] == pytest.approx(factor, abs=1e-9)
+        np.testing.assert_allclose(turned[1], error, atol=1e-7)  # float32 observation
+        np.testing.assert_allclose(turned[2], tilt, atol=1e-7)
+        assert turned[3] == pytest.approx(term, abs=1e-9)
+
+
+@pytest.mark.parametrize("axis", [[1, 0, 0], [0, 1, 0], "long axis"])
+def test_arm_orientation_sees_every_tilt(arm, axis):
+    """A rotation about any horizontal axis, including the lying bottle's own long axis, changes R_o and the error."""
+    arm.reset(seed=0)
+    _refresh(arm)
+    factor, error, tilt, _ = _orientation_readout(arm)
+    if axis == "long axis":
+        axis = arm.data.xmat[arm._object_id].reshape(3, 3)[:, 2].copy()  # the bottle's local z
+        assert abs(axis[2]) < 0.01  # it lies on its side: the long axis is horizontal
+    _rotate_bottle(arm, _axis_rotation(axis, 0.3))
+    tilted = _orientation_readout(arm)
+    assert abs(tilted[0] - factor) > 1e-3
+    assert np.linalg.norm(tilted[1] - error) == pytest.approx(0.3, abs=0.05)  # the tilt shows in full
+    assert np.linalg.norm(tilted[2] - tilt) == pytest.approx(0.3, abs=0.05)
+
+
+def test_arm_target_offsets_are_drawn_on_the_two_tilt_axes(arm):
+    """The target differs from the start by tilts only: same yaw, and both tilt angles vary."""
+    offsets = []
+    for seed in range(20):
+        arm.reset(seed=seed)
+        target = np.empty(9)
+        mujoco.mju_quat2Mat(target, arm.data.mocap_quat[arm._target_mocap])
+        start = arm.data.xmat[arm._object_id]
+        assert yaw_angle(target) == pytest.approx(yaw_angle(start), abs=1e-9)
+        np.testing.assert_allclose(tilt_angles(target), arm._target_tilt, atol=1e-9)
+        offsets.append(np.subtract(tilt_angles(target), tilt_angles(start)))
+    offsets = np.array(offsets)
+    assert (np.abs(offsets) <= 0.4 + 1e-9).all() and np.ptp(offsets, axis=0).min() > 0.4
+
+
+def test_tilt_angles_invert_tilt_quaternion():
+    rng = np.random.default_rng(0)
+    for alpha, beta, yaw in rng.uniform([-np.pi, -1.5, -np.pi], [np.pi, 1.5, np.pi], (50, 3)):
+        matrix = np.empty(9)
+        mujoco.mju_quat2Mat(matrix, tilt_quaternion(alpha, beta, yaw=yaw))
+        np.testing.assert_allclose(tilt_angles(matrix), (alpha, beta), atol=1e-9)
+        assert yaw_angle(matrix) == pytest.approx(yaw, abs=1e-9)
 
 
 def test_arm_terminates_when_the_bottle_falls_off(arm):

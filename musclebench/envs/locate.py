@@ -11,31 +11,48 @@ from musclebench.models import ms_human
 
 OBJECT_BODY = "waterbottle"
 PALM_SITE = "palm_site"
-# The bottle's hinges, nested x then y then z about its own axes. The bottle is (nearly) a body
-# of revolution about its local z axis, so the z hinge is the rotation the task ignores.
-OBJECT_TILT_JOINTS = ("objRx", "objRy")
 
 
 def _wrap_angle(angle: np.ndarray) -> np.ndarray:
     return np.mod(angle + np.pi, 2.0 * np.pi) - np.pi
 
 
-def tilt_quaternion(tilt_x: float, tilt_y: float) -> np.ndarray:
-    """Quaternion (w, x, y, z) of a rotation by ``tilt_x`` about x, then ``tilt_y`` about the new y.
+def tilt_angles(xmat: np.ndarray) -> tuple[float, float]:
+    """The tilt (alpha, beta) of a body whose world rotation is ``xmat`` (3 x 3, or MuJoCo's flat 9).
 
-    This is the orientation the bottle's x and y hinges give it (with its z hinge at 0).
+    The rotation is written ``R = Rz(yaw) Ry(beta) Rx(alpha)`` with z the world vertical, so a
+    rotation about the vertical changes only ``yaw``; ``alpha`` and ``beta`` depend on the
+    world's vertical as seen from the body (the bottom row of R) alone. ``beta`` is in
+    [-pi/2, pi/2]; ``alpha`` is undefined only where ``beta = ±pi/2`` (the body's x axis vertical).
     """
-    half_x, half_y = 0.5 * tilt_x, 0.5 * tilt_y
-    cx, sx, cy, sy = math.cos(half_x), math.sin(half_x), math.cos(half_y), math.sin(half_y)
-    # (cx + sx i) (cy + sy j) = cx cy + sx cy i + cx sy j + sx sy k
-    return np.array([cx * cy, sx * cy, cx * sy, sx * sy])
+    flat = np.ravel(xmat)
+    r20, r21, r22 = float(flat[6]), float(flat[7]), float(flat[8])
+    return math.atan2(r21, r22), math.atan2(-r20, math.hypot(r21, r22))
+
+
+def yaw_angle(xmat: np.ndarray) -> float:
+    """The yaw of ``R = Rz(yaw) Ry(beta) Rx(alpha)`` (see :func:`tilt_angles`), in (-pi, pi]."""
+    flat = np.ravel(xmat)
+    return math.atan2(float(flat[3]), float(flat[0]))
+
+
+def tilt_quaternion(alpha: float, beta: float, yaw: float = 0.0) -> np.ndarray:
+    """Quaternion (w, x, y, z) of ``Rz(yaw) Ry(beta) Rx(alpha)``: the inverse of :func:`tilt_angles`."""
+    result = np.array([1.0, 0.0, 0.0, 0.0])
+    for axis, angle in ((2, yaw), (1, beta), (0, alpha)):
+        factor = np.zeros(4)
+        factor[0] = math.cos(0.5 * angle)
+        factor[1 + axis] = math.sin(0.5 * angle)
+        mujoco.mju_mulQuat(result, result.copy(), factor)
+    return result
 
 
 class LocateEnv(MuscleEnv):
     """Arm-Locate: the 81-muscle MS-Human-700 Arm grasps a water bottle lying on a table and
     carries it to a target position and orientation drawn at every reset.
 
-    Observation (442 values, Table A.1; the layout of REFERENCE.md section 5):
+    Observation (442 values, Table A.1; the parts listed in the paper's Appendix B, in the
+    order of ``docs/decisions.md``):
 
     | block | size | content |
     |---|---|---|
@@ -45,7 +62,7 @@ class LocateEnv(MuscleEnv):
     | muscle_length, muscle_velocity, muscle_force, muscle_activation | 4 x 81 | muscle state (force x 1e-3) |
     | object_position | 3 | bottle position, world frame (m) |
     | target_position | 3 | target position, world frame (m) |
-    | object_orientation | 2 | bottle tilt: its x and y hinge angles (rad) |
+    | object_orientation | 2 | bottle tilt (alpha, beta) of R = Rz(yaw) Ry(beta) Rx(alpha), world axes (rad) |
     | target_orientation | 2 | target tilt, same angles (rad) |
     | position_error | 3 | target - bottle position (m) |
     | orientation_error | 2 | target - bottle tilt, wrapped to [-π, π) (rad) |
@@ -63,9 +80,12 @@ class LocateEnv(MuscleEnv):
 
     The paper multiplies the weighted factors, so the product is one term whose weight is
     ``position_weight * orientation_weight``; ``info`` also carries the factors ``position``
-    (R_p) and ``orientation`` (R_o). Orientation is the bottle's tilt as its two outer hinge
-    angles (Euler angles x, y); the rotation about the bottle's own long axis is ignored, as
-    the paper says, because the bottle is symmetric about it. Angle errors are wrapped, so a
+    (R_p) and ``orientation`` (R_o). The paper measures orientation "in Euler angle, except
+    for the rotation of the bottle around the vertical axis": the bottle's world rotation is
+    written ``R = Rz(yaw) Ry(beta) Rx(alpha)`` (z the world vertical) and the orientation is the
+    tilt (alpha, beta), which a rotation about the vertical leaves unchanged
+    (:func:`tilt_angles`). With the bottle lying on its side, alpha raises or lowers its neck
+    and beta rolls it about its long axis; the yaw is ignored. Angle errors are wrapped, so a
     full turn is no error.
 
     Reset: the Menagerie model's keyframe (the palm at the bottle, which lies on its side on
@@ -74,7 +94,7 @@ class LocateEnv(MuscleEnv):
     collisions) is placed at the bottle's start position plus an offset drawn uniformly from
     the Table A.2 bounds, in world axes: x (-0.1, 0.1), y (-0.2, 0.2), z (0.1, 0.3) m (z is up,
     x points away from the body); its tilt is the bottle's start tilt plus U(±0.4) rad on each
-    of the two angles.
+    of the two tilt angles, and the marker keeps the bottle's start yaw.
 
     Termination: the bottle below ``min_object_height`` (0.8 m; the table top is at 0.92 m),
     i.e. it fell off the table. There is no other termination; episodes last 200 steps.
@@ -145,7 +165,6 @@ class LocateEnv(MuscleEnv):
         self._object_id = model.body(OBJECT_BODY).id
         self._palm_id = model.site(PALM_SITE).id
         self._target_mocap = int(model.body_mocapid[model.body(ms_human.TARGET_BODY).id])
-        self._tilt_qpos = np.array([model.jnt_qposadr[model.joint(j).id] for j in OBJECT_TILT_JOINTS])
         if model.nkey < 1:
             raise ValueError("the Arm model has no keyframe to start from")
         self._initial_qpos = model.key_qpos[0].copy()
@@ -161,6 +180,7 @@ class LocateEnv(MuscleEnv):
         self._object_tilt = np.zeros(2)
         self._target_position = np.zeros(3)
         self._target_tilt = np.zeros(2)
+        self._target_yaw = 0.0
         self._position_error = np.zeros(3)
         self._tilt_error = np.zeros(2)
         self._palm_position = np.zeros(3)
@@ -184,8 +204,8 @@ class LocateEnv(MuscleEnv):
             *self.muscle_blocks(),
             self._vector_block("object_position", self._object_position, "bottle position (m)"),
             self._vector_block("target_position", self._target_position, "target position (m)"),
-            self._vector_block("object_orientation", self._object_tilt, "bottle tilt: x, y hinge angles (rad)"),
-            self._vector_block("target_orientation", self._target_tilt, "target tilt: x, y angles (rad)"),
+            self._vector_block("object_orientation", self._object_tilt, "bottle tilt (alpha, beta), invariant to yaw (rad)"),
+            self._vector_block("target_orientation", self._target_tilt, "target tilt (alpha, beta) (rad)"),
             self._vector_block("position_error", self._position_error, "target - bottle position (m)"),
             self._vector_block("orientation_error", self._tilt_error, "target - bottle tilt, wrapped (rad)"),
             self._vector_block("palm_position", self._palm_position, "palm position (m)"),
@@ -195,7 +215,7 @@ class LocateEnv(MuscleEnv):
     def _after_physics(self) -> None:
         data = self.data
         self._object_position[:] = data.xpos[self._object_id]
-        self._object_tilt[:] = data.qpos[self._tilt_qpos]
+        self._object_tilt[:] = tilt_angles(data.xmat[self._object_id])
         self._palm_position[:] = data.site_xpos[self._palm_id]
         np.subtract(self._target_position, self._object_position, out=self._position_error)
         self._tilt_error[:] = _wrap_angle(self._target_tilt - self._object_tilt)
@@ -237,12 +257,17 @@ class LocateEnv(MuscleEnv):
         data.qpos[:] = qpos
         data.qvel[:] = 0.0
         mujoco.mj_kinematics(model, data)
+        start = data.xmat[self._object_id]
+        self._target_yaw = yaw_angle(start)
         self._target_position[:] = data.xpos[self._object_id] + rng.uniform(self.target_position_low, self.target_position_high)
-        self._target_tilt[:] = qpos[self._tilt_qpos] + rng.uniform(self.target_orientation_low, self.target_orientation_high)
+        self._target_tilt[:] = np.add(tilt_angles(start), rng.uniform(self.target_orientation_low, self.target_orientation_high))
         self.set_target(self._target_position, self._target_tilt)
 
     def set_target(self, position, tilt) -> None:
-        """Place the target marker at ``position`` (m, world) with tilt angles ``tilt`` (rad)."""
+        """Place the target at ``position`` (m, world) with tilt ``tilt`` = (alpha, beta) (rad).
+
+        The marker is drawn at the bottle's start yaw (the yaw is not part of the task).
+        """
         position = np.asarray(position, dtype=float)
         tilt = np.asarray(tilt, dtype=float)
         if position.shape != (3,) or tilt.shape != (2,) or not (np.isfinite(position).all() and np.isfinite(tilt).all()):
@@ -250,4 +275,4 @@ class LocateEnv(MuscleEnv):
         self._target_position[:] = position
         self._target_tilt[:] = tilt
         self.data.mocap_pos[self._target_mocap] = position
-        self.data.mocap_quat[self._target_mocap] = tilt_quaternion(*tilt)
+        self.data.mocap_quat[self._target_mocap] = tilt_quaternion(*tilt, yaw=self._target_yaw)
