@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import musclebench  # noqa: F401  (registers the ids)
-from musclebench.envs.walk import WalkEnv
-from musclebench.models import terrain
+from musclebench.envs.walk import STANDING_CLEARANCE, WalkEnv
+from musclebench.models import ground, terrain
 
 
 @pytest.fixture(scope="module")
@@ -182,6 +182,52 @@ def test_terrain_start_lifts_the_body_above_the_ground():
     for _ in range(5):
         _, _, terminated, _, info = env.step(np.zeros(80, dtype=np.float32))
         assert not info["sim_unstable"]
+    env.close()
+
+
+def _feet_clearance(env) -> tuple[float, float]:
+    """(lowest distance of a foot to the ground, lowest distance of anything else), in metres."""
+    model, data = env.model, env.data
+    ground_ids = ground.ground_geoms(model)
+    feet = set()
+    for b in range(model.nbody):  # the talus bodies and everything below them (calcaneus, toes)
+        a = b
+        while a > 0 and model.body(a).name not in env.body.feet_bodies:
+            a = model.body_parentid[a]
+        if a > 0:
+            feet.add(b)
+    saved = model.geom_margin.copy()
+    model.geom_margin[sorted(ground_ids)] = 0.3
+    mujoco.mj_forward(model, data)
+    lowest = {True: np.inf, False: np.inf}
+    for i in range(data.ncon):
+        g1, g2 = int(data.contact.geom1[i]), int(data.contact.geom2[i])
+        if (g1 in ground_ids) == (g2 in ground_ids):
+            continue
+        other = g2 if g1 in ground_ids else g1
+        is_foot = int(model.geom_bodyid[other]) in feet
+        lowest[is_foot] = min(lowest[is_foot], float(data.contact.dist[i]))
+    model.geom_margin[:] = saved
+    mujoco.mj_forward(model, data)
+    return lowest[True], lowest[False]
+
+
+@pytest.mark.parametrize("terrain_name", terrain.TERRAINS)
+def test_feet_stand_on_the_ground_at_reset_on_every_terrain(terrain_name):
+    """Issue 14: the body used to be raised by the highest cell within 0.4 m (Hilly: 5 cm of air)."""
+    env = WalkEnv("myolegs", terrain_name)
+    for seed in range(4):
+        env.reset(seed=seed)
+        feet, rest = _feet_clearance(env)
+        assert feet < rest  # the feet are the lowest part of the body
+        if terrain_name == "flat":  # standing pose 2 mm up, then the U(±0.01) rad joint noise
+            assert -0.003 < feet < 0.004
+        else:  # on the terrain under the feet, 2 mm above it
+            assert feet == pytest.approx(STANDING_CLEARANCE, abs=3e-4)
+    # ... and they touch down at once, not after a fall.
+    for _ in range(3):
+        env.step(np.zeros(env.n_muscles, dtype=np.float32))
+    assert _feet_clearance(env)[0] <= 0.0
     env.close()
 
 

@@ -104,7 +104,11 @@ def satisfy_joint_couplings(model: mujoco.MjModel, qpos: np.ndarray) -> None:
         qpos[driven] = model.qpos0[driven] + sum(c * x**k for k, c in enumerate(coefficients))
 
 
-def standing_qpos(model: mujoco.MjModel, root_height_qpos: int, clearance: float = 0.002) -> np.ndarray:
+STANDING_CLEARANCE = 0.002
+"""Height (m) of the lowest point of the body above the ground in the standing pose at reset."""
+
+
+def standing_qpos(model: mujoco.MjModel, root_height_qpos: int, clearance: float = STANDING_CLEARANCE) -> np.ndarray:
     """``qpos0`` with its joint couplings satisfied and the root lowered or raised until the
     lowest foot touches the floor plane."""
     qpos = model.qpos0.copy()
@@ -153,10 +157,16 @@ class WalkEnv(MuscleEnv):
     meaningless); or the heading turned so far that |heading · lateral| > ``max_rotation``
     (0.8: about 53 degrees of yaw).
 
-    Reset: the model's standing pose (``qpos0`` with the feet on the ground, raised by the
-    terrain height under the start), joint angles perturbed by U(±``reset_noise_scale``) rad,
-    velocities zero plus ``initial_forward_velocity`` on the root. Rough terrain is redrawn at
+    Reset: the model's standing pose (``qpos0`` with the feet 2 mm above the floor), joint
+    angles perturbed by U(±``reset_noise_scale``) rad, velocities zero plus
+    ``initial_forward_velocity`` on the root. On a terrain the perturbed pose is then moved
+    vertically until its lowest point is 2 mm above the terrain under it (the feet stand on
+    the ground where they are, not above the highest bump nearby). Rough terrain is redrawn at
     every reset from the reset seed; the hilly profile is fixed.
+
+    The torso orientation is the quaternion of the body named ``torso`` (MyoLegs); the
+    MS-Human-700 Legs model has no torso joint (its upper body is one rigid part), so its
+    ``sternum`` body, rigid with the upper body, stands for the torso.
     """
 
     reward_terms = (
@@ -261,7 +271,8 @@ class WalkEnv(MuscleEnv):
         self._forward = forward / np.linalg.norm(forward)
         self._lateral = np.cross([0.0, 0.0, 1.0], self._forward)
         self._heading_frame = np.stack([self._forward, self._lateral])  # (2, 3): world -> (f, l)
-        self._standing_qpos = standing_qpos(model, body.root_height_qpos)
+        self._standing_qpos = standing_qpos(model, body.root_height_qpos, STANDING_CLEARANCE)
+        self._ground = ground.ground_geoms(model)
         self._root_quat0 = np.zeros(4)
         self._forward_in_root = np.zeros(3)
         self._com_velocity = np.zeros(2)
@@ -393,11 +404,15 @@ class WalkEnv(MuscleEnv):
             self._upload_heightfield()
         qpos = self._standing_qpos.copy()
         if self.terrain != "flat":
+            # Start above the highest terrain near the start; stand_on_ground lowers it below.
             qpos[self.body.root_height_qpos] += max(terrain_module.height_at(self._heights, 0.0, 0.0, radius=0.4), 0.0)
         joint_qpos = self._non_root_qpos(model)
         qpos[joint_qpos] += self.np_random.uniform(-self.reset_noise_scale, self.reset_noise_scale, joint_qpos.size)
         satisfy_joint_couplings(model, qpos)
         data.qpos[:] = qpos
+        if self.terrain != "flat":
+            # The feet on the terrain under them (2 mm above its highest point below the body).
+            ground.stand_on_ground(model, data, self.body.root_height_qpos, self._ground, STANDING_CLEARANCE)
         data.qvel[:] = 0.0
         if self.initial_forward_velocity:
             data.qvel[:] = self.initial_forward_velocity * self._root_forward_push
