@@ -76,6 +76,8 @@ class DynSynAgent(Agent):
             "groups": groups,
             "weight_scale": float(self.config["weight_scale"]),
             "weight_log_std": float(self.config["weight_log_std"]),
+            # Older configs (checkpoints written before the key existed) mean the upstream head.
+            "weight_network": str(self.config.get("weight_network", "shared")),
         }
 
     def current_weight_bound(self, step: int | None = None) -> float:

@@ -1,11 +1,14 @@
 # DynSyn-SAC: the SAC settings of sac.yaml plus the dynamical-synergy parameters of Tables A.3/A.4.
 # c(t) = min(max(k_D (t - a_D), 0), kappa): the bound on the correction weights grows linearly
-# from 0 at t = a_D (REFERENCE.md section 7; the paper's "k_D t + a_D" is a typo).
+# from 0 at t = a_D (docs/decisions.md, "Agents": the paper's "k_D t + a_D" is a typo).
 default:
   weight_start: 1000000          # a_D
   weight_rate: 5.0e-8            # k_D: c reaches kappa = 0.1 at t = a_D + kappa / k_D = 3e6
   weight_scale: 0.1              # kappa, hard-coded in DS; weight = 1 + clip(kappa tanh(w), -c, c)
   weight_log_std: 0.5            # fixed, state-independent log std of the weight head (DS)
+  # shared: the weight head is a linear layer on the actor's trunk, as the upstream code whose
+  # results the paper reports; separate: its own MLP, as Figure 4 draws it (docs/decisions.md).
+  weight_network: shared
   groups: null                   # list of lists of muscle indices, or a generated JSON's path; null = shipped file
 envs:
   FullBodyGait:
