@@ -12,8 +12,8 @@ needs neither torch nor stable-baselines3 (matplotlib only for :func:`render`).
 
 Command line::
 
-    python -m musclebench.leaderboard validate [PATH ...]    # boards or single result files
-    python -m musclebench.leaderboard submit RESULT.yaml     # validate, merge into its board
+    python -m musclebench.leaderboard validate [PATH ...]    # boards, result entries, lists of entries
+    python -m musclebench.leaderboard submit RESULT.yaml     # validate, merge into the boards, all or nothing
     python -m musclebench.leaderboard render                 # docs/leaderboards.md + figures
     python -m musclebench.leaderboard init                   # one empty board per registry id
 
@@ -48,6 +48,12 @@ notes                   optional free text (e.g. "harness smoke budget, not a pa
 
 Two entries are the same result (a duplicate) when their :func:`entry_identity` agrees:
 ``(agent, agent_config_hash, env, steps, sorted seeds, git_commit)``.
+
+Files are read within limits (:data:`MAX_FILE_BYTES`, :data:`MAX_NODES` after alias expansion,
+:data:`MAX_DEPTH`, scalar lengths, number magnitudes) and every failure is one line naming the
+file, the entry (numbered from 1 in file order) and the field; agent names, hashes, commits and
+versions are restricted to safe character sets, free text to printable characters, and what is
+rendered is escaped. The trust model of the whole project is in ``docs/trust.md``.
 """
 from __future__ import annotations
 
@@ -57,9 +63,13 @@ import datetime as _dt
 import hashlib
 import math
 import os
+import re
 import sys
 import tempfile
-from collections.abc import Iterable, Mapping, Sequence
+import time
+import unicodedata
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+import contextlib
 from pathlib import Path
 from typing import Any
 
@@ -155,8 +165,8 @@ class Problem:
         if self.entry is not None:
             parts.append(self.entry)
         if self.field is not None:
-            parts.append(f"field {self.field!r}")
-        return ": ".join(parts) + f": {self.message}"
+            parts.append(f"field {_short(self.field, 80)!r}")
+        return _single_line(": ".join(parts) + f": {self.message}")
 
 
 class ValidationError(ValueError):
@@ -170,26 +180,175 @@ class ValidationError(ValueError):
 # ---------------------------------------------------------------------------------- YAML
 
 
+# Limits of what a leaderboard file may be. A board of a few dozen full entries (each with its
+# agent config and a curve of a hundred points) is well inside them; every hostile input
+# (billion laughs, deep nesting, megabytes of text, thousands of digits) is refused in a fraction
+# of a second, before anything is built from it.
+MAX_FILE_BYTES = 1 << 20
+MAX_NODES = 50_000  # YAML nodes after alias expansion (a full entry with a 100-point curve: ~900)
+MAX_DEPTH = 32
+MAX_INT_CHARS = 20  # 2**63 has 19 digits
+MAX_FLOAT_CHARS = 40
+MAX_SCALAR_CHARS = 10_000
+MAX_NOTES_CHARS = 2_000
+MAX_STRING_CHARS = 1_000  # any other string of an entry
+MAX_ABS_NUMBER = 1e15  # any number of an entry
+MAX_STEPS = 10**12
+
+_INT_TAG = "tag:yaml.org,2002:int"
+_FLOAT_TAG = "tag:yaml.org,2002:float"
+_TIMESTAMP_TAG = "tag:yaml.org,2002:timestamp"
+
+
+class _LimitExceeded(Exception):
+    def __init__(self, labels: Sequence[Any], message: str, mark: Any = None):
+        self.labels = tuple(labels)
+        line = f" (line {mark.line + 1})" if mark is not None else ""
+        super().__init__(message + line)
+
+
+class _BoundedComposer(yaml.composer.Composer):
+    """PyYAML's composer counting as it goes: nodes after alias expansion, nesting depth, and
+    the length of every scalar, each checked before the next event is read."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._expanded = 0
+        self._anchor_sizes: dict[str, int] = {}
+        self._labels: list[Any] = []
+
+    def _count(self, n: int, mark: Any) -> None:
+        self._expanded += n
+        if self._expanded > MAX_NODES:
+            raise _LimitExceeded(self._labels, f"more than {MAX_NODES:,} YAML nodes once aliases are "
+                                 "expanded (an alias bomb, or far too much data)", mark)
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            node = super().compose_node(parent, index)
+            self._count(self._anchor_sizes.get(event.anchor, 1), event.start_mark)
+            return node
+        event = self.peek_event()
+        if isinstance(index, yaml.ScalarNode):
+            label: Any = _short(str(index.value), 40)
+        elif isinstance(index, int) and not isinstance(index, bool):
+            label = index
+        else:
+            label = None  # a mapping key, or the document
+        if label is not None:
+            self._labels.append(label)
+        if len(self._labels) > MAX_DEPTH:
+            raise _LimitExceeded(self._labels[:MAX_DEPTH], f"nested deeper than {MAX_DEPTH} levels",
+                                 event.start_mark)
+        start = self._expanded
+        node = super().compose_node(parent, index)
+        self._count(1, event.start_mark)
+        if event.anchor is not None:
+            self._anchor_sizes[event.anchor] = self._expanded - start
+        if isinstance(node, yaml.ScalarNode):
+            self._check_scalar(node)
+        if label is not None:
+            self._labels.pop()
+        return node
+
+    def _check_scalar(self, node: Any) -> None:
+        value, tag = node.value, node.tag
+        limit = {_INT_TAG: MAX_INT_CHARS, _FLOAT_TAG: MAX_FLOAT_CHARS}.get(tag, MAX_SCALAR_CHARS)
+        if len(value) > limit:
+            kind = {_INT_TAG: "an integer", _FLOAT_TAG: "a number"}.get(tag, "a text")
+            raise _LimitExceeded(self._labels, f"{kind} of {len(value):,} characters (at most {limit:,})",
+                                 node.start_mark)
+        if tag == _TIMESTAMP_TAG:
+            try:
+                yaml.constructor.SafeConstructor.construct_yaml_timestamp(self, node)
+            except (ValueError, OverflowError) as exc:
+                raise _LimitExceeded(self._labels, f"not a valid date: {_short(value)} ({exc})",
+                                     node.start_mark) from None
+
+
+if getattr(yaml, "__with_libyaml__", False):
+    from yaml._yaml import CParser as _Parser  # events from libyaml, composed in Python
+
+    class _BoundedLoader(_BoundedComposer, _Parser, yaml.constructor.SafeConstructor, yaml.resolver.Resolver):
+        def __init__(self, stream: str) -> None:
+            _Parser.__init__(self, stream)
+            _BoundedComposer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+else:  # pragma: no cover - PyYAML without libyaml
+    class _BoundedLoader(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser,  # type: ignore[no-redef]
+                         _BoundedComposer, yaml.constructor.SafeConstructor, yaml.resolver.Resolver):
+        def __init__(self, stream: str) -> None:
+            yaml.reader.Reader.__init__(self, stream)
+            yaml.scanner.Scanner.__init__(self)
+            yaml.parser.Parser.__init__(self)
+            _BoundedComposer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+
+
+def _where(labels: Sequence[Any]) -> tuple[str | None, str | None]:
+    """(entry, field) of a position inside a board, a list of entries or a single entry."""
+    labels = list(labels)
+    entry = None
+    if labels[:1] == ["entries"] and len(labels) > 1 and isinstance(labels[1], int):
+        entry, labels = f"entry {labels[1] + 1}", labels[2:]
+    elif labels and isinstance(labels[0], int):
+        entry, labels = f"entry {labels[0] + 1}", labels[1:]
+    return entry, _field_path(labels) or None
+
+
+def _field_path(labels: Sequence[Any]) -> str:
+    text = ""
+    for label in labels:
+        text += f"[{label}]" if isinstance(label, int) else (f".{label}" if text else str(label))
+    return text
+
+
 def load_yaml(path: str | os.PathLike[str]) -> Any:
-    """Parse a file with ``yaml.safe_load``: no Python object tags are ever constructed."""
+    """Parse a file with PyYAML's safe constructor, within the limits above.
+
+    No Python object tags are ever constructed; a file over :data:`MAX_FILE_BYTES`, an alias
+    expansion over :data:`MAX_NODES` nodes, nesting deeper than :data:`MAX_DEPTH`, an integer
+    of more than :data:`MAX_INT_CHARS` characters, an overlong text or an invalid date is
+    refused with one :class:`Problem` naming the file, the entry and the field.
+    """
     path = Path(path)
+
+    def refuse(message: str, entry: str | None = None, field: str | None = None) -> ValidationError:
+        return ValidationError([Problem(str(path), entry, field, message)])
+
     try:
-        text = path.read_text(encoding="utf-8")
+        with open(path, "rb") as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
+        if len(raw) > MAX_FILE_BYTES:
+            raise refuse(f"larger than {MAX_FILE_BYTES:,} bytes, the limit of a leaderboard file")
+        text = raw.decode("utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        raise ValidationError([Problem(str(path), None, None, f"cannot read: {exc}")]) from exc
+        raise refuse(f"cannot read: {_one_line(exc)}") from exc
+    loader = _BoundedLoader(text)
     try:
-        return yaml.safe_load(text)
+        return loader.get_single_data()
+    except _LimitExceeded as exc:
+        entry, field = _where(exc.labels)
+        raise refuse(str(exc), entry, field) from None
     except yaml.constructor.ConstructorError as exc:
-        raise ValidationError(
-            [Problem(str(path), None, None, f"not plain YAML (tags such as !!python/object "
-                                            f"are refused): {_one_line(exc)}")]
-        ) from exc
+        raise refuse(f"not plain YAML (tags such as !!python/object are refused): {_one_line(exc)}") from exc
     except yaml.YAMLError as exc:
-        raise ValidationError([Problem(str(path), None, None, f"not valid YAML: {_one_line(exc)}")]) from exc
+        raise refuse(f"not valid YAML: {_one_line(exc)}") from exc
+    except (ValueError, OverflowError, TypeError, RecursionError) as exc:  # constructor edge cases
+        raise refuse(f"not valid YAML: {type(exc).__name__}: {_one_line(exc)}") from exc
+    finally:
+        loader.dispose()
+
+
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml's emitter writes the same text, faster
 
 
 def dump_yaml(data: Any) -> str:
-    return yaml.safe_dump(_plain(data), sort_keys=False, default_flow_style=None, width=100)
+    return yaml.dump(_plain(data), Dumper=_DUMPER, sort_keys=False, default_flow_style=None, width=100,
+                     allow_unicode=False)
 
 
 def write_yaml_atomic(path: str | os.PathLike[str], data: Any) -> Path:
@@ -235,7 +394,16 @@ def _plain(value: Any) -> Any:
 
 
 def _one_line(exc: BaseException) -> str:
-    return " ".join(str(exc).split())
+    return _short(" ".join(str(exc).split()), 300)
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    text = value if isinstance(value, str) else repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _single_line(text: str) -> str:
+    return "".join(ch if ch.isprintable() else ch.encode("unicode_escape").decode("ascii") for ch in text)
 
 
 # ---------------------------------------------------------------------------- validation
@@ -264,10 +432,52 @@ def _canonical_env(env: Any) -> Any:
 
 
 def describe_entry(entry: Any, index: int | None) -> str:
+    """``entry N (agent=..., env=..., steps=...)``; ``index`` counts from 1 in file order."""
     where = "entry" if index is None else f"entry {index}"
     if isinstance(entry, Mapping):
-        return f"{where} (agent={entry.get('agent')!r}, env={entry.get('env')!r}, steps={entry.get('steps')!r})"
+        return (f"{where} (agent={_short(entry.get('agent'), 40)}, env={_short(entry.get('env'), 60)}, "
+                f"steps={_short(entry.get('steps'), 24)})")
     return where
+
+
+# Names that end up in tables, file names and shell commands: a conservative character set.
+_SAFE_PATTERNS: dict[str, tuple[re.Pattern[str], str]] = {
+    "agent": (re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,63}"),
+              "1-64 characters from A-Z a-z 0-9 _ . + -, starting with a letter or digit"),
+    "agent_config_hash": (re.compile(r"[0-9a-f]{12}"), "12 lowercase hex characters"),
+    "git_commit": (re.compile(r"[0-9a-f]{7,40}|unknown"), "7-40 lowercase hex characters, or 'unknown'"),
+    "musclebench_version": (re.compile(r"[0-9A-Za-z][0-9A-Za-z.+!_-]{0,63}"),
+                            "a version such as 0.1.0 (1-64 of 0-9 A-Z a-z . + ! _ -)"),
+}
+
+
+def _text_problem(text: str, limit: int) -> str | None:
+    if len(text) > limit:
+        return f"is {len(text):,} characters long (at most {limit:,})"
+    bad = next((ch for ch in text if not ch.isprintable() or unicodedata.category(ch) in ("Cf", "Zl", "Zp")), None)
+    if bad is not None:
+        return f"holds the control character {bad!r} (newlines and other control characters are refused)"
+    return None
+
+
+def _bounds(value: Any, prefix: str) -> Iterator[tuple[str, str]]:
+    """(field path, message) for every overlong or unsafe text and out-of-range number inside."""
+    stack = [(prefix, value)]
+    while stack:
+        where, item = stack.pop()
+        if isinstance(item, Mapping):
+            for key, sub in item.items():
+                if isinstance(key, str) and (message := _text_problem(key, 100)):
+                    yield where or "<key>", f"a key {message}"
+                stack.append((f"{where}.{key}" if where else str(key), sub))
+        elif isinstance(item, list):
+            stack.extend((f"{where}[{i}]", sub) for i, sub in enumerate(item))
+        elif isinstance(item, str):
+            limit = MAX_NOTES_CHARS if where == "notes" else MAX_STRING_CHARS
+            if message := _text_problem(item, limit):
+                yield where, message
+        elif _is_number(item) and math.isfinite(item) and abs(item) > MAX_ABS_NUMBER:
+            yield where, f"must be at most {MAX_ABS_NUMBER:.0e} in magnitude, got {_short(item, 30)}"
 
 
 def _is_int(value: Any) -> bool:
@@ -313,14 +523,19 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
         ok = isinstance(value, field.types) and not (isinstance(value, bool) and bool not in field.types)
         if not ok:
             expected = " or ".join(t.__name__ for t in field.types)
-            problems.append(problem(field.name, f"must be {expected}, got {type(value).__name__} ({value!r:.60})"))
+            problems.append(problem(field.name, f"must be {expected}, got {type(value).__name__} ({_short(value)})"))
     for key in entry:
         if key not in _FIELD_BY_NAME:
             problems.append(problem(str(key), "unknown field"))
     for field_path, value in _non_finite(dict(entry), ""):
         problems.append(problem(field_path, f"must be a finite number, got {value}"))
+    for field_path, message in _bounds(dict(entry), ""):
+        problems.append(problem(field_path, message))
     if problems:
         return problems
+    for name, (pattern, rule) in _SAFE_PATTERNS.items():
+        if not pattern.fullmatch(entry[name]):
+            problems.append(problem(name, f"must be {rule}, got {_short(entry[name])}"))
 
     if entry["schema_version"] != SCHEMA_VERSION:
         problems.append(problem("schema_version", f"must be {SCHEMA_VERSION}, got {entry['schema_version']}"))
@@ -331,18 +546,18 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
         canonical = None
     if canonical is not None and env is not None and canonical != _canonical_env(env):
         problems.append(problem("env", f"is {entry['env']!r}, but the board is for {env!r}"))
-    if entry["steps"] <= 0:
-        problems.append(problem("steps", f"must be positive, got {entry['steps']}"))
+    if not 0 < entry["steps"] <= MAX_STEPS:
+        problems.append(problem("steps", f"must be positive and at most {MAX_STEPS:.0e}, got {entry['steps']}"))
     seeds = entry["seeds"]
     if not seeds:
         problems.append(problem("seeds", "must list at least one seed"))
     elif not all(_is_int(s) for s in seeds):
-        problems.append(problem("seeds", f"must be integers, got {seeds!r}"))
+        problems.append(problem("seeds", f"must be integers, got {_short(seeds, 80)}"))
     elif len(set(seeds)) != len(seeds):
-        problems.append(problem("seeds", f"repeats a seed: {seeds!r}"))
+        problems.append(problem("seeds", f"repeats a seed: {_short(seeds, 80)}"))
     returns = entry["final_returns"]
     if not all(_is_number(r) for r in returns):
-        problems.append(problem("final_returns", f"must be numbers, got {returns!r:.80}"))
+        problems.append(problem("final_returns", f"must be numbers, got {_short(returns, 80)}"))
     elif len(returns) != len(seeds):
         problems.append(problem("final_returns", f"has {len(returns)} values for {len(seeds)} seeds"))
     elif returns:
@@ -358,10 +573,10 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
     protocol = entry["protocol"]
     for key in _PROTOCOL_INTS:
         if not _is_int(protocol.get(key)) or protocol[key] <= 0:
-            problems.append(problem(f"protocol.{key}", f"must be a positive integer, got {protocol.get(key)!r}"))
+            problems.append(problem(f"protocol.{key}", f"must be a positive integer, got {_short(protocol.get(key))}"))
     eval_seeds = protocol.get("eval_seeds")
     if not isinstance(eval_seeds, list) or not eval_seeds or not all(_is_int(s) for s in eval_seeds):
-        problems.append(problem("protocol.eval_seeds", f"must be a non-empty list of integers, got {eval_seeds!r}"))
+        problems.append(problem("protocol.eval_seeds", f"must be a non-empty list of integers, got {_short(eval_seeds, 80)}"))
     for key in ("steps_per_second", "wall_seconds"):
         if entry[key] <= 0:
             problems.append(problem(key, f"must be positive, got {entry[key]}"))
@@ -369,9 +584,10 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
         try:
             _dt.datetime.fromisoformat(entry["date"])
         except ValueError:
-            problems.append(problem("date", f"must be an ISO 8601 date, got {entry['date']!r}"))
-    if not entry["agent"] or not entry["git_commit"]:
-        problems.append(problem("agent" if not entry["agent"] else "git_commit", "must not be empty"))
+            problems.append(problem("date", f"must be an ISO 8601 date, got {_short(entry['date'])}"))
+    n_envs = protocol.get("n_envs")
+    if n_envs is not None and (not _is_int(n_envs) or n_envs <= 0):
+        problems.append(problem("protocol.n_envs", f"must be a positive integer or null, got {_short(n_envs)}"))
     return problems
 
 
@@ -383,17 +599,17 @@ def _validate_curve(curve: list, problem) -> list[Problem]:
     for i, point in enumerate(curve):
         name = f"curve[{i}]"
         if not isinstance(point, Mapping) or set(point) < {"step", "mean", "std"}:
-            problems.append(problem(name, f"must be a mapping with step, mean, std, got {point!r:.80}"))
+            problems.append(problem(name, f"must be a mapping with step, mean, std, got {_short(point, 80)}"))
             continue
         if not _is_int(point["step"]) or point["step"] < 0:
-            problems.append(problem(f"{name}.step", f"must be a non-negative integer, got {point['step']!r}"))
+            problems.append(problem(f"{name}.step", f"must be a non-negative integer, got {_short(point['step'])}"))
         elif point["step"] <= previous:
             problems.append(problem(f"{name}.step", f"must increase, got {point['step']} after {previous}"))
         else:
             previous = point["step"]
         for key in ("mean", "std"):
             if not _is_number(point[key]):
-                problems.append(problem(f"{name}.{key}", f"must be a number, got {point[key]!r}"))
+                problems.append(problem(f"{name}.{key}", f"must be a number, got {_short(point[key])}"))
     return problems
 
 
@@ -406,7 +622,7 @@ def _entries_of(data: Any, path: str) -> tuple[str | None, list[Any], list[Probl
             problems.append(Problem(path, None, ", ".join(sorted(map(str, extra))), "unknown board key"))
         env = data.get("env")
         if not isinstance(env, str):
-            problems.append(Problem(path, None, "env", f"a board must name its env id, got {env!r}"))
+            problems.append(Problem(path, None, "env", f"a board must name its env id, got {_short(env)}"))
             env = None
         else:
             try:
@@ -426,12 +642,20 @@ def _entries_of(data: Any, path: str) -> tuple[str | None, list[Any], list[Probl
             entries = []
         return env, list(entries), problems
     if data is None:
-        return None, [], [Problem(path, None, None, "empty file (expected a board or a result entry)")]
+        return None, [], [Problem(path, None, None, "empty file (expected a board, a result entry or a list of entries)")]
+    if isinstance(data, list):  # several result entries, as submit accepts them
+        if not data:
+            return None, [], [Problem(path, None, None, "empty list (expected at least one result entry)")]
+        return None, data, []
     return None, [data], []
 
 
 def validate_paths(paths: Sequence[str | os.PathLike[str]]) -> list[Problem]:
-    """Every problem in the given boards or result files, duplicates across all of them included."""
+    """Every problem in the given boards or result files, duplicates across all of them included.
+
+    A file may be a board (``{env, entries}``), one result entry, or a list of result entries
+    (what :func:`submit` accepts). Entries are numbered from 1 in file order.
+    """
     problems: list[Problem] = []
     seen: dict[tuple, str] = {}
     for raw in paths:
@@ -441,20 +665,26 @@ def validate_paths(paths: Sequence[str | os.PathLike[str]]) -> list[Problem]:
         except ValidationError as exc:
             problems += exc.problems
             continue
-        env, entries, board_problems = _entries_of(data, path)
-        problems += board_problems
-        for index, entry in enumerate(entries):
-            entry_problems = validate_entry(entry, path=path, index=index if env is not None or len(entries) > 1 else None, env=env)
-            problems += entry_problems
-            if entry_problems:
-                continue
-            identity = entry_identity(entry)
-            where = describe_entry(entry, index)
-            if identity in seen:
-                problems.append(Problem(path, where, None, f"duplicate of {seen[identity]} (same agent, "
-                                        "agent_config_hash, env, steps, seeds and git_commit)"))
-            else:
-                seen[identity] = f"{path}: {where}"
+        problems += _check_entries(data, path, seen)
+    return problems
+
+
+def _check_entries(data: Any, path: str, seen: dict[tuple, str]) -> list[Problem]:
+    """Problems of one parsed file; records the identities of its valid entries in ``seen``."""
+    env, entries, problems = _entries_of(data, path)
+    numbered = env is not None or isinstance(data, list)
+    for index, entry in enumerate(entries, 1):
+        entry_problems = validate_entry(entry, path=path, index=index if numbered else None, env=env)
+        problems += entry_problems
+        if entry_problems:
+            continue
+        identity = entry_identity(entry)
+        where = describe_entry(entry, index if numbered else None)
+        if identity in seen:
+            problems.append(Problem(path, where, None, f"duplicate of {seen[identity]} (same agent, "
+                                    "agent_config_hash, env, steps, seeds and git_commit)"))
+        else:
+            seen[identity] = f"{path}: {where}"
     return problems
 
 
@@ -480,50 +710,122 @@ def init_boards(boards_dir: str | os.PathLike[str] | None = None) -> list[Path]:
     return created
 
 
-def _load_board(path: Path, env_id: str) -> dict[str, Any]:
+LOCK_NAME = ".submit.lock"
+_LOCK_TIMEOUT_S = 120.0  # filelock fallback only
+
+
+@contextlib.contextmanager
+def _boards_lock(boards_dir: Path) -> Iterator[None]:
+    """Exclusive lock over every board of a folder, on a lock file that is never deleted.
+
+    Deleting a lock file after release lets a waiting process lock the old, unlinked file while
+    a newcomer locks a fresh one: both then rewrite the board and one update is lost. The file
+    ``<boards>/.submit.lock`` stays (it is empty and git-ignored).
+    """
+    boards_dir.mkdir(parents=True, exist_ok=True)
+    lock_path = boards_dir / LOCK_NAME
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows: filelock's msvcrt lock, also never deleted here
+        from filelock import FileLock
+
+        with FileLock(str(lock_path), timeout=_LOCK_TIMEOUT_S):
+            yield
+        return
+    fd = os.open(lock_path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        # Blocking: the holder only reads, checks and rewrites boards, a bounded amount of work
+        # (every file is at most MAX_FILE_BYTES), and the kernel wakes the next waiter at once.
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+    finally:
+        os.close(fd)
+
+
+def _read_board(path: Path, env_id: str) -> tuple[dict[str, Any], list[Problem]]:
+    """A board as ``{env, entries}`` (empty when the file does not exist) and its problems."""
     if not path.exists():
-        return {"env": env_id, "entries": []}
-    problems = validate_paths([path])
+        return {"env": env_id, "entries": []}, []
+    try:
+        data = load_yaml(path)
+    except ValidationError as exc:
+        return {}, list(exc.problems)
+    problems = _check_entries(data, str(path), {})
+    if not problems and not (isinstance(data, Mapping) and "entries" in data):
+        problems.append(Problem(str(path), None, None, "is not a board (expected a mapping with env and entries)"))
     if problems:
-        raise ValidationError(problems)
-    data = load_yaml(path)
-    return {"env": data["env"], "entries": list(data.get("entries") or [])}
+        return {}, problems
+    return {"env": data["env"], "entries": list(data.get("entries") or [])}, []
 
 
 def submit(result_path: str | os.PathLike[str], boards_dir: str | os.PathLike[str] | None = None) -> Path:
-    """Validate a result file (one entry or a list of entries) and merge it into its board(s).
+    """Validate a result file and merge its entries into their boards, all or nothing.
+
+    The file may hold one entry, a list of entries, or a board (what ``validate`` accepts).
+    Every entry is validated and checked against the current boards before anything is
+    written; then each board is written to a temporary file and all are moved into place, while
+    one lock on the boards folder keeps concurrent submits from losing each other's entries.
+
+    Returns:
+        The board of the last entry.
 
     Raises:
-        ValidationError: the result or the board is invalid, or an entry is already there.
+        ValidationError: an entry is invalid, repeats another, is already on its board, or a
+            board it goes to is invalid. No board is changed then.
     """
-    from filelock import FileLock
-
     result_path = str(result_path)
+    boards_dir = Path(boards_dir or default_boards_dir())
     data = load_yaml(result_path)
-    entries = data if isinstance(data, list) else [data]
-    problems = []
-    for index, entry in enumerate(entries):
-        problems += validate_entry(entry, path=result_path, index=index if len(entries) > 1 else None)
+    seen: dict[tuple, str] = {}
+    problems = _check_entries(data, result_path, seen)
     if problems:
         raise ValidationError(problems)
-    written = None
-    for entry in entries:
+    _, entries, _ = _entries_of(data, result_path)
+    numbered = len(entries) > 1
+    by_board: dict[Path, tuple[str, list[tuple[int, dict[str, Any]]]]] = {}
+    for index, entry in enumerate(entries, 1):
         env_id = registry.get(entry["env"]).id
         path = board_path(env_id, boards_dir)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with FileLock(str(path) + ".lock"):
-            board = _load_board(path, env_id)
-            identity = entry_identity(entry)
-            for index, existing in enumerate(board["entries"]):
-                if entry_identity(existing) == identity:
-                    raise ValidationError([Problem(result_path, describe_entry(entry, None), None,
-                                                   f"already on the board {path} as entry {index}")])
-            board["entries"].append(dict(entry, env=env_id))
-            write_yaml_atomic(path, board)
-        Path(str(path) + ".lock").unlink(missing_ok=True)
-        written = path
-    assert written is not None
-    return written
+        by_board.setdefault(path, (env_id, []))[1].append((index, dict(entry, env=env_id)))
+    with _boards_lock(boards_dir):
+        updated: dict[Path, dict[str, Any]] = {}
+        for path, (env_id, new) in by_board.items():
+            board, board_problems = _read_board(path, env_id)
+            problems += board_problems
+            if board_problems:
+                continue
+            on_board = {entry_identity(e): i for i, e in enumerate(board["entries"], 1)}
+            for index, entry in new:
+                if entry_identity(entry) in on_board:
+                    problems.append(Problem(result_path, describe_entry(entry, index if numbered else None), None,
+                                            f"already on the board {path} as entry {on_board[entry_identity(entry)]}"))
+            board["entries"] += [entry for _, entry in new]
+            updated[path] = board
+        if problems:
+            raise ValidationError(problems)
+        _replace_all({path: dump_yaml(board) for path, board in updated.items()})
+    return list(by_board)[-1]
+
+
+def _replace_all(texts: Mapping[Path, str]) -> None:
+    """Write every file beside its target first, then move them all into place."""
+    staged: list[tuple[str, Path]] = []
+    try:
+        for path, text in texts.items():
+            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+            staged.append((tmp, path))
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                fh.write(text)
+                fh.flush()
+                os.fsync(fh.fileno())
+        for tmp, path in staged:
+            os.replace(tmp, path)
+    finally:
+        for tmp, _ in staged:
+            Path(tmp).unlink(missing_ok=True)
 
 
 # -------------------------------------------------------------------------------- render
@@ -596,6 +898,17 @@ def _sorted_entries(entries: Sequence[Mapping[str, Any]]) -> list[Mapping[str, A
     return sorted(entries, key=lambda e: (-e["mean"], -e["steps"], str(e["date"])))
 
 
+def _md(value: Any) -> str:
+    """Text safe inside a Markdown table cell: no HTML, no cell breaks, no line breaks.
+
+    Validation already restricts agent names to a safe set and refuses control characters in
+    free text; this is the second line of defence for whatever reaches the page.
+    """
+    text = " ".join(_single_line(str(value)).split())
+    text = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    return re.sub(r"([\\`*_\[\]|#])", r"\\\1", text)
+
+
 def render(boards_dir: str | os.PathLike[str] | None = None,
            docs_dir: str | os.PathLike[str] | None = None) -> Path:
     """Write ``docs/leaderboards.md`` (a table per env, best mean first) and one curve figure
@@ -641,11 +954,11 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
             protocol = e["protocol"]
             commit = str(e["git_commit"])[:10] + ("+dirty" if e.get("git_dirty") else "")
             lines.append(
-                f"| {rank} | {e['agent']} | {e['mean']:.2f} ± {e['std']:.2f} | {e['steps']:,} | "
+                f"| {rank} | {_md(e['agent'])} | {e['mean']:.2f} ± {e['std']:.2f} | {e['steps']:,} | "
                 f"{len(e['seeds'])} ({', '.join(map(str, e['seeds']))}) | {protocol['eval_episodes']} | "
-                f"{protocol.get('n_envs', '')} | {str(e['date'])[:10]} | `{commit}` | `{e['agent_config_hash']}` |"
+                f"{_md(protocol.get('n_envs', ''))} | {_md(str(e['date'])[:10])} | `{_md(commit)}` | `{_md(e['agent_config_hash'])}` |"
             )
-        notes = [f"{rank}. {e['notes']}" for rank, e in enumerate(ranked, 1) if e.get("notes")]
+        notes = [f"{rank}. {_md(e['notes'])}" for rank, e in enumerate(ranked, 1) if e.get("notes")]
         if notes:
             lines += ["", "Notes: " + " ".join(notes)]
         figure = figures / f"{entry.name}.png"

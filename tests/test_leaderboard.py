@@ -113,7 +113,9 @@ def test_malformed_entries_name_file_entry_and_field(tmp_path, changes, field, m
     text = "\n".join(map(str, problems))
     assert f"field {field!r}" in text and message in text
     assert all(p.path == str(path) for p in problems)
-    assert any(p.entry and p.entry.startswith("entry 1 ") for p in problems)  # the bad one, not entry 0
+    # entries are numbered from 1 in file order: the bad one is the second
+    assert any(p.entry and p.entry.startswith("entry 2 ") for p in problems)
+    assert not any(p.entry and p.entry.startswith("entry 1 ") for p in problems)
 
 
 @pytest.mark.parametrize("field", [f.name for f in leaderboard.FIELDS if f.required])

@@ -1,0 +1,280 @@
+"""Leaderboards under hostile and concurrent input (issue 13, "Trust"; docs/trust.md).
+
+Every hostile file is refused by ``validate`` and by ``submit`` with one line naming the file
+(and the entry and field where the parser got that far), in well under a second, and leaves
+the board as it was.
+"""
+from __future__ import annotations
+
+import multiprocessing
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from musclebench import leaderboard, registry
+
+ENV = "musclebench/MyoLegsWalk-v0"
+TIME_LIMIT_S = 1.0
+
+
+def make_entry(**changes):
+    entry = {
+        "schema_version": leaderboard.SCHEMA_VERSION,
+        "agent": "sac",
+        "agent_config_hash": "0123456789ab",
+        "env": ENV,
+        "musclebench_version": "0.1.0",
+        "git_commit": "f" * 40,
+        "steps": 2000,
+        "seeds": [0, 1],
+        "final_returns": [10.0, 14.0],
+        "mean": 12.0,
+        "std": 2.0,
+        "curve": [{"step": 2000, "mean": 12.0, "std": 2.0}],
+        "protocol": {"eval_every": 1000, "eval_episodes": 2, "eval_seeds": [10000, 10001]},
+        "steps_per_second": 120.5,
+        "wall_seconds": 33.0,
+        "hardware": {"cpu": "test cpu"},
+        "date": "2026-01-02T03:04:05+00:00",
+        "assets": {"model": "myolegs"},
+    }
+    entry.update(changes)
+    return entry
+
+
+def dump(data) -> str:
+    return yaml.safe_dump(data, sort_keys=False)
+
+
+def second_entry_board(hostile_entry_yaml: str) -> str:
+    """A board whose entry 1 is valid and whose entry 2 is the given YAML (indented in)."""
+    body = "\n".join("    " + line for line in hostile_entry_yaml.splitlines())
+    first = "\n".join("    " + line for line in dump(make_entry(agent="good")).splitlines())
+    return f"env: {ENV}\nentries:\n  -\n{first}\n  -\n{body}\n"
+
+
+def billion_laughs() -> str:
+    levels = ['l0: &l0 ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]']
+    for i in range(1, 10):
+        levels.append(f"l{i}: &l{i} [" + ", ".join([f"*l{i - 1}"] * 9) + "]")
+    text = dump(make_entry()).replace("agent_config_hash:", "agent_config:\n  "
+                                      + "\n  ".join(levels) + "\nagent_config_hash:")
+    return second_entry_board(text)
+
+
+def deep_nesting() -> str:
+    depth = 500
+    text = dump(make_entry()).replace("hardware:\n  cpu: test cpu", "hardware: " + "{a: " * depth + "1" + "}" * depth)
+    return second_entry_board(text)
+
+
+def replaced(old: str, new: str) -> str:
+    text = dump(make_entry())
+    assert old in text
+    return second_entry_board(text.replace(old, new, 1))
+
+
+HOSTILE = {
+    # name: (file text, entry, field, words of the message)
+    "billion laughs": (billion_laughs, "entry 2", "agent_config.l", "aliases"),
+    "invalid date": (lambda: replaced("date: '2026-01-02T03:04:05+00:00'", "date: 2026-13-45"),
+                     "entry 2", "date", "not a valid date"),
+    "deep nesting": (deep_nesting, "entry 2", "hardware.a", "nested deeper"),
+    "5000-digit integer": (lambda: replaced("eval_every: 1000", "eval_every: " + "9" * 5000),
+                           "entry 2", "protocol.eval_every", "integer of 5,000 characters"),
+    "huge integers in final_returns": (
+        lambda: replaced("- 10.0\n- 14.0", "- " + "9" * 400 + "\n- " + "8" * 300),
+        "entry 2", "final_returns[0]", "integer of 400 characters"),
+    "20-digit integers in final_returns": (
+        lambda: replaced("- 10.0\n- 14.0", "- 99999999999999999999\n- 1"),
+        "entry 2 ", "final_returns[0]", "magnitude"),
+    "400-digit steps": (lambda: replaced("steps: 2000", "steps: " + "1" * 400),
+                        "entry 2", "steps", "integer of 400 characters"),
+    "notes of 5000 characters": (lambda: second_entry_board(dump(make_entry(notes="n" * 5000))),
+                                 "entry 2 ", "notes", "at most 2,000"),
+    "agent name with |": (lambda: second_entry_board(dump(make_entry(agent="sac | 999 |"))),
+                          "entry 2 ", "agent", "must be 1-64 characters"),
+    "agent name with a newline": (lambda: second_entry_board(dump(make_entry(agent="sac\n| 1 | fake |"))),
+                                  "entry 2 ", "agent", "control character"),
+    "agent name with <script>": (
+        lambda: second_entry_board(dump(make_entry(agent="<script>alert(1)</script>"))),
+        "entry 2 ", "agent", "must be 1-64 characters"),
+    "notes with a newline": (lambda: second_entry_board(dump(make_entry(notes="a\n| x |"))),
+                             "entry 2 ", "notes", "control character"),
+    "python object tag": (lambda: replaced("agent: sac", "agent: !!python/object/apply:os.system ['true']"),
+                          None, None, "!!python/object"),
+}
+
+
+@pytest.mark.parametrize("case", list(HOSTILE))
+def test_hostile_board_is_refused_in_one_line_under_a_second(tmp_path, case, capsys):
+    make_text, entry, field, words = HOSTILE[case]
+    path = tmp_path / "MyoLegsWalk.yaml"
+    path.write_text(make_text())
+    started = time.perf_counter()
+    problems = leaderboard.validate_paths([path])
+    elapsed = time.perf_counter() - started
+    assert elapsed < TIME_LIMIT_S, f"{case}: {elapsed:.2f} s"
+    assert len(problems) == 1, [str(p) for p in problems]
+    line = str(problems[0])
+    assert "\n" not in line and len(line) < 600
+    assert line.startswith(str(path)) and words in line, line
+    if entry is not None:
+        assert problems[0].entry is not None and problems[0].entry.startswith(entry), line
+        assert problems[0].field is not None and problems[0].field.startswith(field), line
+    # the command line says the same, in two lines (the problem, then the count)
+    assert leaderboard.main(["validate", str(path)]) == 1
+    err = capsys.readouterr().err.splitlines()
+    assert err == [line, "1 problem(s) in 1 file(s)"]
+
+
+@pytest.mark.parametrize("case", list(HOSTILE))
+def test_hostile_result_is_refused_by_submit_and_the_board_is_unchanged(tmp_path, case):
+    boards = tmp_path / "leaderboards"
+    leaderboard.init_boards(boards)
+    before = {p.name: p.read_bytes() for p in boards.glob("*.yaml")}
+    result = tmp_path / "result.yaml"
+    result.write_text(HOSTILE[case][0]())
+    started = time.perf_counter()
+    with pytest.raises(leaderboard.ValidationError) as info:
+        leaderboard.submit(result, boards)
+    assert time.perf_counter() - started < TIME_LIMIT_S
+    assert len(info.value.problems) == 1 and "\n" not in str(info.value)
+    assert {p.name: p.read_bytes() for p in boards.glob("*.yaml")} == before
+
+
+def test_a_50_megabyte_file_is_refused_by_its_size_without_reading_it_all(tmp_path):
+    path = tmp_path / "big.yaml"
+    text = dump(make_entry(notes="x"))
+    with open(path, "w") as fh:
+        fh.write(text.replace("notes: x", "notes: '"))
+        chunk = "x" * (1 << 20)
+        for _ in range(50):
+            fh.write(chunk)
+        fh.write("'\n")
+    started = time.perf_counter()
+    problems = leaderboard.validate_paths([path])
+    assert time.perf_counter() - started < TIME_LIMIT_S
+    assert [str(p) for p in problems] == [f"{path}: larger than {leaderboard.MAX_FILE_BYTES:,} bytes, "
+                                          "the limit of a leaderboard file"]
+
+
+def test_worst_case_parse_stays_under_a_second(tmp_path):
+    """A file at the size limit made of the smallest YAML nodes stops at the node limit."""
+    path = tmp_path / "many.yaml"
+    path.write_text("[" + "0," * (leaderboard.MAX_FILE_BYTES // 2 - 2) + "0]")
+    started = time.perf_counter()
+    problems = leaderboard.validate_paths([path])
+    assert time.perf_counter() - started < TIME_LIMIT_S
+    assert len(problems) == 1 and "YAML nodes" in str(problems[0])
+
+
+def test_rendering_escapes_what_reaches_the_page():
+    cell = leaderboard._md("a|b\n<script>alert(1)</script> `x` *y*")
+    assert "|" not in cell.replace("\\|", "") and "\n" not in cell and "<" not in cell and ">" not in cell
+    assert "&lt;script&gt;" in cell and "\\*y\\*" in cell
+
+
+def test_render_of_valid_free_text_cannot_break_the_table(tmp_path):
+    boards, docs = tmp_path / "leaderboards", tmp_path / "docs"
+    boards.mkdir()
+    path = boards / "MyoLegsWalk.yaml"
+    path.write_text(dump({"env": ENV, "entries": [make_entry(notes="a | b <b>bold</b> [link](http://x)")]}))
+    assert leaderboard.validate_paths([path]) == []
+    text = leaderboard.render(boards, docs).read_text()
+    notes = [line for line in text.splitlines() if line.startswith("Notes: ")]
+    assert notes == ["Notes: 1. a \\| b &lt;b&gt;bold&lt;/b&gt; \\[link\\](http://x)"]
+
+
+# ------------------------------------------------------------------ validate == submit
+
+
+def test_validate_accepts_the_list_files_that_submit_accepts(tmp_path):
+    boards = tmp_path / "leaderboards"
+    leaderboard.init_boards(boards)
+    result = tmp_path / "results.yaml"
+    result.write_text(dump([make_entry(), make_entry(env="musclebench/MyoLegsWalkRough-v0")]))
+    assert leaderboard.validate_paths([result]) == []
+    assert leaderboard.main(["validate", str(result)]) == 0
+    leaderboard.submit(result, boards)
+    for name in ("MyoLegsWalk", "MyoLegsWalkRough"):
+        assert len(yaml.safe_load((boards / f"{name}.yaml").read_text())["entries"]) == 1
+    # and a list with a bad entry is refused by both, naming the entry from 1
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(dump([make_entry(seeds=[4, 5]), make_entry(seeds=[6, 7], mean=1.0)]))
+    problems = leaderboard.validate_paths([bad])
+    assert [p.entry.split(" (")[0] for p in problems] == ["entry 2"] and problems[0].field == "mean"
+    with pytest.raises(leaderboard.ValidationError, match="entry 2"):
+        leaderboard.submit(bad, boards)
+
+
+def test_a_multi_entry_submit_is_all_or_nothing(tmp_path):
+    boards = tmp_path / "leaderboards"
+    leaderboard.init_boards(boards)
+    leaderboard.submit(_write(tmp_path / "first.yaml", make_entry(env="musclebench/MyoLegsWalkRough-v0")), boards)
+    before = {p.name: p.read_bytes() for p in boards.glob("*.yaml")}
+    # entry 1 is new and valid, entry 2 is already on its board: nothing may be written
+    mixed = _write(tmp_path / "mixed.yaml", [make_entry(seeds=[3, 4]), make_entry(env="musclebench/MyoLegsWalkRough-v0")])
+    with pytest.raises(leaderboard.ValidationError) as info:
+        leaderboard.submit(mixed, boards)
+    assert "entry 2" in str(info.value) and "already on the board" in str(info.value) and "as entry 1" in str(info.value)
+    assert {p.name: p.read_bytes() for p in boards.glob("*.yaml")} == before
+    # the same entry twice in one file
+    twice = _write(tmp_path / "twice.yaml", [make_entry(seeds=[8, 9]), make_entry(seeds=[9, 8], final_returns=[14.0, 10.0])])
+    with pytest.raises(leaderboard.ValidationError, match="duplicate of"):
+        leaderboard.submit(twice, boards)
+    assert {p.name: p.read_bytes() for p in boards.glob("*.yaml")} == before
+    # an invalid board that an entry would go to blocks the whole submit
+    (boards / "MyoLegsWalkHilly.yaml").write_text("env: musclebench/MyoLegsWalkHilly-v0\nentries: [1]\n")
+    before = {p.name: p.read_bytes() for p in boards.glob("*.yaml")}
+    with pytest.raises(leaderboard.ValidationError, match="MyoLegsWalkHilly"):
+        leaderboard.submit(_write(tmp_path / "two.yaml", [make_entry(seeds=[5, 6]),
+                                                           make_entry(env="musclebench/MyoLegsWalkHilly-v0")]), boards)
+    assert {p.name: p.read_bytes() for p in boards.glob("*.yaml")} == before
+    assert not list(boards.glob(".*.tmp"))
+    # the lock file stays (it must never be deleted while another process may hold it)
+    assert (boards / leaderboard.LOCK_NAME).is_file()
+
+
+def _write(path: Path, data) -> Path:
+    path.write_text(dump(data))
+    return path
+
+
+# ------------------------------------------------------------------------- concurrency
+
+PROCESSES, SUBMITS = 8, 50
+
+
+def _submit_many(args: tuple[str, str, int]) -> int:
+    boards, folder, worker = args
+    envs = [e.id for e in registry.entries()]
+    added = 0
+    for i in range(SUBMITS):
+        path = Path(folder) / f"w{worker}_{i}.yaml"
+        # a small entry, a different board for consecutive submits, every board shared by all workers
+        seed = worker * SUBMITS + i
+        path.write_text(leaderboard.dump_yaml(make_entry(env=envs[i % len(envs)], seeds=[seed],
+                                                         final_returns=[1.0], mean=1.0, std=0.0)))
+        leaderboard.submit(path, boards)
+        added += 1
+    return added
+
+
+def test_concurrent_submits_lose_nothing(tmp_path):
+    boards = tmp_path / "leaderboards"
+    leaderboard.init_boards(boards)
+    context = multiprocessing.get_context("fork")
+    started = time.perf_counter()
+    with context.Pool(PROCESSES) as pool:
+        added = pool.map(_submit_many, [(str(boards), str(tmp_path), w) for w in range(PROCESSES)])
+    elapsed = time.perf_counter() - started
+    assert added == [SUBMITS] * PROCESSES
+    seeds = []
+    for path in boards.glob("*.yaml"):
+        seeds += [e["seeds"][0] for e in leaderboard.load_yaml(path)["entries"]]
+    assert sorted(seeds) == list(range(PROCESSES * SUBMITS)), f"{PROCESSES * SUBMITS - len(set(seeds))} lost"
+    assert leaderboard.validate_paths(sorted(boards.glob("*.yaml"))) == []
+    assert elapsed < 60  # a few seconds on two cores
