@@ -1,4 +1,4 @@
-"""The agent interface the harness calls (see /work/notes/AGENT_API.md) and the SAC machinery shared by all agents.
+"""The agent interface the harness calls (see docs/agent_api.md) and the SAC machinery shared by all agents.
 
 An :class:`Agent` owns a vectorized env (``agents.vec_env.BatchedSubprocVecEnv``: few processes,
 many envs), SB3's ``VecNormalize`` on observations, and an SB3 ``SAC`` model whose replay memory
@@ -89,7 +89,7 @@ class _CallEveryStep(BaseCallback):
 
 
 class Agent:
-    """An agent of the benchmark (AGENT_API.md). Construct through :func:`agents.registry.make_agent`."""
+    """An agent of the benchmark (docs/agent_api.md). Construct through :func:`agents.registry.make_agent`."""
 
     name = "sac"
 

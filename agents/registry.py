@@ -1,4 +1,4 @@
-"""The reference agents by name (AGENT_API.md)."""
+"""The reference agents by name (the interface: docs/agent_api.md)."""
 from __future__ import annotations
 
 from pathlib import Path

@@ -1,4 +1,4 @@
-"""SAR (Berg et al. 2023), the paper's synergy baseline (Table A.3, REFERENCE.md section 9).
+"""SAR (Berg et al. 2023), the paper's synergy baseline (Table A.3; docs/agents.md, SAR).
 
 1. Play phase: plain SAC for ``play_timesteps`` (M) environment steps.
 2. Collection: the play policy (stochastic) runs ``preview_episodes`` episodes; the

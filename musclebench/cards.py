@@ -3,7 +3,7 @@
 Each card carries the registry facts (paper name, model, sizes, episode length), the env
 class's docstring (its observation and reward tables), the observation layout read from a
 live instance (names, sizes, index ranges), the reward terms with their default weights, and
-the constructor parameters with their defaults. ``--images`` also renders each model in its
+the constructor parameters with their defaults, and the id's version history. ``--images`` also renders each model in its
 scene (``render_mode="rgb_array"``; needs ``MUJOCO_GL=egl`` or ``osmesa`` on a headless
 machine).
 
@@ -77,6 +77,9 @@ def card(entry: registry.EnvironmentEntry, image: str | None = None) -> str:
     for name, value in _parameters(type(base), entry.kwargs):
         lines.append(f"| `{name}` | `{value}` |")
     lines += ["", "```python", "import gymnasium, musclebench", f'env = gymnasium.make("{entry.id}")', "obs, info = env.reset(seed=0)", "```", ""]
+    lines += ["## Version history", "", registry.VERSION_POLICY, "", "| version | change |", "|---|---|"]
+    lines += [f"| {version} | {change} |" for version, change in entry.history]
+    lines.append("")
     env.close()
     return "\n".join(lines)
 

@@ -12,6 +12,16 @@ import gymnasium
 
 NAMESPACE = "musclebench"
 
+VERSION_POLICY = (
+    "musclebench is unreleased: until its first release a `-v0` may still change in place "
+    "(each such change is listed here). From the first release on, an id's version is bumped "
+    "whenever its behaviour changes (observation, reward, termination, reset, model), as "
+    "Gymnasium does, and the change is listed under the new version."
+)
+"""How ids are versioned; printed in every env card above its version history."""
+
+FIRST_VERSION = "First version (unreleased)."
+
 
 @dataclasses.dataclass(frozen=True)
 class EnvironmentEntry:
@@ -21,6 +31,8 @@ class EnvironmentEntry:
     as the paper labels it; ``model`` the key of the musculoskeletal model, shared by tasks
     that use the same body (DynSyn groupings are keyed by it); ``standard`` is the id whose
     representation and configuration a generalization task reuses (itself for standard tasks).
+    ``history`` lists ``(version, change)`` pairs, oldest first; the last names the current
+    version (see :data:`VERSION_POLICY`).
     """
 
     name: str
@@ -34,6 +46,7 @@ class EnvironmentEntry:
     aliases: tuple[str, ...] = ()
     standard: str | None = None
     slow: bool = False  # too costly for the per-commit test matrix (e.g. the 700-muscle body)
+    history: tuple[tuple[str, str], ...] = (("v0", FIRST_VERSION),)
 
     @property
     def id(self) -> str:
@@ -69,6 +82,9 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
         max_episode_steps=1000,
         kwargs={"body": "myolegs", "terrain": "hilly"},
         standard="MyoLegsWalk",
+        history=(("v0", FIRST_VERSION + " Changed in place before the first release: the body starts with "
+                  "its feet 2 mm above the terrain under them (it was raised by the highest terrain cell "
+                  "within 0.4 m of the start, leaving the feet 5 cm in the air)."),),
     ),
     EnvironmentEntry(
         name="MyoLegsWalkRough",
@@ -80,6 +96,9 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
         max_episode_steps=1000,
         kwargs={"body": "myolegs", "terrain": "rough"},
         standard="MyoLegsWalk",
+        history=(("v0", FIRST_VERSION + " Changed in place before the first release: the body starts with "
+                  "its feet 2 mm above the terrain under them (it was raised by the highest bump within "
+                  "0.4 m of the start, up to 6 cm)."),),
     ),
     EnvironmentEntry(
         name="MyoHandReorient100",
@@ -132,6 +151,11 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
         n_muscles=81,
         observation_size=442,
         max_episode_steps=200,
+        history=(("v0", FIRST_VERSION + " Changed in place before the first release (its leaderboard was "
+                  "empty): the orientation in R_o and in the observation is the bottle's tilt, invariant to "
+                  "rotation about the world vertical (paper, Appendix B), and the target's two offsets are "
+                  "drawn on the two tilt angles; it was the bottle's x and y hinge angles, of which the y "
+                  "hinge turns the lying bottle about the vertical."),),
     ),
     EnvironmentEntry(
         name="FullBodyGait",

@@ -1,10 +1,12 @@
 """Env cards follow the registry, rendering works offscreen, and a wheel carries assets/."""
 from __future__ import annotations
 
+import posixpath
+import re
 import subprocess
 import sys
 import zipfile
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 import gymnasium
 import numpy as np
@@ -67,11 +69,120 @@ def test_wheel_carries_the_assets_folder(tmp_path):
 
 def test_quoted_analysis_summaries_match_the_files_analyze_wrote():
     """docs/dynsyn_representation.md quotes each summary.md between markers; no number typed in."""
-    import re
-
     page = (REPO / "docs" / "dynsyn_representation.md").read_text()
     quoted = re.findall(r"<!-- begin (\S+) -->\n(.*?)\n<!-- end \1 -->", page, flags=re.S)
     assert len(quoted) >= 2, "the analysis sections quote no summary"
     for relative, text in quoted:
         source = (REPO / "docs" / relative).read_text()
         assert text.strip() and text.strip() in source, f"the quote of {relative} differs from the file"
+
+
+# ------------------------------------------------------------------ references inside the repository
+_TEXT_SUFFIXES = {".py", ".md", ".yaml", ".yml", ".toml", ".txt", ".cfg", ".ini", ".json"}
+# A path that only exists on some machine: a home, a scratch folder, a mounted workspace.
+_MACHINE_PATH = re.compile(r"(?<![\w.:/])(?:/(?:work|tmp|home|root|Users|mnt|opt|scratch|var/folders)/|[A-Za-z]:\\)")
+# A Markdown file named in text (`docs/decisions.md`, README.md, ../x/NOTES.md).
+_MARKDOWN_NAME = re.compile(r"(?<![\w/.:-])((?:\.{1,2}/)?[\w./-]*[\w-]+\.md)\b")
+_MARKDOWN_LINK = re.compile(r"\]\(([^)\s]+)\)")
+# Files others still have to fix (benchmarks/ is another engineer's): each must still offend, so
+# that the list shrinks when they are fixed.
+_PENDING = {
+    "benchmarks/bench_agents.py": "machine path",
+    "benchmarks/bench_sampling.py": "machine path",
+    "benchmarks/replay_memory.py": "machine path",
+}
+
+
+_THIS_FILE = "tests/test_docs_and_packaging.py"
+
+
+def _tracked_files() -> list[str]:
+    result = subprocess.run(["git", "-C", str(REPO), "ls-files", "-z"], capture_output=True, text=True)
+    if result.returncode != 0:
+        pytest.skip(f"not a git checkout: {result.stderr.strip()}")
+    return [name for name in result.stdout.split("\0") if name and (REPO / name).is_file()]
+
+
+def _reference_problems(tracked: list[str]) -> dict[str, list[str]]:
+    """{file: [problem, ...]} for machine paths and for references to files not in the repository."""
+    present = set(tracked)
+    basenames = {PurePosixPath(name).name for name in tracked}
+    folders = {str(parent) for name in tracked for parent in PurePosixPath(name).parents}
+
+    def exists(reference: str, source: str) -> bool:
+        for base in (PurePosixPath(source).parent, PurePosixPath(".")):
+            candidate = posixpath.normpath(str(base / reference))
+            if candidate in present or candidate in folders:
+                return True
+        return "/" not in reference and reference in basenames
+
+    problems: dict[str, list[str]] = {}
+    for name in tracked:
+        # This file's own examples of bad references are the checker's test data.
+        if PurePosixPath(name).suffix not in _TEXT_SUFFIXES or name == _THIS_FILE:
+            continue
+        for number, line in enumerate((REPO / name).read_text(errors="replace").splitlines(), 1):
+            found = []
+            if _MACHINE_PATH.search(line):
+                found.append("machine path")
+            links = _MARKDOWN_LINK.findall(line) if name.endswith(".md") else []
+            found += [f"missing file {m}" for m in _MARKDOWN_NAME.findall(line)
+                      if m not in links and not exists(m, name)]
+            if links:
+                for target in links:
+                    target = target.split("#", 1)[0]
+                    if target and not re.match(r"[a-z][a-z0-9+.-]*:", target) and not exists(target, name):
+                        found.append(f"broken link {target}")
+            problems.setdefault(name, []).extend(f"line {number}: {p}" for p in found)
+    return {name: found for name, found in problems.items() if found}
+
+
+def test_the_repository_cites_only_itself():
+    """No absolute machine paths, no references to files that are not in the repository (issue 14)."""
+    problems = _reference_problems(_tracked_files())
+    unexpected = {name: found for name, found in problems.items() if name not in _PENDING}
+    assert not unexpected, "fix these references (cite the paper's section/table or docs/decisions.md):\n" + "\n".join(
+        f"{name} {problem}" for name, found in sorted(unexpected.items()) for problem in found)
+    fixed = [name for name, kind in _PENDING.items() if not any(kind in p for p in problems.get(name, []))]
+    assert not fixed, f"these files no longer offend; remove them from _PENDING: {fixed}"
+
+
+def test_the_reference_check_catches_what_it_is_for(tmp_path, monkeypatch):
+    monkeypatch.setattr(sys.modules[__name__], "REPO", tmp_path)
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "docs" / "real.md").write_text("[ok](../README.md) [up](real.md#anchor) [web](https://example.org/x.md)\n")
+    (tmp_path / "README.md").write_text("see docs/real.md and [cards](docs/envs/README.md)\n")
+    (tmp_path / "code.py").write_text('"""Facts from REFERENCE.md; run /tmp/venvs/x/bin/python; C:\\\\Users\\\\me"""\n')
+    problems = _reference_problems(["docs/real.md", "README.md", "code.py"])
+    assert problems == {
+        "README.md": ["line 1: broken link docs/envs/README.md"],
+        "code.py": ["line 1: machine path", "line 1: missing file REFERENCE.md"],
+    }
+
+
+def test_the_environment_index_page_is_committed():
+    tracked = set(_tracked_files())
+    assert "docs/envs/README.md" in tracked, "run `python -m musclebench.cards` and commit docs/envs/README.md"
+    index = (REPO / "docs" / "envs" / "README.md").read_text()
+    for entry in registry.entries():
+        assert f"[`{entry.id}`]({entry.name}.md)" in index
+
+
+def test_every_card_has_a_version_history():
+    for entry in registry.entries():
+        text = (REPO / "docs" / "envs" / f"{entry.name}.md").read_text()
+        assert "## Version history" in text, f"{entry.name}: regenerate the cards (python -m musclebench.cards)"
+        for version, change in entry.history:
+            assert f"| {version} | {change} |" in text
+    assert registry.get("musclebench/ArmLocate-v0").history[-1][0] == "v0"
+    assert "vertical" in registry.get("musclebench/ArmLocate-v0").history[-1][1]
+
+
+def test_cards_are_regenerated_after_env_changes():
+    """The committed description and tables of each card match what the generator writes now."""
+    for entry in registry.entries():
+        if entry.slow:
+            continue
+        committed = (REPO / "docs" / "envs" / f"{entry.name}.md").read_text()
+        image = f"../figures/envs/{entry.name}.png" if (REPO / "docs" / "figures" / "envs" / f"{entry.name}.png").exists() else None
+        assert committed == cards.card(entry, image), f"{entry.name}: run `python -m musclebench.cards`"

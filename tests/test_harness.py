@@ -1,7 +1,7 @@
 """The evaluation harness (``python -m agents.evaluate``): protocol, outputs, resume, errors, Ray.
 
 Most tests drive the harness with :class:`LinearRandomSearch`, a small but real learner that
-satisfies the agent contract (AGENT_API.md) and resumes exactly, so that the harness's own
+satisfies the agent contract (docs/agent_api.md) and resumes exactly, so that the harness's own
 behaviour (chunks, checkpoints, resume, failures) is checked in seconds. The end-to-end tests
 run the real ``sac``, ``dynsyn`` and ``sar`` agents from ``agents.registry`` on a tiny budget.
 """

@@ -2,7 +2,7 @@
 # Read by every agent (SAC, DynSyn-SAC, SAR) through agents/config.py: `default` first, then
 # the entry under `envs` named by the registry name of the task (generalization tasks use their
 # own entry if present, otherwise the entry of their standard task).
-# Where upstream (DynSyn repo, "DS" in /work/shared/REFERENCE.md section 8) differs, the
+# Where upstream (the DynSyn repository, "DS"; docs/agents.md and docs/decisions.md) differs, the
 # upstream value is given in a comment; the paper's value is the default.
 default:
   learning_rate: 1.0e-3          # linear_schedule(0.001): lr = 1e-3 * (1 - t / total_timesteps)

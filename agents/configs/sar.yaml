@@ -1,6 +1,6 @@
 # SAR (Berg et al. 2023) as the paper's baseline: a SAC play phase, synergies from the muscle
 # activations of its best rollouts (PCA -> FastICA -> MinMaxScaler(-1, 1), scikit-learn), then
-# SAC on the action [synergies, original muscles] blended 0.66 / 0.34 (REFERENCE.md section 9).
+# SAC on the action [synergies, original muscles] blended 0.66 / 0.34 (docs/agents.md, SAR).
 # total_timesteps here is the training phase only (Table A.3 "play phase + training phase");
 # play_timesteps comes on top of it.
 default:

@@ -18,7 +18,7 @@
    ``restarts`` random initializations (seeds ``seed, seed + 1, ...``); the run with the lowest
    loss is kept (ties: the first).
 
-Choices and where they come from (REFERENCE.md section 6 for upstream's):
+Choices and where they come from (upstream's: docs/decisions.md, "DynSyn representation"):
 
 * *Excitation.* The paper's Algorithm 1 steps the "zero action"; every environment of the paper
   maps actions through the sigmoid, so the zero action is the excitation ``f(0) = 0.0759``. That

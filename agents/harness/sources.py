@@ -1,6 +1,6 @@
 """Where the harness gets its agents from: by default ``agents.registry``.
 
-The harness talks to agents only through the contract of ``notes/AGENT_API.md`` (``learn`` in
+The harness talks to agents only through the contract of ``docs/agent_api.md`` (``learn`` in
 chunks, ``predict`` on raw observations, ``save_checkpoint``/``load_checkpoint``). An
 :class:`AgentSource` names the agents it can build, builds one and reloads one from a
 checkpoint; tests pass their own source, the command line always uses :class:`RegistrySource`.

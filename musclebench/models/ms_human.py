@@ -20,7 +20,7 @@ along +z (up) and ``pelvis_tz`` along -y (to the body's right).
 
 Timing: the Menagerie files use a 0.002 s timestep; :data:`TIMESTEP` is set explicitly so that
 five physics steps make the 0.01 s control step even if an upstream release changes it
-(REFERENCE.md section 5: DynSyn's msmodel configs use frame skip 5).
+(docs/decisions.md: the upstream DynSyn configs of these models use frame skip 5).
 """
 from __future__ import annotations
 

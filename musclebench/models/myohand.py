@@ -31,8 +31,9 @@ mass 1.2 kg of the drawn shape; MyoSuite keeps the inertia compiled for its XML 
 masses, inverse weights used by the constraint solver) follow.
 
 Object set (:data:`OBJECT_SIZES`): 4 shape types x 25 geometries. MyoSuite gives a 25-entry
-table per type; REFERENCE.md records only each size component's range, so the 25 sizes of a
-type are ``linspace(low, high, 25)`` per component (all components rise together, so the
+table per type; musclebench takes only each size component's range from it
+(``docs/decisions.md``, MyoHand-Reorient100), so the 25 sizes of a type are
+``linspace(low, high, 25)`` per component (all components rise together, so the
 smallest entry has every component at its lower bound).
 """
 from __future__ import annotations

@@ -3,7 +3,7 @@
 The terrain is a 100 x 100 heightfield spanning 14 m x 14 m centred on the origin (0.1414 m per
 cell, 1 m of elevation per unit of data), added to a scene with :func:`add_heightfield` and
 rewritten in place at each reset with :func:`write_heightfield`. The parameters are those of
-MyoSuite's terrain walk environments (see ``../shared/REFERENCE.md``, section 2); the profiles
+MyoSuite's terrain walk environments (``docs/decisions.md``, MyoLegs-Walk); the profiles
 are generated here.
 
 * ``hilly``: a fixed profile. Along the walking direction the ground starts near 0 at the
