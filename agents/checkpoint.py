@@ -1,13 +1,14 @@
-"""Checkpoints that survive being killed at any moment.
+"""Checkpoints that survive being killed at any moment, and that are only data.
 
 Layout of a checkpoint directory ``D``::
 
     D/latest.json                  {"step_dir": "step_000123456", "num_timesteps": 123456}
-    D/step_000123456/manifest.json agent name, env id, seed, resolved config, step counter
     D/step_000123456/state.pt      policy (actor, critics, target critics), optimizers, entropy
                                    coefficient, step/update counters, VecNormalize statistics,
                                    RNG states (python, numpy, torch, action-space sampler), extras
     D/step_000123456/replay_<m>/   the filled part of each replay buffer (.npy)
+    D/step_000123456/manifest.json agent name, env id, seed, resolved config, step counter, and
+                                   the size and SHA-256 of every other file; written last
 
 A checkpoint is written into a hidden temporary directory, every file flushed and fsynced, then
 renamed into place (``os.replace``: atomic on POSIX); ``latest.json`` is replaced the same way
@@ -15,24 +16,100 @@ last. A process killed mid-write leaves a ``.tmp-*`` directory that the next sav
 ``latest.json`` still names the previous complete checkpoint. Older checkpoints beyond
 ``checkpoint_keep`` are deleted after the pointer moved.
 
+Loading trusts nothing of what it reads (see docs/trust.md): every file is checked against the
+manifest's size and SHA-256 before it is opened, ``state.pt`` is read with
+``torch.load(weights_only=True)`` (tensors and plain containers only: nothing is unpickled as
+code; numpy arrays are stored as tensors of their bytes with dtype and shape), and the replay
+arrays with ``numpy.load(allow_pickle=False)``. A corrupt or incomplete latest checkpoint is
+reported and the previous kept one is used instead; when none is usable, the error lists why.
+
 Resuming restores everything above; the envs themselves are reset (episodes in progress at the
 checkpoint are restarted, with seeds derived from the seed and the step counter), since MuJoCo
 state in worker processes is not part of a checkpoint.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import pickle
 import shutil
+import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 
 from agents.base import restore_rng_states, rng_states
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: manifest lists every file's SHA-256; state.pt holds tensors and plain data only
+MANIFEST = "manifest.json"
+_CHUNK = 1 << 20
+
+
+class CheckpointError(RuntimeError):
+    """A checkpoint is missing, incomplete, corrupt, or holds something other than data."""
+
+
+# ------------------------------------------------------------------------- plain data only
+
+_NDARRAY = "__ndarray__"
+_PLAIN = (bool, int, float, str, type(None))
+
+
+def _encode(value: Any, where: str = "state") -> Any:
+    """``value`` with every numpy array as ``{__ndarray__: bytes tensor, dtype, shape}`` and every
+    numpy scalar as a Python number, so that ``torch.load(weights_only=True)`` reads it back."""
+    if isinstance(value, np.generic):  # before the plain types: np.float64 is a float subclass
+        return value.item()
+    if isinstance(value, th.Tensor) or isinstance(value, _PLAIN):
+        return value
+    if isinstance(value, np.ndarray):
+        if value.dtype.hasobject:
+            raise TypeError(f"{where}: a numpy array of objects cannot go into a checkpoint")
+        data = np.ascontiguousarray(value)
+        return {_NDARRAY: th.from_numpy(data.view(np.uint8).reshape(-1).copy()),
+                "dtype": data.dtype.str, "shape": list(data.shape)}
+    if isinstance(value, dict):
+        return {key: _encode(item, f"{where}.{key}") for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        items = [_encode(item, f"{where}[{i}]") for i, item in enumerate(value)]
+        return items if isinstance(value, list) else tuple(items)
+    raise TypeError(f"{where}: a {type(value).__name__} cannot go into a checkpoint (tensors, numpy arrays "
+                    "and plain data only)")
+
+
+def _decode(value: Any) -> Any:
+    if isinstance(value, dict):
+        if _NDARRAY in value:
+            dtype = np.dtype(str(value["dtype"]))
+            if dtype.hasobject:
+                raise CheckpointError("a stored array claims an object dtype")
+            raw = value[_NDARRAY].numpy().tobytes()
+            return np.frombuffer(raw, dtype=dtype).reshape([int(n) for n in value["shape"]]).copy()
+        return {key: _decode(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_decode(item) for item in value]
+    if isinstance(value, tuple):
+        return tuple(_decode(item) for item in value)
+    return value
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        while chunk := handle.read(_CHUNK):
+            digest.update(chunk)
+    return digest.hexdigest()
+
+
+def _file_table(step_dir: Path) -> dict[str, dict[str, Any]]:
+    return {
+        path.relative_to(step_dir).as_posix(): {"size": path.stat().st_size, "sha256": _sha256(path)}
+        for path in sorted(step_dir.rglob("*")) if path.is_file() and path.name != MANIFEST
+    }
 
 
 def _fsync_tree(directory: Path) -> None:
@@ -118,16 +195,18 @@ def save_checkpoint(agent, directory: Path) -> Path:
         "extra": agent._extra_state(),
     }
     with open(tmp / "state.pt", "wb") as handle:
-        th.save(state, handle)
+        th.save(_encode(state), handle)
     for name, model, _ in models:
         model.replay_buffer.save(tmp / f"replay_{name}")
+    _fsync_tree(tmp)
     manifest = {
         "format": FORMAT_VERSION, "agent": agent.name, "env_id": agent.env_id, "seed": agent.seed,
         "config": agent.config, "config_hash": agent.config_hash, "num_timesteps": step,
         "models": [name for name, _, _ in models],
         "log_dir": None if agent.log_dir is None else str(agent.log_dir),
+        "files": _file_table(tmp),  # written last: a checkpoint without it is incomplete
     }
-    with open(tmp / "manifest.json", "w") as handle:
+    with open(tmp / MANIFEST, "w") as handle:
         json.dump(manifest, handle, indent=1, sort_keys=True, default=str)
     _fsync_tree(tmp)
     os.replace(tmp, final)
@@ -140,38 +219,153 @@ def save_checkpoint(agent, directory: Path) -> Path:
 
 
 def resolve_checkpoint(directory: Path) -> Path:
-    """The step directory for ``directory`` (a checkpoint root with latest.json, or a step directory)."""
+    """The step directory for ``directory`` (a checkpoint root with latest.json, or a step
+    directory): the newest candidate whose files match its manifest."""
+    candidates = checkpoint_candidates(Path(directory))
+    problems = []
+    for step_dir in candidates:
+        try:
+            verify_checkpoint(step_dir)
+            return step_dir
+        except CheckpointError as exc:
+            problems.append(str(exc))
+    raise CheckpointError(_none_usable(Path(directory), problems))
+
+
+def checkpoint_candidates(directory: Path) -> list[Path]:
+    """Step directories to try, best first: the one ``latest.json`` names, then the other kept
+    ones from the newest. A step directory given directly is the only candidate."""
     directory = Path(directory)
-    if (directory / "manifest.json").is_file():
-        return directory
+    if directory.name.startswith("step_") or (directory / MANIFEST).is_file():
+        return [directory]
+    candidates = []
     pointer = directory / "latest.json"
-    if not pointer.is_file():
-        raise FileNotFoundError(f"no checkpoint in {directory}: neither manifest.json nor latest.json exists")
-    with open(pointer) as handle:
-        step_dir = directory / json.load(handle)["step_dir"]
-    if not (step_dir / "manifest.json").is_file():
-        raise FileNotFoundError(f"{pointer} names {step_dir.name}, which is missing or incomplete")
-    return step_dir
+    if pointer.is_file():
+        try:
+            named = json.loads(pointer.read_text())["step_dir"]
+            if isinstance(named, str) and named.startswith("step_") and "/" not in named:
+                candidates.append(directory / named)
+        except (OSError, ValueError, KeyError, TypeError):
+            pass  # a damaged pointer: the kept step directories still say what exists
+    candidates += [p for p in sorted(directory.glob("step_*"), reverse=True) if p not in candidates and p.is_dir()]
+    return candidates
+
+
+def _none_usable(directory: Path, problems: list[str]) -> str:
+    if not problems:
+        return (f"no checkpoint in {directory}: neither latest.json nor any step_* directory exists; "
+                "start the run again without --resume (or with a fresh --out)")
+    return (f"no usable checkpoint in {directory}: " + "; ".join(problems)
+            + ". Restore the files from a backup, or delete the run's folder and start it again")
+
+
+def verify_checkpoint(step_dir: Path) -> dict[str, Any]:
+    """The manifest of ``step_dir`` after checking every file it lists (size and SHA-256) and
+    that no file is missing from it.
+
+    Raises:
+        CheckpointError: naming the file and what is wrong with it.
+    """
+    manifest_path = step_dir / MANIFEST
+    if not step_dir.is_dir():
+        raise CheckpointError(f"{step_dir} is missing")
+    try:
+        manifest = json.loads(manifest_path.read_text())
+    except FileNotFoundError:
+        raise CheckpointError(f"{step_dir} is incomplete: it has no {MANIFEST} (written last)") from None
+    except (OSError, ValueError) as exc:
+        raise CheckpointError(f"{manifest_path} is unreadable: {exc}") from None
+    if not isinstance(manifest, dict) or manifest.get("format") != FORMAT_VERSION:
+        found = manifest.get("format") if isinstance(manifest, dict) else None
+        raise CheckpointError(f"{step_dir} has checkpoint format {found!r}, not {FORMAT_VERSION} (a checkpoint "
+                              "from before verified checkpoints cannot be loaded safely; start the run again)")
+    files = manifest.get("files")
+    if not isinstance(files, dict) or "state.pt" not in files:
+        raise CheckpointError(f"{manifest_path} lists no files")
+    for name, expected in files.items():
+        path = step_dir / name
+        if ".." in Path(name).parts or Path(name).is_absolute():
+            raise CheckpointError(f"{manifest_path} names a file outside the checkpoint: {name!r}")
+        if not path.is_file():
+            raise CheckpointError(f"{path} is missing")
+        size = path.stat().st_size
+        if size != expected.get("size"):
+            raise CheckpointError(f"{path} has {size} bytes, the manifest says {expected.get('size')} (truncated "
+                                  "or changed)")
+        digest = _sha256(path)
+        if digest != expected.get("sha256"):
+            raise CheckpointError(f"{path} is corrupt: sha256 {digest}, the manifest says {expected.get('sha256')}")
+    unlisted = sorted(set(_listed_files(step_dir)) - set(files))
+    if unlisted:
+        raise CheckpointError(f"{step_dir} holds files its manifest does not list: {', '.join(unlisted[:5])}")
+    return manifest
+
+
+def _listed_files(step_dir: Path) -> list[str]:
+    return [p.relative_to(step_dir).as_posix() for p in step_dir.rglob("*") if p.is_file() and p.name != MANIFEST]
+
+
+def _read_state(step_dir: Path) -> dict[str, Any]:
+    path = step_dir / "state.pt"
+    try:
+        state = th.load(path, weights_only=True, map_location="cpu")
+    except pickle.UnpicklingError as exc:
+        lines = [line.strip() for line in str(exc).splitlines() if "WeightsUnpickler error" in line]
+        detail = lines[0].replace("WeightsUnpickler error: ", "").split(". Please use")[0] if lines else type(exc).__name__
+        raise CheckpointError(f"{path} holds objects other than tensors and plain data; refused without running "
+                              f"anything ({detail[:200]})") from None
+    except (RuntimeError, EOFError, OSError, ValueError) as exc:
+        raise CheckpointError(f"{path} cannot be read: {type(exc).__name__}: {str(exc)[:200]}") from None
+    if not isinstance(state, dict) or state.get("format") != FORMAT_VERSION:
+        raise CheckpointError(f"{path} is not a format-{FORMAT_VERSION} checkpoint state")
+    return _decode(state)
 
 
 def load_checkpoint(directory: Path, **agent_kwargs):
-    """Rebuild the agent of a checkpoint and restore its state; training continues with ``learn``."""
+    """Rebuild the agent of a checkpoint and restore its state; training continues with ``learn``.
+
+    ``directory``: a checkpoint root (the newest verified step directory is used, with a message
+    on stderr when that is not the one ``latest.json`` names) or one step directory.
+
+    Raises:
+        CheckpointError: no candidate is complete, uncorrupted and plain data.
+    """
     from agents.registry import AGENTS
 
-    step_dir = resolve_checkpoint(directory)
-    with open(step_dir / "manifest.json") as handle:
-        manifest = json.load(handle)
-    if manifest["agent"] not in AGENTS:
-        raise KeyError(f"checkpoint {step_dir} is of unknown agent {manifest['agent']!r}; known: {list(AGENTS)}")
-    state = th.load(step_dir / "state.pt", weights_only=False)
-    agent_class = AGENTS[manifest["agent"]]
+    directory = Path(directory)
+    problems: list[str] = []
+    for step_dir in checkpoint_candidates(directory):
+        try:
+            agent = _load_step(step_dir, AGENTS, agent_kwargs)
+        except CheckpointError as exc:
+            problems.append(str(exc))
+            print(f"warning: checkpoint {step_dir} is not usable: {exc}", file=sys.stderr)
+            continue
+        if problems:
+            print(f"warning: resuming from the previous checkpoint {step_dir} (step {agent.num_timesteps}) "
+                  f"instead", file=sys.stderr)
+        return agent
+    raise CheckpointError(_none_usable(directory, problems))
+
+
+def _load_step(step_dir: Path, agents: dict[str, Any], agent_kwargs: dict[str, Any]):
+    manifest = verify_checkpoint(step_dir)
+    if manifest["agent"] not in agents:
+        raise CheckpointError(f"checkpoint {step_dir} is of unknown agent {manifest['agent']!r}; known: {list(agents)}")
+    state = _read_state(step_dir)
+    agent_class = agents[manifest["agent"]]
     agent = agent_class._for_restore(manifest, state["extra"], **agent_kwargs)
-    for name, model, vecnorm in agent._models():
-        _restore_model_state(model, vecnorm, state["models"][name])
-        model.replay_buffer.load(step_dir / f"replay_{name}")
-        vecnorm.seed(agent.seed + agent.num_timesteps)
-    restore_rng_states(agent._models()[0][1], state["rng"])
-    agent._restore_extra_state(state["extra"])
+    try:
+        for name, model, vecnorm in agent._models():
+            _restore_model_state(model, vecnorm, state["models"][name])
+            model.replay_buffer.load(step_dir / f"replay_{name}")
+            vecnorm.seed(agent.seed + agent.num_timesteps)
+        restore_rng_states(agent._models()[0][1], state["rng"])
+        agent._restore_extra_state(state["extra"])
+    except (KeyError, ValueError, RuntimeError, TypeError) as exc:
+        agent.close()
+        raise CheckpointError(f"{step_dir} does not fit the {manifest['agent']} agent it names: "
+                              f"{type(exc).__name__}: {str(exc)[:200]}") from None
     agent._last_checkpoint_step = agent.num_timesteps
     return agent
 

@@ -20,7 +20,8 @@ from ``synergy_path``. ``num_timesteps`` counts play and training steps, not col
 from __future__ import annotations
 
 import dataclasses
-import pickle
+import json
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -80,19 +81,105 @@ class Synergies:
     def inverse(self, synergy_action: np.ndarray) -> np.ndarray:
         return synergy_action @ self.matrix + self.offset
 
+    # Persistence holds arrays and plain values only (never a pickle): the scikit-learn
+    # transforms are rebuilt from their constructor parameters and fitted arrays.
+    _ESTIMATORS = ("pca", "ica", "scaler")
+
+    def to_state(self) -> dict[str, Any]:
+        """Plain data (numpy arrays, numbers, strings) from which :meth:`from_state` rebuilds this."""
+        state: dict[str, Any] = {"matrix": np.asarray(self.matrix), "offset": np.asarray(self.offset),
+                                 "params": _plain_params(self.params, "params")}
+        for name in self._ESTIMATORS:
+            estimator = getattr(self, name)
+            fitted = {key: _fitted_value(value, f"{name}.{key}") for key, value in vars(estimator).items()
+                      if key.endswith("_") and not key.startswith("_")}
+            state[name] = {"params": _plain_params(estimator.get_params(deep=False), f"{name} parameters"),
+                           "fitted": fitted}
+        return state
+
+    @classmethod
+    def from_state(cls, state: dict[str, Any]) -> Synergies:
+        from sklearn.decomposition import PCA, FastICA
+        from sklearn.preprocessing import MinMaxScaler
+
+        classes = {"pca": PCA, "ica": FastICA, "scaler": MinMaxScaler}  # fixed: never named by the file
+        estimators = {}
+        for name in cls._ESTIMATORS:
+            part = state[name]
+            estimator = classes[name](**_plain_params(part["params"], f"{name} parameters"))
+            for key, value in part["fitted"].items():
+                if not (isinstance(key, str) and key.endswith("_")):
+                    raise ValueError(f"synergy state: unexpected {name} attribute {key!r}")
+                setattr(estimator, key, value)
+            estimators[name] = estimator
+        return cls(estimators["pca"], estimators["ica"], estimators["scaler"],
+                   np.asarray(state["matrix"], dtype=np.float32), np.asarray(state["offset"], dtype=np.float32),
+                   dict(state["params"]))
+
     def save(self, path: str | Path) -> None:
+        """Write an ``.npz`` of arrays plus one JSON text of the plain values (no pickle)."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        with open(path, "wb") as handle:
-            pickle.dump(self, handle)
+        arrays: dict[str, np.ndarray] = {}
+        plain = _split_arrays(self.to_state(), "", arrays)
+        arrays["__plain__"] = np.array(json.dumps(plain))
+        with open(path, "wb") as handle:  # a handle: numpy would append .npz to a bare name
+            np.savez(handle, **arrays)
 
     @classmethod
     def load(cls, path: str | Path) -> Synergies:
-        with open(path, "rb") as handle:
-            synergies = pickle.load(handle)
-        if not isinstance(synergies, cls):
-            raise TypeError(f"{path} does not hold SAR synergies")
-        return synergies
+        try:
+            with np.load(path, allow_pickle=False) as archive:
+                arrays = {key: archive[key] for key in archive.files}
+            plain = json.loads(str(arrays.pop("__plain__")))
+            return cls.from_state(_join_arrays(plain, arrays))
+        except (OSError, ValueError, KeyError, TypeError, zipfile.BadZipFile) as exc:
+            raise ValueError(f"{path} is not a SAR synergy file written by Synergies.save "
+                             f"({type(exc).__name__}: {exc}); regenerate it with agent.synergies.save(path)") from None
+
+
+def _plain_params(params: dict[str, Any], where: str) -> dict[str, Any]:
+    out = {}
+    for key, value in params.items():
+        if isinstance(value, np.generic):
+            value = value.item()
+        if isinstance(value, (tuple, list)) and all(isinstance(v, (bool, int, float, str)) for v in value):
+            value = tuple(value)  # feature_range=(-1, 1)
+        elif not isinstance(value, (bool, int, float, str, type(None))):
+            raise TypeError(f"{where}: {key}={value!r} is not a plain value")
+        out[key] = value
+    return out
+
+
+def _fitted_value(value: Any, where: str) -> Any:
+    if isinstance(value, np.ndarray):
+        if value.dtype.hasobject:
+            raise TypeError(f"{where}: an object array cannot be stored")
+        return value
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, (bool, int, float, str, type(None))):
+        return value
+    raise TypeError(f"{where}: a {type(value).__name__} cannot be stored")
+
+
+def _split_arrays(value: Any, where: str, arrays: dict[str, np.ndarray]) -> Any:
+    """``value`` with each array replaced by ``{"__array__": key}`` and stored in ``arrays``."""
+    if isinstance(value, np.ndarray):
+        key = f"a{len(arrays)}"
+        arrays[key] = value
+        return {"__array__": key}
+    if isinstance(value, dict):
+        return {k: _split_arrays(v, f"{where}.{k}", arrays) for k, v in value.items()}
+    return value
+
+
+def _join_arrays(value: Any, arrays: dict[str, np.ndarray]) -> Any:
+    if isinstance(value, dict):
+        if set(value) == {"__array__"}:
+            return arrays[value["__array__"]]
+        return {k: _join_arrays(v, arrays) for k, v in value.items()}
+    return value
 
 
 class SynergyVecWrapper(VecEnvWrapper):
@@ -258,15 +345,18 @@ class SARAgent(Agent):
         return self._synergy_wrapper.blend(model_action)
 
     def _extra_state(self) -> dict[str, Any]:
-        return {"phase": self.phase, "synergies": self.synergies, "play_steps_done": self._play_steps_done,
-                "collection_stats": self.collection_stats}
+        # Plain data only (checkpoints load with torch.load(weights_only=True)): the synergies
+        # as their arrays and parameters, rebuilt by Synergies.from_state.
+        return {"phase": self.phase, "play_steps_done": self._play_steps_done,
+                "synergies": None if self.synergies is None else self.synergies.to_state(),
+                "collection_stats": _plain_params(self.collection_stats, "collection_stats")}
 
     @classmethod
     def _for_restore(cls, manifest, extra, **kwargs):
         agent = super()._for_restore(manifest, extra, **kwargs)
         if extra["phase"] == "train" and agent.phase == "play":
             agent.vec_env.close()
-            agent._start_training_phase(extra["synergies"])
+            agent._start_training_phase(Synergies.from_state(extra["synergies"]))
         return agent
 
     def _restore_extra_state(self, state: dict[str, Any]) -> None:

@@ -8,6 +8,7 @@ written (``progress.json``), so that ``--resume`` continues from the last evalua
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
@@ -15,7 +16,7 @@ import os
 import platform
 import socket
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +29,7 @@ EVAL_SEED_BASE = 10_000
 PROGRESS_FILE = "progress.json"
 CHECKPOINT_DIR = "checkpoint"
 RUN_FILE = "run.json"
+LOCK_FILE = ".lock"
 
 
 class HarnessError(Exception):
@@ -103,6 +105,44 @@ class Layout:
 
     def video(self, agent: str, env_id: str, suffix: str) -> Path:
         return self.out / "videos" / f"{agent}__{self.env_name(env_id)}{suffix}"
+
+
+@contextlib.contextmanager
+def folder_lock(folder: Path, what: str) -> Iterator[None]:
+    """Hold an exclusive lock on ``folder/.lock`` or refuse at once with a one-line error.
+
+    The lock is the kernel's (``flock``): it ends with the process, however it ends, so a killed
+    run never leaves a stale lock behind; the file itself stays (deleting it would let two
+    processes lock different files of the same name).
+
+    Raises:
+        HarnessError: another process holds the lock.
+    """
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / LOCK_FILE
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows: no run lock
+        yield
+        return
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = ""
+            with contextlib.suppress(OSError, ValueError):
+                holder = f" (pid {int(os.pread(fd, 32, 0).decode().split()[0])})"
+            raise HarnessError(f"{what} is in use by another process{holder}, holding {path}; wait for it to "
+                               "finish, or choose another --out") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()} {socket.gethostname()}\n".encode(), 0)
+        try:
+            yield
+        finally:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+    finally:
+        os.close(fd)
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
@@ -236,6 +276,18 @@ def run_seed(spec: RunSpec, env_id: str, seed: int, source: Any, *, bar_position
     The record is what ``progress.json`` holds: the curve (step, per-episode returns and
     lengths), training seconds and steps, wall seconds, the agent's config and hash, hardware.
     """
+    layout = Layout(spec.out)
+    seed_dir = layout.seed_dir(spec.agent, env_id, seed)
+    with folder_lock(seed_dir, f"the run of {spec.agent} on {env_id} seed {seed} in {seed_dir}"):
+        return _run_seed_locked(spec, env_id, seed, source, bar_position)
+
+
+def _has_checkpoint(checkpoint_dir: Path) -> bool:
+    # Any file: an agent of the harness contract may lay out its checkpoint its own way.
+    return checkpoint_dir.is_dir() and any(checkpoint_dir.iterdir())
+
+
+def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_position: int) -> dict[str, Any]:
     started = time.perf_counter()
     layout = Layout(spec.out)
     seed_dir = layout.seed_dir(spec.agent, env_id, seed)
@@ -243,14 +295,26 @@ def run_seed(spec: RunSpec, env_id: str, seed: int, source: Any, *, bar_position
     checkpoint_dir = seed_dir / CHECKPOINT_DIR
     progress: dict[str, Any] | None = None
     if spec.resume and progress_path.is_file():
-        progress = json.loads(progress_path.read_text())
+        try:
+            progress = json.loads(progress_path.read_text())
+        except ValueError as exc:
+            raise HarnessError(f"{progress_path} is not valid JSON ({exc}); restore it, or delete {seed_dir} to "
+                               "train this seed again from step 0") from None
+    if spec.resume and progress is None and _has_checkpoint(checkpoint_dir):
+        # Never a silent restart: the checkpoint says training happened, the curve is gone.
+        raise HarnessError(f"{seed_dir} has a checkpoint but no {PROGRESS_FILE} (the evaluation curve so far); "
+                           f"restore it, or delete {seed_dir} to train this seed again from step 0")
+    if progress is not None and progress.get("curve") and not _has_checkpoint(checkpoint_dir):
+        raise HarnessError(f"{progress_path} records evaluations up to step {progress['curve'][-1].get('step')} but "
+                           f"{checkpoint_dir} holds no checkpoint; restore it, or delete {seed_dir} to train this "
+                           "seed again from step 0")
     if progress is not None and progress["curve"] and progress["curve"][-1]["step"] >= spec.steps:
         return progress  # this seed finished in an earlier session
 
     seed_dir.mkdir(parents=True, exist_ok=True)
     log_dir = seed_dir / "logs"  # the agent's TensorBoard files and the harness's eval/ scalars
     agent = None
-    if progress is not None and checkpoint_dir.is_dir() and any(checkpoint_dir.iterdir()):
+    if progress is not None and _has_checkpoint(checkpoint_dir):
         agent = source.load(spec.agent, checkpoint_dir)
         # The checkpoint is written before progress.json; a session that died between the two
         # has a checkpoint ahead of the curve (evaluated again below) -- never behind it.

@@ -9,6 +9,7 @@ reported with its env and seed; the other seeds still finish and are kept for ``
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import os
@@ -24,6 +25,7 @@ from agents.harness.protocol import (
     CHECKPOINT_DIR,
     RUN_FILE,
     HarnessError,
+    folder_lock,
     Layout,
     RunSpec,
     check_finite,
@@ -133,6 +135,17 @@ def run(spec: RunSpec, source: Any | None = None) -> RunReport:
     started = time.perf_counter()
     spec = prepare(spec, source)
     layout = Layout(spec.out)
+    with contextlib.ExitStack() as locks:
+        # One process per (agent, env) run folder: a second one, --resume or not, is refused.
+        for env_id in spec.env_ids:
+            run_dir = layout.run_dir(spec.agent, env_id)
+            locks.enter_context(folder_lock(run_dir, f"the run of {spec.agent} on {env_id} in {run_dir}"))
+        return _run_locked(spec, source, layout, started)
+
+
+def _run_locked(spec: RunSpec, source: Any, layout: Layout, started: float) -> RunReport:
+    from agents.harness.results import write_outputs
+
     for env_id in spec.env_ids:
         write_json_atomic(layout.run_dir(spec.agent, env_id) / RUN_FILE, spec.fingerprint(env_id))
     tasks = [(env_id, seed) for env_id in spec.env_ids for seed in spec.seeds]

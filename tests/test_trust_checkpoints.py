@@ -1,0 +1,217 @@
+"""Checkpoints and run folders under tampering (issue 13, "Trust"; docs/trust.md).
+
+Nothing of a checkpoint is unpickled as code; every file is checked against the manifest; a
+corrupt latest checkpoint falls back to the previous kept one; a missing progress.json is an
+error, never a silent restart; a second process on the same run is refused.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch as th
+
+from agents import toy_task
+from agents.checkpoint import CheckpointError, load_checkpoint, verify_checkpoint
+from agents.harness.protocol import PROGRESS_FILE, HarnessError, Layout
+from agents.harness.runner import run
+from agents.sac import SACAgent
+from agents.sar import Synergies
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIG = dict(net_arch=[16, 16], gradient_steps=1, n_workers=0, buffer_size=2_000, learning_starts=50,
+              learning_rate_schedule="constant", torch_threads=1, checkpoint_keep=2)
+
+
+@pytest.fixture(scope="module")
+def two_checkpoints(tmp_path_factory):
+    """A checkpoint root holding two kept checkpoints, at steps 100 and 200."""
+    root = tmp_path_factory.mktemp("checkpoints")
+    agent = SACAgent(toy_task.ENV_ID, seed=0, config_overrides=CONFIG, n_envs=2)
+    try:
+        agent.learn(100)
+        agent.save_checkpoint(root)
+        agent.learn(100)
+        agent.save_checkpoint(root)
+        weights = {k: v.clone() for k, v in agent.model.policy.state_dict().items()}
+    finally:
+        agent.close()
+    assert sorted(p.name for p in root.glob("step_*")) == ["step_000000000100", "step_000000000200"]
+    return root, weights
+
+
+def copy_root(source: Path, dest: Path) -> Path:
+    import shutil
+
+    shutil.copytree(source, dest)
+    return dest
+
+
+def test_manifest_lists_every_file_with_its_sha256(two_checkpoints):
+    root, _ = two_checkpoints
+    step = root / "step_000000000200"
+    manifest = verify_checkpoint(step)
+    listed = set(manifest["files"])
+    on_disk = {p.relative_to(step).as_posix() for p in step.rglob("*") if p.is_file() and p.name != "manifest.json"}
+    assert listed == on_disk and "state.pt" in listed and any(n.startswith("replay_main/") for n in listed)
+    assert all(len(f["sha256"]) == 64 for f in manifest["files"].values())
+
+
+def test_intact_checkpoint_loads_with_its_weights(two_checkpoints, capsys):
+    root, weights = two_checkpoints
+    agent = load_checkpoint(root)
+    try:
+        assert agent.num_timesteps == 200
+        for key, value in agent.model.policy.state_dict().items():
+            assert th.equal(value, weights[key]), key
+    finally:
+        agent.close()
+    assert "warning" not in capsys.readouterr().err
+
+
+def flip_bytes(path: Path, count: int = 64) -> None:
+    data = bytearray(path.read_bytes())
+    start = len(data) // 2
+    for i in range(start, start + count):
+        data[i] ^= 0xFF
+    path.write_bytes(bytes(data))
+
+
+@pytest.mark.parametrize("damage", ["flipped state.pt", "truncated replay", "no manifest", "pointer garbage"])
+def test_corrupt_latest_checkpoint_falls_back_to_the_previous_one(two_checkpoints, tmp_path, capsys, damage):
+    root = copy_root(two_checkpoints[0], tmp_path / "checkpoints")
+    latest = root / "step_000000000200"
+    if damage == "flipped state.pt":
+        flip_bytes(latest / "state.pt")
+    elif damage == "truncated replay":
+        replay = latest / "replay_main" / "observations.npy"
+        replay.write_bytes(replay.read_bytes()[:-100])
+    elif damage == "no manifest":
+        (latest / "manifest.json").unlink()
+    else:
+        flip_bytes(latest / "state.pt")
+        (root / "latest.json").write_text("{not json")
+    agent = load_checkpoint(root)
+    try:
+        assert agent.num_timesteps == 100
+    finally:
+        agent.close()
+    err = capsys.readouterr().err
+    assert f"checkpoint {latest} is not usable" in err
+    assert "resuming from the previous checkpoint" in err and "step_000000000100" in err
+
+
+def test_no_usable_checkpoint_is_an_error_naming_each_problem(two_checkpoints, tmp_path):
+    root = copy_root(two_checkpoints[0], tmp_path / "checkpoints")
+    flip_bytes(root / "step_000000000200" / "state.pt")
+    (root / "step_000000000100" / "state.pt").write_bytes(b"")
+    with pytest.raises(CheckpointError) as info:
+        load_checkpoint(root)
+    message = str(info.value)
+    assert "\n" not in message
+    assert "step_000000000200/state.pt is corrupt: sha256" in message
+    assert "step_000000000100/state.pt has 0 bytes" in message and "delete the run's folder" in message
+
+
+class _RunsCode:
+    """Unpickling this calls Path.touch on the marker: what a crafted state.pt would do."""
+
+    def __init__(self, marker: Path):
+        self.marker = marker
+
+    def __reduce__(self):
+        return (Path.touch, (self.marker,))
+
+
+def test_a_pickled_code_checkpoint_does_not_run_code(two_checkpoints, tmp_path):
+    root = copy_root(two_checkpoints[0], tmp_path / "checkpoints")
+    marker = tmp_path / "code-ran"
+    for step in root.glob("step_*"):
+        # The attacker rewrites state.pt and, knowing the format, its manifest entry too.
+        state = th.load(step / "state.pt", weights_only=True)
+        state["extra"] = {"payload": _RunsCode(marker)}
+        th.save(state, step / "state.pt")
+        manifest = json.loads((step / "manifest.json").read_text())
+        import hashlib
+
+        data = (step / "state.pt").read_bytes()
+        manifest["files"]["state.pt"] = {"size": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+        (step / "manifest.json").write_text(json.dumps(manifest))
+        verify_checkpoint(step)  # the files match their manifest: only the content is hostile
+    with pytest.raises(CheckpointError, match="objects other than tensors and plain data; refused without running"):
+        load_checkpoint(root)
+    assert not marker.exists()
+
+
+def test_sar_synergies_are_stored_as_plain_data(tmp_path):
+    rng = np.random.default_rng(0)
+    activations = rng.uniform(0, 1, (400, 10))
+    synergies = Synergies.fit(activations, 3, seed=0, threshold=2.0)
+    path = tmp_path / "synergies.npz"
+    synergies.save(path)
+    with np.load(path, allow_pickle=False) as archive:  # readable without pickle at all
+        assert "__plain__" in archive.files
+    again = Synergies.load(path)
+    np.testing.assert_array_equal(again.matrix, synergies.matrix)
+    np.testing.assert_allclose(again.transform(activations), synergies.transform(activations), rtol=0, atol=0)
+    # the checkpoint form goes through torch's weights-only loader
+    from agents.checkpoint import _decode, _encode
+
+    th.save(_encode({"extra": synergies.to_state()}), tmp_path / "s.pt")
+    state = _decode(th.load(tmp_path / "s.pt", weights_only=True))
+    rebuilt = Synergies.from_state(state["extra"])
+    np.testing.assert_allclose(rebuilt.inverse(np.ones((2, 3))), synergies.inverse(np.ones((2, 3))))
+
+
+# --------------------------------------------------------------------------- the harness
+
+
+def test_missing_progress_beside_a_checkpoint_is_an_error_not_a_restart(tmp_path):
+    from test_harness import ENV, LinearSource, spec
+
+    with pytest.raises(KeyboardInterrupt):
+        run(spec(tmp_path, seeds=(0,)), LinearSource(crash_at=(0, 2)))
+    seed_dir = Layout(tmp_path).seed_dir("linear", ENV, 0)
+    (seed_dir / PROGRESS_FILE).unlink()
+    report = run(spec(tmp_path, seeds=(0,), resume=True), LinearSource())
+    assert not report.ok
+    assert f"has a checkpoint but no {PROGRESS_FILE}" in report.failures[0].error
+    assert not (seed_dir / PROGRESS_FILE).exists()  # nothing was trained again from step 0
+
+
+HOLD_LOCK = """
+import sys, time
+from pathlib import Path
+from agents.harness.protocol import folder_lock
+with folder_lock(Path(sys.argv[1]), "the run"):
+    print("locked", flush=True)
+    time.sleep(60)
+"""
+
+
+def test_a_second_process_on_the_same_run_is_refused(tmp_path):
+    from test_harness import ENV, LinearSource, spec
+
+    run_dir = Layout(tmp_path).run_dir("linear", ENV)
+    holder = subprocess.Popen([sys.executable, "-c", HOLD_LOCK, str(run_dir)], stdout=subprocess.PIPE, text=True,
+                              cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO)})
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        started = time.perf_counter()
+        with pytest.raises(HarnessError) as info:
+            run(spec(tmp_path, resume=True), LinearSource())
+        assert time.perf_counter() - started < 10
+        message = str(info.value)
+        assert "\n" not in message and "in use by another process" in message and f"pid {holder.pid}" in message
+        assert not (run_dir / "seed_0").exists()  # nothing was trained beside the first process
+    finally:
+        holder.kill()
+        holder.wait()
+    # the kernel released the lock with the process: the run can go on now
+    assert run(spec(tmp_path, resume=True), LinearSource()).ok
