@@ -7,10 +7,12 @@ goes through the whole path (train, evaluate, write, plot)::
     # = --env musclebench/MyoLegsWalk-v0 --steps 2000 --seeds 2 --n-envs 4
     #   --eval-every 1000 --eval-episodes 2 --out results
 
-Outputs in ``--out``: ``results/<agent>__<Env>.yaml`` (a leaderboard entry, see
-``musclebench.leaderboard``), ``curves/<agent>__<Env>.csv``, ``figures/<Env>.png`` (every agent
-in the folder, mean ± SD across seeds), ``runs/<agent>/<Env>/seed_<k>/`` (checkpoint, curve
-so far, TensorBoard logs) and, with ``--video``, ``videos/``. Exit status: 0 on success,
+The default is a smoke run: 2000 training steps per seed, where the paper trains 3e6 (the
+summary and the figure's title say so). Outputs in ``--out``, all listed by the summary:
+``results/<agent>__<Env>.yaml`` (a leaderboard entry, see ``musclebench.leaderboard``),
+``curves/<agent>__<Env>.csv``, ``figures/<Env>.png`` (every agent in the folder, mean ± SD
+across seeds), ``runs/<agent>/<Env>/seed_<k>/`` (checkpoint, curve so far, TensorBoard logs)
+and, with ``--video``, ``videos/``. Exit status: 0 on success,
 2 for a request that cannot run (nothing written), 1 when a seed failed, 130 when interrupted.
 """
 from __future__ import annotations
@@ -36,6 +38,15 @@ DEFAULTS = {
     "eval_episodes": 2,
     "out": "results",
 }
+VIDEO_STEPS = 500
+"""Longest episode the --video recording renders."""
+
+# Failures a retry cannot fix: the request, the configuration or the installation is wrong.
+PERMANENT_ERRORS = frozenset({
+    "KeyError", "ValueError", "TypeError", "FileNotFoundError", "ImportError", "ModuleNotFoundError",
+    "AssetNotFoundError", "AssetChecksumError", "UnknownAssetError", "UnknownEnvironmentError",
+    "HarnessError", "ValidationError",
+})
 
 
 def _seed_list(text: str) -> list[int]:
@@ -62,53 +73,156 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Defaults (the embedded smoke run): " + ", ".join(f"{k}={v}" for k, v in DEFAULTS.items()))
     parser.add_argument("agent", help="sac, dynsyn, sar (any name in agents.registry.AGENTS)")
     parser.add_argument("--env", action="append", default=None, metavar="ID",
-                        help="environment id, repeatable (default: %(default)s -> MyoLegsWalk)")
+                        help=f"environment id, repeatable (default: {DEFAULTS['env'][0]})")
     parser.add_argument("--steps", type=int, default=DEFAULTS["steps"],
-                        help="training budget per seed in env steps (summed over parallel envs)")
+                        help="training budget per seed in env steps, summed over parallel envs (default "
+                             "%(default)s: a smoke run; the paper trains 3e6, FullBody 5e7, Ostrich 5e6)")
     seeds = parser.add_mutually_exclusive_group()
-    seeds.add_argument("--seeds", type=int, default=None, metavar="K", help="seeds 0..K-1")
+    seeds.add_argument("--seeds", type=int, default=None, metavar="K", help=f"seeds 0..K-1 (default {DEFAULTS['seeds']})")
     seeds.add_argument("--seed-list", type=_seed_list, default=None, metavar="0,1,2", help="explicit seeds")
-    parser.add_argument("--eval-every", type=int, default=DEFAULTS["eval_every"], metavar="M")
-    parser.add_argument("--eval-episodes", type=int, default=DEFAULTS["eval_episodes"], metavar="E")
+    parser.add_argument("--eval-every", type=int, default=DEFAULTS["eval_every"], metavar="M",
+                        help="training steps between evaluations of the deterministic policy (default %(default)s)")
+    parser.add_argument("--eval-episodes", type=int, default=DEFAULTS["eval_episodes"], metavar="E",
+                        help="episodes per evaluation, on the fixed seeds 10000.. (default %(default)s)")
     parser.add_argument("--n-envs", type=int, default=DEFAULTS["n_envs"],
-                        help="parallel training envs (0: the agent's config value)")
+                        help="parallel training envs (default %(default)s; 0: the agent's config value, 80 as the paper)")
     parser.add_argument("--set", type=_override, action="append", default=[], metavar="KEY=VALUE",
                         help="agent config override (value parsed as YAML), repeatable")
-    parser.add_argument("--out", type=Path, default=Path(DEFAULTS["out"]))
-    parser.add_argument("--backend", choices=("local", "ray"), default="local")
+    parser.add_argument("--out", type=Path, default=Path(DEFAULTS["out"]),
+                        help="output folder: results/, curves/, figures/, runs/ (and videos/) inside it "
+                             "(default %(default)s)")
+    parser.add_argument("--backend", choices=("local", "ray"), default="local",
+                        help="local: the seeds one after another in this process (default); ray: one Ray task per seed")
     parser.add_argument("--address", default=None, help="Ray cluster address (default: start a local instance)")
     parser.add_argument("--resume", action="store_true", help="continue the run in --out from its checkpoints")
-    parser.add_argument("--video", action="store_true", help="write a video of the final policy")
+    parser.add_argument("--video", action="store_true",
+                        help="write a video of the first seed's final policy (one episode of up to "
+                             f"{VIDEO_STEPS} steps, rendered offscreen; progress shown)")
     parser.add_argument("--notes", default=None, help="free text stored in the result entry")
     parser.add_argument("--no-progress", action="store_true", help="no progress bars")
     return parser
+
+
+def _check_overrides(agent: str, env_ids: Sequence[str], overrides: dict) -> str | None:
+    """The error of a --set key the agent's config does not have (reference agents), else None."""
+    from agents.config import AGENT_FILES, load_config
+
+    if not overrides or agent not in AGENT_FILES:
+        return None
+    for env_id in env_ids:
+        try:
+            load_config(agent, env_id, overrides)
+        except KeyError as exc:
+            return f"--set: {exc.args[0]}"
+    return None
+
+
+def retry_can_help(error: str) -> bool:
+    """Whether rerunning a failed seed may succeed: not for a wrong request, config or installation."""
+    return error.split(":", 1)[0].strip() not in PERMANENT_ERRORS
+
+
+class _VideoProgress:
+    """An agent source whose loaded agents advance a progress bar at every ``predict``."""
+
+    def __init__(self, source, bar):
+        self._source, self._bar = source, bar
+
+    def names(self):
+        return self._source.names()
+
+    def make(self, *args, **kwargs):
+        return self._source.make(*args, **kwargs)
+
+    def load(self, name, directory):
+        return _TickingAgent(self._source.load(name, directory), self._bar)
+
+
+class _TickingAgent:
+    def __init__(self, agent, bar):
+        self._agent, self._bar = agent, bar
+
+    def predict(self, *args, **kwargs):
+        self._bar.update(1)
+        return self._agent.predict(*args, **kwargs)
+
+    def __getattr__(self, name):
+        return getattr(self._agent, name)
+
+
+def _record_videos(spec, env_ids, source, progress: bool) -> list[Path]:
+    import dataclasses
+
+    from tqdm.auto import tqdm
+
+    from agents.harness.runner import record_video
+
+    videos = []
+    for env_id in env_ids:
+        print(f"recording the video of {spec.agent} on {env_id}: one episode of up to {VIDEO_STEPS} steps, "
+              "rendered offscreen", file=sys.stderr)
+        with tqdm(total=VIDEO_STEPS, desc="video", unit="step", disable=not progress, file=sys.stderr) as bar:
+            path = record_video(dataclasses.replace(spec, env_ids=(env_id,)), env_id,
+                                _VideoProgress(source, bar), max_steps=VIDEO_STEPS)
+        if path is not None:
+            videos.append(path)
+    return videos
+
+
+def _written_files(spec, report, videos: list[Path]) -> list[tuple[Path, str]]:
+    """(path, what it is) of every file this invocation wrote or updated, in the out folder."""
+    from agents.harness.protocol import Layout
+
+    layout = Layout(spec.out)
+    files = []
+    for env_id in report.entries:
+        files += [
+            (layout.result(spec.agent, env_id), "result entry (a leaderboard entry: python -m musclebench.leaderboard submit FILE)"),
+            (layout.curve_csv(spec.agent, env_id), "learning curve: step, mean, SD and each seed"),
+            (layout.figure(env_id), "figure: every agent of this folder on the task, mean ± SD over seeds"),
+        ]
+    files += [(path, "video of the final policy") for path in videos]
+    for env_id in dict.fromkeys(spec.env_ids):
+        files.append((layout.run_dir(spec.agent, env_id), "per-seed checkpoints, curves so far, TensorBoard logs"))
+    return files
 
 
 def main(argv: Sequence[str] | None = None, *, source=None) -> int:
     """The command line; ``source`` replaces ``agents.registry`` (tests)."""
     args = build_parser().parse_args(argv)
     from agents.harness import HarnessError, RunSpec, run
+    from agents.harness.results import paper_budget, run_kind
+    from agents.harness.sources import RegistrySource
 
     seeds = args.seed_list or list(range(args.seeds if args.seeds is not None else DEFAULTS["seeds"]))
+    env_ids = tuple(args.env or DEFAULTS["env"])
+    overrides = dict(args.set)
+    if source is None:
+        problem = _check_overrides(args.agent, env_ids, overrides)
+        if problem:
+            print(f"error: {problem} (nothing was run or written)", file=sys.stderr)
+            return 2
+    source = source or RegistrySource()
     spec = RunSpec(
         agent=args.agent,
-        env_ids=tuple(args.env or DEFAULTS["env"]),
+        env_ids=env_ids,
         steps=args.steps,
         seeds=tuple(seeds),
         eval_every=args.eval_every,
         eval_episodes=args.eval_episodes,
         out=args.out,
         n_envs=args.n_envs or None,
-        config_overrides=dict(args.set),
+        config_overrides=overrides,
         backend=args.backend,
         address=args.address,
         resume=args.resume,
-        video=args.video,
+        video=False,  # recorded below, with progress
         progress_bar=not args.no_progress,
         notes=args.notes,
     )
     try:
         report = run(spec, source)
+        videos = _record_videos(spec, list(report.entries), source, not args.no_progress) if args.video else []
     except HarnessError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -117,18 +231,32 @@ def main(argv: Sequence[str] | None = None, *, source=None) -> int:
               "rerun the same command with --resume to continue", file=sys.stderr)
         return 130
     for env_id, entry in report.entries.items():
-        print(f"{spec.agent} on {env_id}: final return {entry['mean']:.2f} ± {entry['std']:.2f} "
+        print(f"{spec.agent} on {env_id}: final return {entry['mean']:.2f} ± {entry['std']:.2f} (SD over seeds) "
               f"over seeds {entry['seeds']} after {entry['steps']} steps; "
               f"{entry['steps_per_second']:.0f} steps/s per seed, {entry['wall_seconds']:.0f} s in seeds")
-    for path in report.result_paths:
-        print(f"wrote {path}")
-    for path in report.videos:
-        print(f"wrote {path}")
+        budget = paper_budget(spec.agent, env_id)
+        kind = run_kind(int(entry["steps"]), budget)
+        if kind:
+            paper = f" of the paper's {budget:,}" if budget else ""
+            print(f"  this is a {kind}: {int(entry['steps']):,}{paper} training steps per seed, so the return says "
+                  "little about the agent" + (f"; --steps {budget} runs the paper's budget" if budget else ""))
+    files = _written_files(spec, report, videos)
+    if files:
+        print(f"files written in {spec.out}/ (--out):")
+        width = max(len(str(path.relative_to(spec.out))) for path, _ in files)
+        for path, what in files:
+            shown = str(path.relative_to(spec.out)) + ("/" if path.is_dir() else "")
+            print(f"  {shown:<{width + 1}}  {what}")
     print(f"harness wall time {report.wall_seconds:.1f} s")
     if report.failures:
-        print(f"{len(report.failures)} seed(s) failed ("
-              + ", ".join(f"seed {f.seed} on {f.env_id}" for f in report.failures) + "); the others are kept: rerun with --resume "
-              "to retry the failed ones", file=sys.stderr)
+        described = ", ".join(f"seed {f.seed} on {f.env_id}" for f in report.failures)
+        retryable = [f for f in report.failures if retry_can_help(f.error)]
+        if retryable:
+            hint = "the others are kept: rerun with --resume to retry the failed ones"
+        else:
+            hint = ("the others are kept; a retry would fail the same way: fix the cause in the error above, "
+                    "then rerun with --resume")
+        print(f"{len(report.failures)} seed(s) failed ({described}); {hint}", file=sys.stderr)
         return 1
     return 0
 

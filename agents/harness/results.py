@@ -169,12 +169,50 @@ def write_outputs(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]])
     return entry
 
 
+BAND_LABEL = "mean ± SD over seeds (band)"
+
+
+def paper_budget(agent: str, env_id: str) -> int | None:
+    """The training steps per seed of the paper's protocol (the agent config's ``total_timesteps``,
+    Tables A.3/A.4), or None for an agent without a config in ``agents/configs``."""
+    from agents.config import AGENT_FILES, load_config
+
+    if agent not in AGENT_FILES:
+        return None
+    return int(load_config(agent, env_id)["total_timesteps"])
+
+
+def run_kind(steps: int, budget: int | None) -> str | None:
+    """"smoke run" (the harness's default budget), "short run" (below the paper's), or None."""
+    from agents.evaluate import DEFAULTS
+
+    if steps == DEFAULTS["steps"] and (budget is None or steps < budget):
+        return "smoke run"
+    if budget is not None and steps < budget:
+        return "short run"
+    return None
+
+
+def figure_title(env_id: str, entries: Sequence[dict[str, Any]]) -> str:
+    """Task name; the longest entry's steps, against the paper's budget; what the band is."""
+    title = registry.get(env_id).paper_name
+    if entries:
+        longest = max(entries, key=lambda e: int(e["steps"]))
+        steps = int(longest["steps"])
+        budget = paper_budget(str(longest["agent"]), env_id)
+        kind = run_kind(steps, budget)
+        length = f"{steps:,} of {budget:,} steps" if kind and budget else f"{steps:,} steps"
+        title += "\n" + (f"{kind} · {length}" if kind else length)
+    return f"{title}\n{BAND_LABEL}"
+
+
 def plot_out_folder(out: Path, env_id: str) -> Path:
     """The figure of every agent whose result for ``env_id`` is in the out folder."""
     layout = Layout(out)
     name = Layout.env_name(env_id)
-    series = []
+    series, entries = [], []
     for path in sorted((Path(out) / "results").glob(f"*__{name}.yaml")):
         entry = load_yaml(path)
+        entries.append(entry)
         series.append(entry_series(entry, f"{entry['agent']} ({len(entry['seeds'])} seeds)"))
-    return plot_learning_curves(series, layout.figure(env_id), title=registry.get(env_id).paper_name)
+    return plot_learning_curves(series, layout.figure(env_id), title=figure_title(env_id, entries))

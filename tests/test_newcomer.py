@@ -1,0 +1,144 @@
+"""The newcomer's path through the main job (issue 14's frictions 3, 4, 5, 8, 9)."""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import pytest
+
+from agents import evaluate
+from agents.harness import results
+from musclebench import assets
+
+from test_harness import LinearSource  # the harness tests' contract agent (tests/ is on sys.path)
+
+ENV = "musclebench/MyoLegsWalk-v0"
+TINY = ["--steps", "50", "--eval-every", "50", "--seeds", "1", "--eval-episodes", "1", "--no-progress"]
+
+
+def _listed_files(stdout: str, out: Path) -> dict[str, str]:
+    """{path relative to out: what} from the summary's list of written files."""
+    lines = stdout.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith(f"files written in {out}/"))
+    listed = {}
+    for line in lines[start + 1:]:
+        if not line.startswith("  "):
+            break
+        path, what = line.strip().split(None, 1)
+        listed[path] = what
+    return listed
+
+
+def test_the_default_run_says_it_is_a_smoke_run_and_lists_every_file(tmp_path, capsys, monkeypatch):
+    titles = []
+    original = results.plot_learning_curves
+    monkeypatch.setattr(results, "plot_learning_curves", lambda *a, **k: titles.append(k["title"]) or original(*a, **k))
+    monkeypatch.setitem(evaluate.DEFAULTS, "steps", 50)  # the default budget, kept tiny here
+    out = tmp_path / "results"  # the default folder name: results/results/... must not read as a bug
+    argv = ["linear", "--out", str(out), "--eval-every", "50", "--seeds", "1", "--eval-episodes", "1", "--no-progress"]
+    assert evaluate.main(argv, source=LinearSource()) == 0
+    stdout = capsys.readouterr().out
+    assert "this is a smoke run: 50 training steps per seed" in stdout
+    listed = _listed_files(stdout, out)
+    assert set(listed) == {"results/linear__MyoLegsWalk.yaml", "curves/linear__MyoLegsWalk.csv",
+                           "figures/MyoLegsWalk.png", "runs/linear/MyoLegsWalk/"}
+    for path in listed:
+        assert (out / path).exists()
+    written = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file() and "runs" not in p.parts}
+    assert written <= set(listed), f"written but not listed: {written - set(listed)}"
+    assert titles == ["MyoLegs-Walk\nsmoke run · 50 steps\nmean ± SD over seeds (band)"]
+
+
+def test_figure_title_compares_with_the_papers_budget():
+    assert results.figure_title(ENV, [{"agent": "dynsyn", "steps": 2000}]) == (
+        "MyoLegs-Walk\nsmoke run · 2,000 of 3,000,000 steps\nmean ± SD over seeds (band)")
+    assert results.figure_title(ENV, [{"agent": "sac", "steps": 500_000}]).splitlines()[1] == "short run · 500,000 of 3,000,000 steps"
+    assert results.figure_title(ENV, [{"agent": "sac", "steps": 3_000_000}]).splitlines()[1] == "3,000,000 steps"
+    assert results.paper_budget("sac", "musclebench/FullBodyGait-v0") == 50_000_000  # Table A.3
+
+
+def test_a_bad_set_key_is_refused_before_anything_runs(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert evaluate.main(["dynsyn", "--out", str(out), "--set", "no_such_key=1", "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "--set: unknown config keys for agent 'dynsyn': ['no_such_key']" in err and "nothing was run" in err
+    assert "--resume" not in err and not out.exists()
+
+
+class _FailingSource(LinearSource):
+    def __init__(self, error):
+        super().__init__()
+        self.error = error
+
+    def make(self, name, env_id, *, seed, **kwargs):
+        if seed == 1:
+            raise self.error
+        return super().make(name, env_id, seed=seed, **kwargs)
+
+
+@pytest.mark.parametrize(("error", "retry"), [
+    (RuntimeError("worker crashed"), True),
+    (assets.AssetNotFoundError("ms_human_700", [("MUSCLEBENCH_ASSETS", "not set")]), False),
+    (KeyError("unknown config keys for agent 'linear'"), False),
+])
+def test_the_resume_hint_only_where_a_retry_can_help(tmp_path, capsys, error, retry):
+    argv = ["linear", "--out", str(tmp_path), *TINY[:4], "--seed-list", "0,1", "--eval-episodes", "1", "--no-progress"]
+    assert evaluate.main(argv, source=_FailingSource(error)) == 1
+    err = capsys.readouterr().err
+    assert "seed 1 on musclebench/MyoLegsWalk-v0 failed" in err
+    assert ("rerun with --resume to retry the failed ones" in err) is retry
+    assert ("a retry would fail the same way" in err) is not retry
+
+
+def _parsers(main, argv) -> list[argparse.ArgumentParser]:
+    """The parser ``main`` builds (and its subcommand parsers), caught at parse time."""
+    caught = []
+
+    class Caught(Exception):
+        pass
+
+    def parse_args(self, args=None, namespace=None):
+        caught.append(self)
+        raise Caught
+
+    original = argparse.ArgumentParser.parse_args
+    argparse.ArgumentParser.parse_args = parse_args
+    try:
+        with pytest.raises(Caught):
+            main(argv)
+    finally:
+        argparse.ArgumentParser.parse_args = original
+    parsers = list(caught)
+    for parser in caught:
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                parsers += list(action.choices.values())
+    return parsers
+
+
+@pytest.mark.parametrize("module", ["agents.evaluate", "agents.dynsyn.__main__"])
+def test_every_command_line_option_has_help(module):
+    import importlib
+
+    main = importlib.import_module(module).main
+    parsers = _parsers(main, ["--help"])
+    assert parsers
+    missing = [f"{parser.prog} {'/'.join(action.option_strings) or action.dest}"
+               for parser in parsers for action in parser._actions
+               if not isinstance(action, (argparse._HelpAction, argparse._SubParsersAction)) and not action.help]
+    assert not missing, f"options without help text: {missing}"
+
+
+def test_video_recording_shows_its_progress(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(evaluate, "VIDEO_STEPS", 12)
+    argv = ["linear", "--out", str(tmp_path), *[a for a in TINY if a != "--no-progress"], "--video"]
+    assert evaluate.main(argv, source=LinearSource()) == 0
+    captured = capsys.readouterr()
+    assert "recording the video of linear on musclebench/MyoLegsWalk-v0: one episode of up to 12 steps" in captured.err
+    if "video skipped" in captured.err:  # no offscreen GL here: the message says what to set
+        assert "MUJOCO_GL=egl" in captured.err
+        return
+    assert "video:" in captured.err and "/12" in captured.err  # the progress bar
+    listed = _listed_files(captured.out, tmp_path)
+    videos = [path for path, what in listed.items() if what == "video of the final policy"]
+    assert len(videos) == 1 and (tmp_path / videos[0]).stat().st_size > 1000
