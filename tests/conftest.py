@@ -33,3 +33,34 @@ def shared_assets() -> Path:
     if not path.is_dir():
         pytest.skip(f"the local asset mirror {path} is missing")
     return path
+
+
+def _missing_download(error: BaseException) -> str | None:
+    """Why a test needs a model that is neither in ``MUSCLEBENCH_ASSETS`` nor downloadable, or None.
+
+    Only "not found" counts (a fresh clone without ``../shared/assets`` and without network); a
+    checksum mismatch or a broken local copy stays a failure.
+    """
+    from musclebench import assets
+
+    if not isinstance(error, assets.AssetNotFoundError) or isinstance(error, assets.AssetChecksumError):
+        return None
+    configured = os.environ.get(assets.ENV_ASSETS)
+    if configured and (Path(configured) / error.asset).is_dir():
+        return None  # the mirror has it: whatever went wrong is a real failure
+    return (f"needs the model {error.asset!r}, which is not in MUSCLEBENCH_ASSETS "
+            f"({configured or 'not set'}) and could not be downloaded; set MUSCLEBENCH_ASSETS=<folder "
+            "with ms_human_700/, ostrich/, motion/> (e.g. ../shared/assets) or connect to the network")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Skip, naming MUSCLEBENCH_ASSETS, a test (or its fixture) that needs a model it cannot get."""
+    outcome = yield
+    report = outcome.get_result()
+    if call.excinfo is None or report.when not in ("setup", "call"):
+        return
+    reason = _missing_download(call.excinfo.value)
+    if reason is not None:
+        report.outcome = "skipped"
+        report.longrepr = (str(item.path), item.location[1] or 0, f"Skipped: {reason}")

@@ -186,3 +186,38 @@ def test_cards_are_regenerated_after_env_changes():
         committed = (REPO / "docs" / "envs" / f"{entry.name}.md").read_text()
         image = f"../figures/envs/{entry.name}.png" if (REPO / "docs" / "figures" / "envs" / f"{entry.name}.png").exists() else None
         assert committed == cards.card(entry, image), f"{entry.name}: run `python -m musclebench.cards`"
+
+
+def test_pinned_versions_are_the_installed_tested_ones():
+    """pyproject pins exactly the versions of the libraries whose internals and APIs the code uses."""
+    import importlib.metadata
+    import tomllib
+
+    declared = {}
+    for requirement in tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["dependencies"]:
+        name = re.match(r"[A-Za-z0-9_.-]+", requirement).group(0).lower()
+        declared[name] = requirement[len(name):].strip()
+    for name in ("stable-baselines3", "gymnasium", "torch", "mujoco"):
+        pinned = re.fullmatch(r"==\s*([0-9][\w.]*)", declared[name])
+        assert pinned, f"{name} must be pinned with ==, got {name}{declared[name]}"
+        installed = importlib.metadata.version(name).split("+", 1)[0]  # torch's local tag: 2.13.0+cpu
+        assert pinned.group(1) == installed, f"{name}: pyproject pins {pinned.group(1)}, tested with {installed}"
+
+
+def test_without_models_or_network_the_tests_that_need_them_skip(tmp_path):
+    """A fresh clone without ../shared/assets and offline: skips that name MUSCLEBENCH_ASSETS, no failure."""
+    import os
+
+    empty = tmp_path / "no_assets"
+    empty.mkdir()
+    env = {k: v for k, v in os.environ.items() if k != "MENAGERIE_ROOT"}
+    env.update(MUSCLEBENCH_ASSETS=str(empty), MUSCLEBENCH_CACHE=str(tmp_path / "cache"),
+               MENAGERIE_CACHE_DIR=str(tmp_path / "menagerie"), MENAGERIE_BASE_URL="http://127.0.0.1:9",
+               MUSCLEBENCH_ASSET_URL="http://127.0.0.1:9")
+    tests = ["tests/test_walk.py::test_reset_pose_satisfies_the_knee_couplings",  # LegsWalk: MS-Human-700
+             "tests/test_walk.py::test_phase_advances_per_step_and_wraps"]  # MyoLegs: from the myo-sim package
+    result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-rs", "-p", "no:cacheprovider", *tests],
+                            cwd=REPO, env=env, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-2000:]
+    assert "2 passed, 1 skipped" in result.stdout, result.stdout[-3000:]
+    assert "needs the model 'ms_human_700', which is not in MUSCLEBENCH_ASSETS" in result.stdout
