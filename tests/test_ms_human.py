@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import gymnasium
 import mujoco
@@ -12,6 +13,8 @@ import musclebench  # noqa: F401  (registers the ids)
 from musclebench.envs.gait import GaitEnv, GaitReference
 from musclebench.envs.locate import LocateEnv, tilt_angles, tilt_quaternion, yaw_angle
 from musclebench.envs.walk import WalkEnv
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
@@ -130,6 +133,18 @@ def test_legs_falls_and_terminates_without_muscle_drive(legs):
     assert terminated and not info["sim_unstable"]
     assert info["com_height"] < 0.8 or abs(legs._heading_deviation()) > 0.8
     assert info["reward_done"] == -100.0
+
+
+def test_legs_torso_angle_is_the_sternum_rigid_with_the_pelvis(legs):
+    """The documented reading of the paper's "torso angle" on a model whose torso has no joints."""
+    model = legs.model
+    body = model.body("sternum").id
+    assert legs._torso_id == body
+    while body != model.body("pelvis").id:  # no joint anywhere between the sternum and the pelvis
+        assert not any(model.jnt_bodyid[j] == body for j in range(model.njnt)), model.body(body).name
+        body = model.body_parentid[body]
+    assert "sternum" in (REPO / "docs" / "envs" / "LegsWalk.md").read_text()
+    assert "sternum" in (REPO / "docs" / "decisions.md").read_text()
 
 
 # ------------------------------------------------------------------ Arm-Locate

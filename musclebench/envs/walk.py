@@ -67,7 +67,7 @@ BODIES: dict[str, WalkBody] = {
     ),
     # MS-Human-700 Legs: the root is three slide joints (pelvis_tz, _ty, _tx: world -y, +z, +x)
     # and three hinges; the body faces +x. All 36 coordinates are observed (36 + 36 + 16 + 400
-    # = 488, Table A.1). The torso is rigid in this model; its sternum stands for the torso.
+    # = 488, Table A.1). No joint links the pelvis to the sternum: the sternum stands for the rigid torso.
     "legs": WalkBody(
         build=_build_legs,
         root_body="pelvis",
@@ -164,9 +164,10 @@ class WalkEnv(MuscleEnv):
     the ground where they are, not above the highest bump nearby). Rough terrain is redrawn at
     every reset from the reset seed; the hilly profile is fixed.
 
-    The torso orientation is the quaternion of the body named ``torso`` (MyoLegs); the
-    MS-Human-700 Legs model has no torso joint (its upper body is one rigid part), so its
-    ``sternum`` body, rigid with the upper body, stands for the torso.
+    The torso orientation is the quaternion of the body named ``torso`` (MyoLegs). The
+    MS-Human-700 Legs model has no joint between the pelvis and the sternum, so its torso is
+    rigid: the ``sternum`` body stands for it and turns exactly with the pelvis
+    (``docs/decisions.md``).
     """
 
     reward_terms = (
