@@ -19,12 +19,18 @@ Environment variables:
 
 ``MUSCLEBENCH_ASSETS``
     A folder laid out like the test mirror (``ms_human_700/``, ``ostrich/``, ``motion/``).
-    A subfolder present there is used as is, without checksums: a local copy is the user's
-    choice. With ``ms_human_700/`` present it also becomes ``MENAGERIE_ROOT`` (unless that is
+    A subfolder present there is used as is: a local copy is the user's choice. Where the asset
+    is pinned its files are compared with the manifest, and any difference is an
+    :class:`AssetOverrideWarning` naming the files (results record ``verified: false``). With ``ms_human_700/`` present it also becomes ``MENAGERIE_ROOT`` (unless that is
     set already), so code that asks ``mujoco_menagerie`` directly reads the same files.
 ``MUSCLEBENCH_CACHE``
     Where downloads are kept (default: ``platformdirs.user_cache_dir("musclebench")``), one
     folder ``<name>-<commit[:12]>/`` per asset, published atomically and marked ``.complete``.
+    Every use checks the cached files against the pinned manifest (size, SHA-256, git blob id;
+    the first use in a process reads every file, later ones only files whose size or mtime
+    changed) and the Menagerie's cache against the digests recorded when its archive was
+    verified; a mismatch is an :class:`AssetCacheError` naming the file, both digests and the
+    folder to delete. See ``docs/trust.md``.
 ``MUSCLEBENCH_ASSET_URL``
     Base URL standing in for ``https://raw.githubusercontent.com`` (a mirror, or a
     ``file://`` / ``http://127.0.0.1:port`` tree laid out as ``<repository>/<commit>/<path>``).
@@ -56,15 +62,20 @@ if TYPE_CHECKING:
 __all__ = [
     "ASSET_NAMES",
     "MYO_SIM_MODELS",
+    "AssetCacheError",
     "AssetChecksumError",
     "AssetNotFoundError",
+    "AssetOverrideWarning",
+    "AssetParseError",
     "UnknownAssetError",
     "asset_checksums",
     "asset_file",
     "cache_dir",
     "load_manifest",
     "load_myo_sim_spec",
+    "parse_errors_named",
     "resolve",
+    "verification_status",
 ]
 
 ENV_ASSETS = "MUSCLEBENCH_ASSETS"
@@ -185,6 +196,45 @@ class AssetChecksumError(AssetNotFoundError):
         super().__init__(asset, sources, headline=headline)
 
 
+class AssetCacheError(AssetNotFoundError):
+    """A cached asset no longer matches what was pinned (changed, truncated, planted).
+
+    Attributes:
+        folder: the cache folder; deleting it makes the next use download the files again.
+        file: the first file that does not match, inside ``folder``.
+        expected, actual: what was pinned and what is there (a digest, a size, "absent").
+    """
+
+    def __init__(self, asset: str, folder: Path, file: str, *, what: str, expected: str, actual: str,
+                 reference: str) -> None:
+        self.folder, self.file, self.expected, self.actual = Path(folder), file, expected, actual
+        headline = (
+            f"Asset {asset!r}: cached file {file} in {folder} does not match {reference}: {what} expected "
+            f"{expected}, found {actual}. The cache was changed after download; delete the folder "
+            f"(rm -rf '{folder}') and the next use downloads and verifies it again."
+        )
+        super().__init__(asset, (), headline=headline, hint=f"Delete {folder} to download it again.")
+
+
+class AssetParseError(ValueError):
+    """A model or data file of an asset could not be parsed; names the file and its source."""
+
+    def __init__(self, asset: str, path: Path, source: str, detail: str) -> None:
+        self.asset, self.path, self.source = asset, Path(path), source
+        super().__init__(
+            f"Asset {asset!r}: cannot parse {path} (from {source}): {detail}. "
+            + (f"Unset or fix {ENV_ASSETS}, or delete the cache folder {path.parent} to download it again."
+               if source != "caller" else "Check the file.")
+        )
+
+    def __reduce__(self) -> tuple[Callable[..., BaseException], tuple]:
+        return _restore_exception, (type(self), self.args, self.__dict__)
+
+
+class AssetOverrideWarning(UserWarning):
+    """Files of a ``MUSCLEBENCH_ASSETS`` folder differ from the pinned ones (results say so)."""
+
+
 class UnknownAssetError(KeyError, ValueError):
     """An asset name this module does not know; the message lists the known ones."""
 
@@ -254,10 +304,48 @@ def resolve(name: str, *, manifest: Mapping[str, Any] | None = None) -> Path:
     sources: list[tuple[str, str]] = []
     local = _from_override(name, sources)
     if local is not None:
+        _check_override(name, local, downloads.get(name))
         return local
     if name == MS_HUMAN_700:
         return _from_menagerie(name, sources)
     return _from_download(name, downloads[name], sources)
+
+
+def verification_status() -> dict[str, dict[str, Any]]:
+    """How each asset resolved in this process was checked, for a result's provenance.
+
+    ``{name: {"source", "folder", "verified", "differences"}}``: ``verified`` is True when every
+    file matched what was pinned (the download manifest, or the digests the Menagerie package
+    recorded after checking its archive), False for an override folder that differs from the
+    pinned files or that nothing pins; ``differences`` names the files that differ.
+    """
+    return json.loads(json.dumps(_STATUS))
+
+
+def parse_errors_named(name: str, path: str | os.PathLike[str]):
+    """A context manager turning a parser's error on ``path`` into :class:`AssetParseError`,
+    naming the file and where the asset came from (override, cache, Menagerie)."""
+    return _ParseContext(name, Path(path))
+
+
+class _ParseContext:
+    def __init__(self, name: str, path: Path) -> None:
+        self.name, self.path = name, path
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind: Any, exc: BaseException | None, tb: Any) -> bool:
+        if exc is None or isinstance(exc, (AssetNotFoundError, AssetParseError)):
+            return False
+        import zipfile
+
+        if isinstance(exc, (ValueError, OSError, EOFError, zipfile.BadZipFile, KeyError)):
+            status = _STATUS.get(self.name, {})
+            source = status.get("source", "caller")
+            detail = " ".join(f"{type(exc).__name__}: {exc}".split())[:400]
+            raise AssetParseError(self.name, self.path, source, detail) from exc
+        return False
 
 
 def asset_file(name: str, relative_path: str | os.PathLike[str]) -> Path:
@@ -362,6 +450,11 @@ def _from_menagerie(name: str, sources: list[tuple[str, str]]) -> Path:
         raise AssetNotFoundError(name, sources) from exc
     folder = Path(folder).resolve()
     _check_required(name, folder, source, sources)
+    if cache.root is None:
+        _verify_menagerie(name, folder, robot.oid)
+    else:
+        _STATUS[name] = {"source": f"MENAGERIE_ROOT={cache.root}", "folder": str(folder), "verified": False,
+                         "differences": ["(not pinned: a local copy)"]}
     return folder
 
 
@@ -369,6 +462,7 @@ def _from_download(name: str, pinned: Mapping[str, Any], sources: list[tuple[str
     cache = cache_dir()
     target = cache / f"{name}-{pinned['commit'][:12]}"
     if (target / _COMPLETE).is_file():
+        _verify_cached(name, target, _pinned_files(pinned), "the pinned manifest", f"download cache {target}")
         return target
     sources.append((f"cache {target}", "not downloaded yet"))
     base_url = (os.environ.get(ENV_URL) or DEFAULT_URL).rstrip("/")
@@ -380,6 +474,7 @@ def _from_download(name: str, pinned: Mapping[str, Any], sources: list[tuple[str
         with filelock.FileLock(str(lock_path), timeout=_LOCK_TIMEOUT_S):
             if not (target / _COMPLETE).is_file():  # another process may have finished it
                 _download_asset(name, pinned, base_url, target, sources)
+        _verify_cached(name, target, _pinned_files(pinned), "the pinned manifest", f"download cache {target}")
     except filelock.Timeout as exc:
         sources.append((f"cache {target}", f"still locked by another process ({lock_path})"))
         raise AssetNotFoundError(name, sources) from exc
@@ -563,6 +658,118 @@ def _sha256_file(path: Path) -> str:
 def _checksums(root: Path) -> tuple[tuple[str, str], ...]:
     files = sorted(p for p in root.rglob("*") if p.is_file() and not p.name.startswith("."))
     return tuple((p.relative_to(root).as_posix(), _sha256_file(p)) for p in files)
+
+
+# ------------------------------------------------------------------------- verification
+
+# What this process found for each resolved asset (see verification_status).
+_STATUS: dict[str, dict[str, Any]] = {}
+# (folder, file) -> (size, mtime_ns) of a file that matched: later uses re-hash only what changed.
+_VERIFIED: dict[tuple[str, str], tuple[int, int]] = {}
+_WARNED: set[tuple[str, tuple[str, ...]]] = set()
+
+
+def _pinned_files(pinned: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    strip_prefix = pinned.get("strip_prefix") or ""
+    return {_local_path(entry, strip_prefix): dict(entry) for entry in pinned["files"]}
+
+
+def _file_digests(path: Path) -> tuple[int, str, str]:
+    size = path.stat().st_size
+    sha256 = hashlib.sha256()
+    git_blob = hashlib.sha1(b"blob %d\0" % size)
+    with open(path, "rb") as fh:
+        while chunk := fh.read(_CHUNK):
+            sha256.update(chunk)
+            git_blob.update(chunk)
+    return size, sha256.hexdigest(), git_blob.hexdigest()
+
+
+def _differences(folder: Path, expected: Mapping[str, Mapping[str, Any]]) -> list[tuple[str, str, str, str]]:
+    """(file, what, expected, found) for every file that differs from ``expected``, extra
+    files included. A file unchanged (size and mtime) since it last matched is not re-read."""
+    found: list[tuple[str, str, str, str]] = []
+    for local, entry in sorted(expected.items()):
+        path = folder / local
+        key = (str(folder), local)
+        try:
+            stat = path.stat()
+        except OSError:
+            found.append((local, "file", "present", "absent"))
+            continue
+        if _VERIFIED.get(key) == (stat.st_size, stat.st_mtime_ns):
+            continue
+        size, sha256, git_blob = _file_digests(path)
+        checks = [("size", entry.get("size"), size), ("sha256", entry.get("sha256"), sha256),
+                  ("git blob sha1", entry.get("git_blob_sha1"), git_blob)]
+        bad = next(((what, str(want), str(got)) for what, want, got in checks
+                    if want is not None and str(want) != str(got)), None)
+        if bad is None:
+            _VERIFIED[key] = (stat.st_size, stat.st_mtime_ns)
+        else:
+            _VERIFIED.pop(key, None)
+            found.append((local, *bad))
+    listed = set(expected)
+    for path in sorted(folder.rglob("*")):
+        local = path.relative_to(folder).as_posix()
+        if path.is_file() and not path.name.startswith(".") and local not in listed:
+            found.append((local, "file", "absent (not pinned)", "present"))
+    return found
+
+
+def _verify_cached(name: str, folder: Path, expected: Mapping[str, Mapping[str, Any]], reference: str,
+                   source: str) -> None:
+    problems = _differences(folder, expected)
+    if problems:
+        _STATUS[name] = {"source": source, "folder": str(folder), "verified": False,
+                         "differences": [p[0] for p in problems]}
+        local, what, want, got = problems[0]
+        raise AssetCacheError(name, folder, local, what=what, expected=want, actual=got, reference=reference)
+    _STATUS[name] = {"source": source, "folder": str(folder), "verified": True, "differences": []}
+
+
+def _verify_menagerie(name: str, folder: Path, oid: str) -> None:
+    """The Menagerie cache against the per-file digests its package recorded in ``.complete``
+    after checking the archive's SHA-256, and that record against the registry's tree id."""
+    marker = folder / _COMPLETE
+    source = f"mujoco-menagerie cache {folder}"
+    try:
+        record = json.loads(marker.read_text())
+        files = record["files"]
+        recorded_oid = record["oid"]
+        if not isinstance(files, dict) or not all(isinstance(v, str) for v in files.values()):
+            raise TypeError("files is not a mapping of digests")
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise AssetCacheError(name, folder, _COMPLETE, what="record", expected="the Menagerie's file list",
+                              actual=f"unreadable ({type(exc).__name__}: {exc})",
+                              reference="the mujoco-menagerie registry") from None
+    if recorded_oid != oid:
+        raise AssetCacheError(name, folder, _COMPLETE, what="oid", expected=oid, actual=str(recorded_oid),
+                              reference="the mujoco-menagerie registry")
+    expected = {local: {"sha256": digest} for local, digest in files.items()}
+    missing = [f for f in _REQUIRED_FILES.get(name, ()) if f not in files]
+    if missing:
+        raise AssetCacheError(name, folder, missing[0], what="file", expected="listed in .complete",
+                              actual="not listed", reference="the mujoco-menagerie registry")
+    _verify_cached(name, folder, expected, "the digests recorded when its archive was verified", source)
+
+
+def _check_override(name: str, folder: Path, pinned: Mapping[str, Any] | None) -> None:
+    source = f"{ENV_ASSETS} folder {folder}"
+    if pinned is None:  # ms_human_700: the Menagerie pins an archive, not files
+        _STATUS[name] = {"source": source, "folder": str(folder), "verified": False,
+                         "differences": ["(not pinned: a local copy)"]}
+        return
+    differing = [p[0] for p in _differences(folder, _pinned_files(pinned))]
+    _STATUS[name] = {"source": source, "folder": str(folder), "verified": not differing, "differences": differing}
+    if differing and (str(folder), tuple(differing)) not in _WARNED:
+        _WARNED.add((str(folder), tuple(differing)))
+        shown = ", ".join(differing[:8]) + (f" and {len(differing) - 8} more" if len(differing) > 8 else "")
+        warnings.warn(
+            f"Asset {name!r} from {ENV_ASSETS}={folder}: {len(differing)} file(s) differ from the pinned "
+            f"{pinned.get('repository')}@{str(pinned.get('commit'))[:12]}: {shown}. Results record "
+            f"assets.{name}.verified: false; unset {ENV_ASSETS} to use the pinned files.",
+            AssetOverrideWarning, stacklevel=3)
 
 
 _EMPTY_PREFIX_WARNING = "Attaching a spec with an empty prefix"

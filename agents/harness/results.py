@@ -90,6 +90,8 @@ def model_provenance(env_id: str) -> dict[str, Any]:
         checksums = assets.asset_checksums(name)
         info[name] = {"source": "musclebench.assets", "files": len(checksums),
                       "tree_sha256": asset_tree_digest(checksums)}
+        # Trust (docs/trust.md): false when the files differ from the pinned ones or nothing pins them.
+        info[name]["verified"] = bool(assets.verification_status().get(name, {}).get("verified", False))
     return info
 
 

@@ -48,7 +48,8 @@ def load_spec(model: str) -> mujoco.MjSpec:
     if model not in SCENES:
         raise ValueError(f"unknown MS-Human-700 model {model!r}; choose one of {sorted(SCENES)}")
     path = assets.asset_file(ASSET, SCENES[model])
-    spec = mujoco.MjSpec.from_file(str(path))
+    with assets.parse_errors_named(ASSET, path):  # names the file and its source
+        spec = mujoco.MjSpec.from_file(str(path))
     spec.option.timestep = TIMESTEP
     return spec
 

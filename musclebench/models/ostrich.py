@@ -31,7 +31,8 @@ def build() -> mujoco.MjModel:
             f"the ostrich asset folder {path.parent} has no ostrich.xml; point MUSCLEBENCH_ASSETS "
             "at a folder with ostrich/ostrich.xml or unset it to download the pinned files"
         )
-    spec = mujoco.MjSpec.from_file(str(path))
+    with assets.parse_errors_named("ostrich", path):  # names the file and its source
+        spec = mujoco.MjSpec.from_file(str(path))
     _ensure_floor(spec)
     _ensure_com_velocity_sensor(spec)
     model = spec.compile()
