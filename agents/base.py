@@ -23,8 +23,9 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
 
 from agents.config import config_hash, load_config
+from agents.precision import apply_precision, resolve_precision
 from agents.replay import CompactReplayBuffer
-from agents.vec_env import BatchedSubprocVecEnv
+from agents.vec_env import BatchedSubprocVecEnv, OverlapVecEnv, usable_cores
 
 ACTIVATIONS = {"relu": th.nn.ReLU, "tanh": th.nn.Tanh, "elu": th.nn.ELU}
 
@@ -48,13 +49,62 @@ class ScheduleByRun:
 
 
 class MuscleSAC(SAC):
-    """SB3 SAC whose progress (for the learning-rate schedule) is measured against ``schedule_horizon``."""
+    """SB3 SAC with the run's learning-rate horizon and, optionally, updates overlapped with sampling.
+
+    * Progress (for the learning-rate schedule) is measured against ``schedule_horizon``.
+    * ``overlap``: the gradient updates of vectorized step k run while the workers step k + 1.
+      ``learn`` queues them on the :class:`agents.vec_env.OverlapVecEnv` at the top of the env
+      chain instead of running them, and the next ``env.step`` runs them between handing the
+      actions to the workers and collecting the results. Step k + 1's actions therefore come
+      from the policy before step k's updates (a lag of one vectorized step); everything else
+      is as in SB3's loop: the updates of step k sample the replay buffer as it is after step k
+      (k + 1 is stored after ``step_wait``), at step k's learning rate and DynSyn weight bound
+      (both are set after step k and before k + 1 is stored). The queue is flushed at the end
+      of every ``learn`` call and before a checkpoint, so neither ever leaves updates behind.
+      ``overlap = False`` is SB3's order exactly.
+    """
 
     schedule_horizon: int = 0
+    overlap: bool = False
 
     def _update_current_progress_remaining(self, num_timesteps: int, total_timesteps: int) -> None:
         horizon = self.schedule_horizon or total_timesteps
         self._current_progress_remaining = 1.0 - float(num_timesteps) / float(horizon)
+
+    @property
+    def _overlap_env(self) -> OverlapVecEnv:
+        return self.env  # type: ignore[return-value]  # set by Agent._build_model
+
+    def flush_updates(self) -> None:
+        """Run the queued gradient updates now (no-op when none are queued)."""
+        if isinstance(self.env, OverlapVecEnv):
+            self.env.flush()
+
+    def learn(self, total_timesteps: int, callback=None, log_interval: int = 4, tb_log_name: str = "run",
+              reset_num_timesteps: bool = True, progress_bar: bool = False):
+        """SB3's off-policy loop (``OffPolicyAlgorithm.learn``) with the updates optionally deferred."""
+        total_timesteps, callback = self._setup_learn(total_timesteps, callback, reset_num_timesteps,
+                                                      tb_log_name, progress_bar)
+        callback.on_training_start(locals(), globals())
+        overlap = self.overlap and isinstance(self.env, OverlapVecEnv)
+        while self.num_timesteps < total_timesteps:
+            rollout = self.collect_rollouts(
+                self.env, train_freq=self.train_freq, action_noise=self.action_noise, callback=callback,
+                learning_starts=self.learning_starts, replay_buffer=self.replay_buffer, log_interval=log_interval,
+            )
+            if not rollout.continue_training:
+                break
+            if self.num_timesteps > 0 and self.num_timesteps > self.learning_starts:
+                gradient_steps = self.gradient_steps if self.gradient_steps >= 0 else rollout.episode_timesteps
+                if gradient_steps > 0:
+                    update = functools.partial(self.train, batch_size=self.batch_size, gradient_steps=gradient_steps)
+                    if overlap:
+                        self.env.defer(update)
+                    else:
+                        update()
+        self.flush_updates()
+        callback.on_training_end()
+        return self
 
 
 def make_env(env_id: str, wrappers: tuple = ()) -> gym.Env:
@@ -143,10 +193,21 @@ class Agent:
     def _extra_callbacks(self) -> list[BaseCallback]:
         return []
 
+    def sampler_workers(self, config: dict | None = None) -> int:
+        """Worker processes of the sampler: ``n_workers``, or by default one per usable core, less
+        the learner's core when updates overlap sampling (``overlap``), so that the two never
+        share a core."""
+        config = self.config if config is None else config
+        if config["n_workers"] is not None:
+            return int(config["n_workers"])
+        cores = usable_cores()
+        return max(1, cores - 1) if config["overlap"] else cores
+
     def _build_model(self, config: dict, action_wrapper=None, total_timesteps: int | None = None):
         if config.get("torch_threads"):
             th.set_num_threads(int(config["torch_threads"]))
-        venv = make_vec_env(self.env_id, config["n_envs"], config["n_workers"])
+        precision = resolve_precision(str(config["precision"]))
+        venv = make_vec_env(self.env_id, config["n_envs"], self.sampler_workers(config))
         if action_wrapper is not None:
             venv = action_wrapper(venv)
         venv = VecNormalize(
@@ -172,7 +233,7 @@ class Agent:
         horizon = int(total_timesteps if total_timesteps is not None else config["total_timesteps"])
         model = MuscleSAC(
             policy,
-            venv,
+            OverlapVecEnv(venv),
             learning_rate=ScheduleByRun(config["learning_rate"], config["learning_rate_schedule"]),
             buffer_size=max(1, min(int(config["buffer_size"]), horizon + int(config["n_envs"]))),
             learning_starts=int(config["learning_starts"]),
@@ -195,6 +256,9 @@ class Agent:
             verbose=self.verbose,
         )
         model.schedule_horizon = horizon
+        model.overlap = bool(config["overlap"])
+        apply_precision(model.policy, precision)
+        self.precision = precision
         return venv, model
 
     # ------------------------------------------------------------------ API
@@ -243,6 +307,11 @@ class Agent:
         self.vec_env.close()
 
     # ------------------------------------------------------------------ checkpoints
+    def flush_updates(self) -> None:
+        """Run any gradient updates still queued by ``overlap`` (``learn`` and checkpoints do)."""
+        for _, model, _ in self._models():
+            model.flush_updates()
+
     def save_checkpoint(self, directory: str | Path) -> Path:
         from agents.checkpoint import save_checkpoint
 

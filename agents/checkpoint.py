@@ -177,6 +177,7 @@ def _restore_model_state(model, vec_normalize, state: dict[str, Any]) -> None:
 
 def save_checkpoint(agent, directory: Path) -> Path:
     """Write a complete checkpoint of ``agent`` under ``directory``; returns the step directory."""
+    agent.flush_updates()  # updates queued by ``overlap`` belong to the state being saved
     directory.mkdir(parents=True, exist_ok=True)
     for stale in directory.glob(".tmp-*"):
         shutil.rmtree(stale, ignore_errors=True) if stale.is_dir() else stale.unlink(missing_ok=True)

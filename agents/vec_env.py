@@ -19,7 +19,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper, VecEnv, VecEnvIndices
+from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper, VecEnv, VecEnvIndices, VecEnvWrapper
 
 
 def usable_cores() -> int:
@@ -243,3 +243,44 @@ class BatchedSubprocVecEnv(VecEnv):
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         return self._ask(None, lambda local: ("render", local))
+
+
+class OverlapVecEnv(VecEnvWrapper):
+    """Top of a training env chain: runs queued work between ``step_async`` and ``step_wait``.
+
+    ``step_async`` hands the actions to the workers, which start stepping at once; the work
+    queued with :meth:`defer` (the learner's gradient updates of the previous vectorized step)
+    then runs in this process while they step, and ``step_wait`` collects their results. With
+    nothing queued it is a plain pass-through, so ``overlap: false`` steps exactly as before.
+    With in-process envs (``DummyVecEnv``, ``n_workers: 0``) the envs step inside ``step_wait``,
+    after the work, and nothing overlaps (the results are the same).
+    """
+
+    def __init__(self, venv: VecEnv):
+        super().__init__(venv)
+        self._deferred: Callable[[], None] | None = None
+
+    @property
+    def pending(self) -> bool:
+        return self._deferred is not None
+
+    def defer(self, work: Callable[[], None]) -> None:
+        if self._deferred is not None:
+            raise RuntimeError("OverlapVecEnv: work is already queued; run it (flush) before queueing more")
+        self._deferred = work
+
+    def flush(self) -> None:
+        """Run the queued work now, if any."""
+        work, self._deferred = self._deferred, None
+        if work is not None:
+            work()
+
+    def reset(self):
+        return self.venv.reset()
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self.venv.step_async(actions)
+
+    def step_wait(self):
+        self.flush()
+        return self.venv.step_wait()

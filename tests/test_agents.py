@@ -368,7 +368,9 @@ def test_agents_run_on_myolegs_walk(name, shared_assets):
     if name == "dynsyn":
         overrides["groups"] = [list(range(i, 80, 40)) for i in range(40)]  # explicit test grouping, 40 pairs
     if name == "sar":
-        overrides.update(play_timesteps=150, preview_episodes=2, collection_episodes=2, synergy_dim=5)
+        # threshold = the lowest preview return, so that the kept set is almost surely non-empty
+        overrides.update(play_timesteps=150, preview_episodes=2, collection_episodes=4, synergy_dim=5,
+                         return_percentile=0)
     agent = make_agent(name, env_id, seed=0, config_overrides=overrides, n_envs=4)
     try:
         agent.learn(300)

@@ -30,6 +30,13 @@ default:
   checkpoint_interval: 100000    # environment steps between checkpoints (when a checkpoint dir is set)
   checkpoint_keep: 2
   device: cpu
+  # Run each vectorized step's gradient updates while the workers step the next one (the next
+  # step's actions come from the policy before those updates: a lag of one vectorized step);
+  # false = SB3's alternating order. With overlap the sampler leaves one core to the learner.
+  overlap: true
+  # fp32 | bf16 (autocast, fp32 master weights; only on CPUs with native bf16) | auto (bf16 where
+  # native). See agents/precision.py and docs/agents.md ("Training speed").
+  precision: fp32
   # torch intra-op threads in the learner. The sampler's worker processes already use the cores;
   # on a 2-core machine torch's default (one thread per core) made each update ~8x slower.
   torch_threads: 1
