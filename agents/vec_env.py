@@ -36,8 +36,11 @@ def _as_array(raw, dtype, shape) -> np.ndarray:
 def _worker(remote, parent_remote, env_fns_wrapper, start, buffers, layout) -> None:
     from stable_baselines3.common.env_util import is_wrapped
 
+    from musclebench.models import reuse_compiled
+
     parent_remote.close()
-    envs = [fn() for fn in env_fns_wrapper.var]
+    with reuse_compiled():  # identical envs: compile each model once in this worker, copy it for the rest
+        envs = [fn() for fn in env_fns_wrapper.var]
     stop = start + len(envs)
     obs_all = _as_array(buffers["obs"], *layout["obs"])
     actions = _as_array(buffers["actions"], *layout["actions"])[start:stop]

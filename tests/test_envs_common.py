@@ -123,6 +123,14 @@ def test_same_seed_same_actions_same_observations(entry):
 
     first, second = rollout(), rollout()
     np.testing.assert_array_equal(first, second)
+    # A sampler worker compiles a model once and gives the other envs copies (models.reuse_compiled):
+    # an env on a copied model steps exactly like one on a freshly compiled model.
+    from musclebench.models import reuse_compiled
+
+    with reuse_compiled():
+        gymnasium.make(entry.id).close()  # compiles
+        copied = rollout()  # a deep copy of that compiled model
+    np.testing.assert_array_equal(first, copied)
 
 
 @pytest.mark.parametrize("entry", ENTRIES)
@@ -250,3 +258,25 @@ def test_observation_layout_prints_as_its_table(envs):
     assert len(lines) == 2 + len(layout.blocks)
     for line, (name, size, indices, description) in zip(lines[2:], layout.table()):
         assert line.split()[:3] == [name, str(size), indices] and line.rstrip().endswith(description)
+
+
+def test_reuse_compiled_compiles_once_per_arguments_and_hands_out_copies():
+    from musclebench.models import compiled, reuse_compiled
+
+    calls = []
+
+    @compiled
+    def build(size: int = 1):
+        calls.append(size)
+        return mujoco.MjModel.from_xml_string(f"<mujoco><worldbody><geom size='{size}'/></worldbody></mujoco>")
+
+    with reuse_compiled():
+        a, b, c = build(), build(), build(size=2)
+        with reuse_compiled():  # nested blocks share the outer one's models
+            d = build()
+    assert calls == [1, 2]
+    assert a is not b and a is not d and b.geom_size[0, 0] == 1 and c.geom_size[0, 0] == 2
+    a.geom_size[0, 0] = 5  # each caller owns its copy
+    assert b.geom_size[0, 0] == 1
+    build(), build()  # outside the block every call compiles
+    assert calls == [1, 2, 1, 1]

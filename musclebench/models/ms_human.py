@@ -28,6 +28,7 @@ import mujoco
 
 from musclebench import assets
 from musclebench.models import terrain as terrain_module
+from musclebench.models import compiled
 
 ASSET = "ms_human_700"
 TIMESTEP = 0.002
@@ -54,6 +55,7 @@ def load_spec(model: str) -> mujoco.MjSpec:
     return spec
 
 
+@compiled
 def build_legs(terrain: str = "flat") -> mujoco.MjModel:
     """The Legs model (100 muscles, 36 joints) on the floor, optionally with a terrain heightfield."""
     if terrain not in terrain_module.TERRAINS:
@@ -64,6 +66,7 @@ def build_legs(terrain: str = "flat") -> mujoco.MjModel:
     return spec.compile()
 
 
+@compiled
 def build_arm() -> mujoco.MjModel:
     """The Arm model (81 muscles) with the water bottle on its table and a movable target marker.
 
@@ -75,6 +78,7 @@ def build_arm() -> mujoco.MjModel:
     return spec.compile()
 
 
+@compiled
 def build_fullbody() -> mujoco.MjModel:
     """The full MS-Human-700 body (700 muscles, 85 joints) on the floor."""
     return load_spec("fullbody").compile()

@@ -44,6 +44,7 @@ import mujoco
 import numpy as np
 
 from musclebench import assets
+from musclebench.models import compiled
 
 OBJECT_MASS = 1.2
 """kg, every object (MyoSuite)."""
@@ -140,6 +141,7 @@ def _start_quat() -> np.ndarray:
     return quat
 
 
+@compiled
 def build() -> HandScene:
     """Compile MyoHand with the object, the target marker and the position target."""
     spec = assets.load_myo_sim_spec("myohand")

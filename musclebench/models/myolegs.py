@@ -13,9 +13,11 @@ from __future__ import annotations
 import mujoco
 
 from musclebench import assets
+from musclebench.models import compiled
 from musclebench.models import terrain as terrain_module
 
 
+@compiled
 def build(terrain: str = "flat") -> mujoco.MjModel:
     """Compile the MyoLegs scene, with a heightfield for ``terrain`` in {"hilly", "rough"}."""
     if terrain not in terrain_module.TERRAINS:

@@ -17,12 +17,14 @@ from __future__ import annotations
 import mujoco
 
 from musclebench import assets
+from musclebench.models import compiled
 
 ROOT_BODY = "ostrich"
 COM_VELOCITY_SENSOR = "torso_subtreelinvel"
 TIMESTEP = 0.0025  # 4 physics steps per 0.01 s control step
 
 
+@compiled
 def build() -> mujoco.MjModel:
     """Compile the ostrich scene from ``assets.resolve("ostrich") / "ostrich.xml"``."""
     path = assets.resolve("ostrich") / "ostrich.xml"
