@@ -13,6 +13,10 @@ excitation ``1 / (1 + exp(-5 (a - 0.5)))`` and first-order activation dynamics; 
 
 Reward: ``-|position|`` per step; 50 steps per episode (time limit, no termination). A policy
 that does not steer (zero net force) scores about -38 on average, a good one about -10.
+
+``FALL_ENV_ID`` is the same task with a termination: the episode also ends when the mass leaves
+the disc of radius ``fall_radius`` = 1.2 (a "fall"), so that tests see terminations, truncations
+and auto-resets together.
 """
 from __future__ import annotations
 
@@ -21,17 +25,20 @@ import numpy as np
 
 GROUPS = [[0, 3], [1, 4], [2, 5]]
 ENV_ID = "agents.toy_task:PointMassMuscles-v0"
+FALL_ENV_ID = "agents.toy_task:PointMassMusclesFall-v0"
 MAX_EPISODE_STEPS = 50
 
 
 class PointMassMuscles(gym.Env):
     metadata = {"render_modes": []}
 
-    def __init__(self, max_force: float = 4.0, damping: float = 2.0, dt: float = 0.05):
+    def __init__(self, max_force: float = 4.0, damping: float = 2.0, dt: float = 0.05,
+                 fall_radius: float | None = None):
         angles = np.deg2rad([0.0, 120.0, 240.0, 0.0, 120.0, 240.0])
         gains = np.array([1.0, 1.0, 1.0, 0.7, 0.7, 0.7])
         self._pull = (np.stack([np.cos(angles), np.sin(angles)], axis=1) * gains[:, None] * max_force)
         self.damping, self.dt = damping, dt
+        self.fall_radius = None if fall_radius is None else float(fall_radius)
         self.n_muscles = 6
         self.action_space = gym.spaces.Box(-1.0, 1.0, (6,), dtype=np.float32)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (10,), dtype=np.float32)
@@ -57,9 +64,13 @@ class PointMassMuscles(gym.Env):
         velocity = self._state[2:4]
         velocity += self.dt * (force - self.damping * velocity)
         self._state[:2] += self.dt * velocity
-        reward = -float(np.linalg.norm(self._state[:2]))
-        return self._state.astype(np.float32), reward, False, False, {}
+        distance = float(np.linalg.norm(self._state[:2]))
+        fell = self.fall_radius is not None and distance > self.fall_radius
+        return self._state.astype(np.float32), -distance, fell, False, {}
 
 
 if "PointMassMuscles-v0" not in gym.registry:
     gym.register("PointMassMuscles-v0", entry_point=PointMassMuscles, max_episode_steps=MAX_EPISODE_STEPS)
+if "PointMassMusclesFall-v0" not in gym.registry:
+    gym.register("PointMassMusclesFall-v0", entry_point=PointMassMuscles, max_episode_steps=MAX_EPISODE_STEPS,
+                 kwargs={"fall_radius": 1.2})

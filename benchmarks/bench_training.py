@@ -1,0 +1,204 @@
+"""Training throughput at the paper's configuration, against its sequential and overlap bounds, in one run.
+
+For one env and the agents (sac, dynsyn, sar's training phase), each in the training modes
+
+* ``seq-fp32``: SB3's alternating loop (``overlap: false``, ``precision: fp32``), the baseline;
+* ``ovl-fp32``: updates overlapped with sampling (``overlap: true``), fp32;
+* ``ovl-bf16``: overlapped, bf16 autocast (only where the CPU has native bf16),
+
+the benchmark measures, after learning has started (``learning_starts`` and a few vectorized
+steps of warm-up), and all in the same process:
+
+* ``rate``: environment steps per second of ``agent.learn`` over ``--steps`` vectorized steps
+  (the paper's 80 envs and 4 gradient updates of batch 256 per vectorized step, Tables A.3/A.4);
+* ``t_sample``: one vectorized step of collection alone (policy actions, env step, replay
+  store; updates switched off), with the sampler's workers of that mode: every usable core in
+  ``seq`` mode, the cores the learner leaves free in ``ovl`` mode;
+* ``t_update``: one vectorized step's gradient updates alone (``model.train``), no sampling.
+
+From these, the bounds the rate is judged against:
+
+* sequential bound = n_envs / (t_sample[all cores] + t_update[fp32]);
+* overlap bound = n_envs / max(t_sample[free cores], t_update[precision of the mode]).
+
+Results go to ``docs/figures/training/bench_training.json`` (one record per env and agent,
+replaced when measured again) and the table ``bench_training.md`` beside it, with the wall
+time a 3e6-step run takes at each measured rate and the CPU it was measured on::
+
+    python benchmarks/bench_training.py --env musclebench/LegsWalk-v0
+    python benchmarks/bench_training.py --env musclebench/FullBodyGait-v0 --agents sac --steps 10
+
+Nothing else may run on the machine meanwhile (pause background training first).
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+os.environ.setdefault("MUSCLEBENCH_ASSETS", str(REPO.parent / "shared" / "assets"))
+sys.path.insert(0, str(REPO))
+
+from agents.precision import cpu_info  # noqa: E402
+from agents.registry import make_agent  # noqa: E402
+from agents.sar import Synergies  # noqa: E402
+from agents.vec_env import usable_cores  # noqa: E402
+
+OUT = REPO / "docs" / "figures" / "training"
+MODES = {"seq-fp32": (False, "fp32"), "ovl-fp32": (True, "fp32"), "ovl-bf16": (True, "bf16")}
+RUN_STEPS = 3_000_000
+
+
+def _timed(function, repeats: int) -> float:
+    start = time.perf_counter()
+    for _ in range(repeats):
+        function()
+    return (time.perf_counter() - start) / repeats
+
+
+def measure(name: str, env_id: str, mode: str, args, extra: dict) -> dict:
+    overlap, precision = MODES[mode]
+    overrides = {"buffer_size": args.buffer, "overlap": overlap, "precision": precision, **extra}
+    agent = make_agent(name, env_id, seed=0, n_envs=args.envs, config_overrides=overrides)
+    try:
+        model, n_envs = agent.model, agent.config["n_envs"]
+        warmup = int(agent.config["learning_starts"]) + n_envs * args.warmup
+        agent.learn(warmup)
+        start, before = time.perf_counter(), agent.num_timesteps
+        agent.learn(args.steps * n_envs)
+        rate = (agent.num_timesteps - before) / (time.perf_counter() - start)
+        gradient_steps = model.gradient_steps
+        model.gradient_steps = 0  # collection alone: policy actions, env step, replay store
+        start = time.perf_counter()
+        agent.learn(args.component_steps * n_envs)
+        t_sample = (time.perf_counter() - start) / args.component_steps
+        model.gradient_steps = gradient_steps
+        t_update = _timed(lambda: model.train(gradient_steps=gradient_steps, batch_size=model.batch_size),
+                          args.component_steps)
+        return {"rate": rate, "t_sample": t_sample, "t_update": t_update, "workers": agent.sampler_workers(),
+                "n_envs": n_envs, "gradient_steps": gradient_steps, "batch_size": model.batch_size,
+                "net_arch": list(agent.config["net_arch"]), "precision": agent.precision}
+    finally:
+        agent.close()
+
+
+def bench_env(env_id: str, args) -> list[dict]:
+    import gymnasium as gym
+
+    env = gym.make(env_id)
+    n_muscles = env.action_space.shape[0]
+    env.close()
+    modes = [m for m in args.modes if m != "ovl-bf16" or cpu_info()["bf16_native"]]
+    records = []
+    with tempfile.TemporaryDirectory() as tmp:
+        synergy_path = os.path.join(tmp, "synergies.pkl")
+        rng = np.random.default_rng(0)  # the training phase's cost does not depend on the synergies' values
+        Synergies.fit(rng.uniform(0, 1, (2000, n_muscles)), dim=20).save(synergy_path)
+        for name in args.agents:
+            extra = {"play_timesteps": 0, "synergy_path": synergy_path} if name == "sar" else {}
+            by_mode = {}
+            for mode in modes:
+                by_mode[mode] = measure(name, env_id, mode, args, extra)
+                m = by_mode[mode]
+                print(f"  {name:6s} {mode}: {m['rate']:7.1f} steps/s  sample {m['t_sample'] * 1e3:6.1f} ms "
+                      f"({m['workers']} workers)  update {m['t_update'] * 1e3:6.1f} ms", flush=True)
+            seq = by_mode["seq-fp32"]
+            for mode, m in by_mode.items():
+                # sampling on the free cores: this mode's own, or (seq row) the overlapped fp32 mode's
+                free = m if mode != "seq-fp32" else by_mode.get("ovl-fp32", {"t_sample": float("nan")})
+                m = {**m, "env": env_id, "agent": name, "mode": mode,
+                     "sequential_bound": seq["n_envs"] / (seq["t_sample"] + seq["t_update"]),
+                     "overlap_bound": m["n_envs"] / max(free["t_sample"], m["t_update"])}
+                m["vs_seq"] = m["rate"] / seq["rate"]
+                m["vs_overlap_bound"] = m["rate"] / m["overlap_bound"]
+                m["hours_3e6"] = RUN_STEPS / m["rate"] / 3600
+                records.append(m)
+    by_key = {(r["agent"], r["mode"]): r for r in records}
+    for r in records:
+        sac = by_key.get(("sac", r["mode"]))
+        r["vs_sac"] = None if sac is None else r["rate"] / sac["rate"]
+    return records
+
+
+def write_tables(records: list[dict], meta: dict) -> None:
+    OUT.mkdir(parents=True, exist_ok=True)
+    path = OUT / "bench_training.json"
+    data = json.loads(path.read_text()) if path.is_file() else {"envs": {}}
+    env_id = records[0]["env"]
+    data["envs"][env_id] = {"meta": meta, "records": records}
+    path.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    lines = [
+        "# Training throughput (benchmarks/bench_training.py)",
+        "",
+        "Environment steps per second of `agent.learn` at the paper's configuration (80 envs, 4 updates of",
+        "batch 256 per vectorized step), measured after learning started, with the two bounds measured in",
+        "the same run: sequential = n_envs / (t_sample[all cores] + t_update[fp32]), overlap = n_envs /",
+        "max(t_sample[cores the learner leaves free], t_update[mode's precision]). `seq-fp32` is SB3's",
+        "alternating loop (`overlap: false, precision: fp32`); `ovl-*` overlap updates with sampling.",
+        "Written by the benchmark; do not edit by hand.",
+        "",
+    ]
+    for env, block in sorted(data["envs"].items()):
+        meta_env = block["meta"]
+        lines += [
+            f"## {env}",
+            "",
+            f"{meta_env['date']}, {meta_env['cpu']['model']} ({meta_env['cores']} cores, bf16 native: "
+            f"{meta_env['cpu']['bf16_native']}), torch {meta_env['torch']}, {meta_env['steps']} measured "
+            f"vectorized steps per rate, {meta_env['component_steps']} per component.",
+            "",
+            "| agent | mode | workers | steps/s | x seq-fp32 | x SAC | t_sample ms | t_update ms "
+            "| sequential bound | overlap bound | x overlap bound | 3e6 steps (h) |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for r in block["records"]:
+            vs_sac = "" if r["vs_sac"] is None else f"{r['vs_sac']:.3f}"
+            lines.append(
+                f"| {r['agent']} | {r['mode']} | {r['workers']} | {r['rate']:.0f} | {r['vs_seq']:.2f} | {vs_sac} "
+                f"| {r['t_sample'] * 1e3:.1f} | {r['t_update'] * 1e3:.1f} | {r['sequential_bound']:.0f} "
+                f"| {r['overlap_bound']:.0f} | {r['vs_overlap_bound']:.2f} | {r['hours_3e6']:.2f} |")
+        lines.append("")
+    (OUT / "bench_training.md").write_text("\n".join(lines))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--env", default="musclebench/LegsWalk-v0", help="env id to measure")
+    parser.add_argument("--agents", nargs="+", default=["sac", "dynsyn", "sar"], help="agents to measure")
+    parser.add_argument("--modes", nargs="+", default=list(MODES), choices=list(MODES),
+                        help="training modes (ovl-bf16 is skipped on CPUs without native bf16)")
+    parser.add_argument("--steps", type=int, default=50, help="measured vectorized steps for each rate")
+    parser.add_argument("--component-steps", type=int, default=20,
+                        help="vectorized steps timed for t_sample and for t_update")
+    parser.add_argument("--warmup", type=int, default=5, help="vectorized steps after learning_starts before timing")
+    parser.add_argument("--envs", type=int, default=80, help="vectorized envs (the paper's 80)")
+    parser.add_argument("--buffer", type=int, default=100_000, help="replay capacity (does not change the cost)")
+    parser.add_argument("--no-save", action="store_true", help="print only; do not update docs/figures/training")
+    args = parser.parse_args()
+    import torch
+
+    meta = {"date": datetime.date.today().isoformat(), "cpu": cpu_info(), "cores": usable_cores(),
+            "torch": torch.__version__, "steps": args.steps, "component_steps": args.component_steps}
+    print(f"{args.env}: {meta['cpu']['model']}, {meta['cores']} cores, bf16 native {meta['cpu']['bf16_native']}",
+          flush=True)
+    records = bench_env(args.env, args)
+    for r in records:
+        vs_sac = "" if r["vs_sac"] is None else f" {r['vs_sac']:.3f}x SAC"
+        print(f"{r['agent']:6s} {r['mode']}: {r['rate']:7.1f} steps/s {r['vs_seq']:.2f}x seq-fp32{vs_sac}, "
+              f"{r['vs_overlap_bound']:.2f}x overlap bound ({r['overlap_bound']:.0f}), sequential bound "
+              f"{r['sequential_bound']:.0f}, 3e6 steps in {r['hours_3e6']:.2f} h")
+    if not args.no_save:
+        write_tables(records, meta)
+        print(f"wrote {OUT / 'bench_training.md'}")
+
+
+if __name__ == "__main__":
+    main()
