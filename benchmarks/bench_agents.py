@@ -4,7 +4,7 @@ Each agent uses the env's Table A.3 configuration except for the sizes given her
 buffer); learning starts after the warm-up so that every measured step includes its gradient
 updates. Target: DynSyn >= 0.95x SAC.
 
-    /tmp/venvs/mb/bin/python benchmarks/bench_agents.py --env musclebench/MyoLegsWalk-v0 --steps 2000
+    python benchmarks/bench_agents.py --env musclebench/MyoLegsWalk-v0 --steps 2000
 """
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ the sampler. SB3's SubprocVecEnv uses one process per env (``--subproc-envs``, 8
 keep it affordable); the batched sampler runs ``--envs`` (80, the paper's count) envs on
 ``--workers`` processes (default: usable cores).
 
-    /tmp/venvs/mb/bin/python benchmarks/bench_sampling.py --env musclebench/MyoLegsWalk-v0
+    python benchmarks/bench_sampling.py --env musclebench/MyoLegsWalk-v0
 """
 from __future__ import annotations
 

@@ -6,7 +6,7 @@ where the env is registered, from Table A.1 otherwise) a small buffer (``--probe
 allocated; the bytes its arrays hold, divided by the transitions, are scaled to ``--size``
 transitions (3e6, Table A.3) and to the configured default (agents/configs/sac.yaml).
 
-    /tmp/venvs/mb/bin/python benchmarks/replay_memory.py
+    python benchmarks/replay_memory.py
 """
 from __future__ import annotations
 

@@ -84,13 +84,6 @@ _MACHINE_PATH = re.compile(r"(?<![\w.:/])(?:/(?:work|tmp|home|root|Users|mnt|opt
 # A Markdown file named in text (`docs/decisions.md`, README.md, ../x/NOTES.md).
 _MARKDOWN_NAME = re.compile(r"(?<![\w/.:-])((?:\.{1,2}/)?[\w./-]*[\w-]+\.md)\b")
 _MARKDOWN_LINK = re.compile(r"\]\(([^)\s]+)\)")
-# Files others still have to fix (benchmarks/ is another engineer's): each must still offend, so
-# that the list shrinks when they are fixed.
-_PENDING = {
-    "benchmarks/bench_agents.py": "machine path",
-    "benchmarks/bench_sampling.py": "machine path",
-    "benchmarks/replay_memory.py": "machine path",
-}
 
 
 _THIS_FILE = "tests/test_docs_and_packaging.py"
@@ -140,11 +133,8 @@ def _reference_problems(tracked: list[str]) -> dict[str, list[str]]:
 def test_the_repository_cites_only_itself():
     """No absolute machine paths, no references to files that are not in the repository (issue 14)."""
     problems = _reference_problems(_tracked_files())
-    unexpected = {name: found for name, found in problems.items() if name not in _PENDING}
-    assert not unexpected, "fix these references (cite the paper's section/table or docs/decisions.md):\n" + "\n".join(
-        f"{name} {problem}" for name, found in sorted(unexpected.items()) for problem in found)
-    fixed = [name for name, kind in _PENDING.items() if not any(kind in p for p in problems.get(name, []))]
-    assert not fixed, f"these files no longer offend; remove them from _PENDING: {fixed}"
+    assert not problems, "fix these references (cite the paper's section/table or docs/decisions.md):\n" + "\n".join(
+        f"{name} {problem}" for name, found in sorted(problems.items()) for problem in found)
 
 
 def test_the_reference_check_catches_what_it_is_for(tmp_path, monkeypatch):

@@ -382,6 +382,13 @@ def test_real_agent_end_to_end(agent, tmp_path):
     entry = yaml.safe_load(result.read_text())
     assert [p["step"] for p in entry["curve"]] == [0, 40, 80]
     assert entry["agent_config"]["n_envs"] == 2
+    # the training mode in use and the CPU capability behind precision=auto are recorded
+    from agents.precision import cpu_info, resolve_precision
+
+    assert entry["protocol"]["precision"] == resolve_precision(entry["agent_config"]["precision"])
+    assert entry["protocol"]["overlap"] is entry["agent_config"]["overlap"]
+    assert entry["protocol"]["sampler_workers"] >= 1
+    assert entry["hardware"]["cpu_bf16_native"] is cpu_info()["bf16_native"]
     # resume of a finished run rewrites the same entry without training again
     before = copy.deepcopy(entry)
     assert evaluate.main([*argv, "--resume"]) == 0

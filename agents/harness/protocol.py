@@ -195,6 +195,20 @@ def model_sha256(env: Any) -> str:
     return hashlib.sha256(buffer.tobytes()).hexdigest()
 
 
+def training_mode(agent: Any) -> dict[str, Any]:
+    """How the agent trains, where it says (musclebench's agents do): the precision in use (the
+    config may say ``auto``), whether updates overlap sampling, and the sampler's worker count."""
+    mode: dict[str, Any] = {}
+    if getattr(agent, "precision", None) is not None:
+        mode["precision"] = str(agent.precision)
+    config = getattr(agent, "config", None)
+    if isinstance(config, dict) and "overlap" in config:
+        mode["overlap"] = bool(config["overlap"])
+    if callable(getattr(agent, "sampler_workers", None)):
+        mode["sampler_workers"] = int(agent.sampler_workers())
+    return mode
+
+
 def hardware() -> dict[str, Any]:
     """Where this process runs: the facts that explain a throughput number."""
     info: dict[str, Any] = {
@@ -215,6 +229,11 @@ def hardware() -> dict[str, Any]:
         info["torch"] = torch.__version__
         info["torch_threads"] = torch.get_num_threads()
         info["gpu"] = torch.cuda.get_device_name(0) if torch.cuda.is_available() else None
+        from agents.precision import cpu_info
+
+        cpu = cpu_info()  # what decides precision=auto, and what bf16 results depend on
+        info.update(cpu_arch=cpu["arch"], cpu_bf16_native=cpu["bf16_native"], cpu_bf16_flags=list(cpu["bf16_flags"]),
+                    torch_cpu_capability=cpu["torch_capability"])
     except ImportError:
         info["gpu"] = None
     return info
@@ -330,7 +349,7 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
             "train_seconds": 0.0, "trained_steps": 0, "wall_seconds": 0.0,
         }
     progress.update(agent_config=_jsonable(agent.config), agent_config_hash=agent.config_hash,
-                    hardware=hardware())
+                    hardware=hardware(), training=training_mode(agent))
     wall_before = progress["wall_seconds"]
     import gymnasium
 

@@ -140,6 +140,7 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -
             if isinstance(records[0]["agent_config"], dict) else spec.n_envs,
             "backend": spec.backend,
             "trained_steps": [int(r["curve"][-1]["step"]) for r in records],
+            **_training_mode(records),
         },
         "steps_per_second": float(np.mean(throughput)) if throughput else 0.0,
         "wall_seconds": float(sum(r["wall_seconds"] for r in records)),
@@ -153,6 +154,14 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -
     if problems:  # the harness must never write what the leaderboard would refuse
         raise ValidationError(problems)
     return entry
+
+
+def _training_mode(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """The seeds' precision / overlap / sampler workers (protocol.training_mode), which must agree."""
+    modes = [r.get("training") or {} for r in records]
+    if any(mode != modes[0] for mode in modes):
+        raise RuntimeError(f"seeds trained in different modes: {modes}")
+    return dict(modes[0])
 
 
 def write_outputs(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -> dict[str, Any]:
