@@ -16,6 +16,9 @@ steps of warm-up), and all in the same process:
   ``seq`` mode, the cores the learner leaves free in ``ovl`` mode;
 * ``t_update``: one vectorized step's gradient updates alone (``model.train``), no sampling.
 
+Each is measured in ``--repeats`` windows on the same agent and the best is kept (the fastest
+rate, the shortest times): on a shared machine interference only ever slows a window down.
+
 From these, the bounds the rate is judged against:
 
 * sequential bound = n_envs / (t_sample[all cores] + t_update[fp32]);
@@ -72,18 +75,22 @@ def measure(name: str, env_id: str, mode: str, args, extra: dict) -> dict:
         model, n_envs = agent.model, agent.config["n_envs"]
         warmup = int(agent.config["learning_starts"]) + n_envs * args.warmup
         agent.learn(warmup)
-        start, before = time.perf_counter(), agent.num_timesteps
-        agent.learn(args.steps * n_envs)
-        rate = (agent.num_timesteps - before) / (time.perf_counter() - start)
         gradient_steps = model.gradient_steps
-        model.gradient_steps = 0  # collection alone: policy actions, env step, replay store
-        start = time.perf_counter()
-        agent.learn(args.component_steps * n_envs)
-        t_sample = (time.perf_counter() - start) / args.component_steps
-        model.gradient_steps = gradient_steps
-        t_update = _timed(lambda: model.train(gradient_steps=gradient_steps, batch_size=model.batch_size),
-                          args.component_steps)
+        rates, samples, updates = [], [], []
+        for _ in range(args.repeats):  # best of the repeats: interference from outside only ever slows
+            start, before = time.perf_counter(), agent.num_timesteps
+            agent.learn(args.steps * n_envs)
+            rates.append((agent.num_timesteps - before) / (time.perf_counter() - start))
+            model.gradient_steps = 0  # collection alone: policy actions, env step, replay store
+            start = time.perf_counter()
+            agent.learn(args.component_steps * n_envs)
+            samples.append((time.perf_counter() - start) / args.component_steps)
+            model.gradient_steps = gradient_steps
+            updates.append(_timed(lambda: model.train(gradient_steps=gradient_steps, batch_size=model.batch_size),
+                                  args.component_steps))
+        rate, t_sample, t_update = max(rates), min(samples), min(updates)
         return {"rate": rate, "t_sample": t_sample, "t_update": t_update, "workers": agent.sampler_workers(),
+                "rates": rates, "t_samples": samples, "t_updates": updates,
                 "n_envs": n_envs, "gradient_steps": gradient_steps, "batch_size": model.batch_size,
                 "net_arch": list(agent.config["net_arch"]), "precision": agent.precision}
     finally:
@@ -152,8 +159,8 @@ def write_tables(records: list[dict], meta: dict) -> None:
             f"## {env}",
             "",
             f"{meta_env['date']}, {meta_env['cpu']['model']} ({meta_env['cores']} cores, bf16 native: "
-            f"{meta_env['cpu']['bf16_native']}), torch {meta_env['torch']}, {meta_env['steps']} measured "
-            f"vectorized steps per rate, {meta_env['component_steps']} per component.",
+            f"{meta_env['cpu']['bf16_native']}), torch {meta_env['torch']}; best of {meta_env.get('repeats', 1)} "
+            f"windows of {meta_env['steps']} vectorized steps per rate and {meta_env['component_steps']} per component.",
             "",
             "| agent | mode | workers | steps/s | x seq-fp32 | x SAC | t_sample ms | t_update ms "
             "| sequential bound | overlap bound | x overlap bound | 3e6 steps (h) |",
@@ -179,6 +186,8 @@ def main() -> None:
     parser.add_argument("--component-steps", type=int, default=20,
                         help="vectorized steps timed for t_sample and for t_update")
     parser.add_argument("--warmup", type=int, default=5, help="vectorized steps after learning_starts before timing")
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="measurement windows per mode; the best of them is reported")
     parser.add_argument("--envs", type=int, default=80, help="vectorized envs (the paper's 80)")
     parser.add_argument("--buffer", type=int, default=100_000, help="replay capacity (does not change the cost)")
     parser.add_argument("--no-save", action="store_true", help="print only; do not update docs/figures/training")
@@ -186,7 +195,8 @@ def main() -> None:
     import torch
 
     meta = {"date": datetime.date.today().isoformat(), "cpu": cpu_info(), "cores": usable_cores(),
-            "torch": torch.__version__, "steps": args.steps, "component_steps": args.component_steps}
+            "torch": torch.__version__, "steps": args.steps, "component_steps": args.component_steps,
+            "repeats": args.repeats}
     print(f"{args.env}: {meta['cpu']['model']}, {meta['cores']} cores, bf16 native {meta['cpu']['bf16_native']}",
           flush=True)
     records = bench_env(args.env, args)

@@ -8,7 +8,6 @@ import shutil
 import warnings
 from pathlib import Path
 
-import numpy as np
 import pytest
 from test_assets import COMMIT, MIRROR, TOY_FILES, _toy_manifest, _write_fake_repo, no_override, server  # noqa: F401
 
@@ -185,12 +184,10 @@ def test_an_override_that_differs_warns_naming_the_files_and_is_recorded(overrid
 def test_a_truncated_npz_names_the_file_and_its_source(override):
     gait = override / "motion" / "walking_gait.npz"
     gait.write_bytes(gait.read_bytes()[:1000])
-    with pytest.warns(AssetOverrideWarning):
-        path = assets.asset_file("motion", "walking_gait.npz")
-    with pytest.raises(AssetParseError) as info:
-        with assets.parse_errors_named("motion", path):
-            with np.load(path, allow_pickle=False) as archive:
-                archive["qpos_traj"]
+    from musclebench.envs.gait import GaitReference
+
+    with pytest.raises(AssetParseError) as info, pytest.warns(AssetOverrideWarning):
+        GaitReference.from_file()  # what FullBody-Gait reads
     message = str(info.value)
     assert str(gait.resolve()) in message and "MUSCLEBENCH_ASSETS folder" in message
 

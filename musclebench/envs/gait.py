@@ -84,7 +84,7 @@ class GaitReference:
         of descriptions is never loaded.
         """
         path = Path(path) if path is not None else assets.asset_file("motion", GAIT_FILE)
-        with np.load(path, allow_pickle=False) as archive:
+        with assets.parse_errors_named("motion", path), np.load(path, allow_pickle=False) as archive:
             missing = [key for key in _REQUIRED_ARRAYS if key not in archive.files]
             if missing:
                 raise ValueError(f"gait file {path} lacks the arrays {missing} (it has {archive.files})")
