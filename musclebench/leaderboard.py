@@ -22,7 +22,8 @@ Entry fields (``required`` unless marked optional):
 ======================  ==========================================================================
 field                   meaning
 ======================  ==========================================================================
-schema_version          int, :data:`SCHEMA_VERSION`
+schema_version          int: :data:`SCHEMA_VERSION` (2) is written; 1 is still read (no per-seed
+                        curve, no task metrics: the boards written before version 2)
 agent                   agent name (``sac``, ``dynsyn``, ``sar``...)
 agent_config_hash       first 12 hex chars of sha256 of the agent's canonical JSON config
 agent_config            optional; the resolved config itself
@@ -34,8 +35,16 @@ steps                   training budget per seed, environment steps summed over 
 seeds                   training seeds, at least one, no repeats
 final_returns           per seed (same order as ``seeds``): mean return of the final evaluation
 mean, std               mean and population SD (ddof=0) of ``final_returns``
-curve                   list of ``{step, mean, std}``: evaluation points, mean and SD across seeds
-protocol                ``{eval_every, eval_episodes, eval_seeds, n_envs, deterministic, backend}``
+curve                   list of ``{step, mean, std, per_seed, metrics}``: evaluation points, mean
+                        and SD across seeds; version 2: ``per_seed`` is each seed's score (same
+                        order as ``seeds``; the last point's equals ``final_returns``) and the
+                        optional ``metrics`` maps a task metric to its per-seed values
+task_metrics            optional (version 2): task metric -> ``{mean, std, per_seed}`` at the final
+                        evaluation (``agents/harness/metrics.py``: success_rate, drop_rate,
+                        forward_velocity, distance, fall_rate)
+protocol                ``{eval_every, eval_episodes, eval_seeds, n_envs, deterministic, backend}``;
+                        optional ``play_steps``: steps of a play phase before the agent's training
+                        phase (SAR, Table A.3), where its curve starts in figures
 steps_per_second        training throughput of one seed: env steps / seconds inside ``learn``,
                         averaged over seeds
 wall_seconds            wall-clock seconds spent on the seeds (setup, training, evaluation,
@@ -95,7 +104,8 @@ __all__ = [
     "write_yaml_atomic",
 ]
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+READABLE_SCHEMA_VERSIONS = (1, 2)
 
 _NUMBER = (int, float)
 
@@ -129,6 +139,7 @@ FIELDS: tuple[Field, ...] = (
     Field("hardware", (dict,)),
     Field("date", (str, _dt.date)),
     Field("assets", (dict,)),
+    Field("task_metrics", (dict,), required=False),
     Field("notes", (str,), required=False),
 )
 _FIELD_BY_NAME = {f.name: f for f in FIELDS}
@@ -194,6 +205,10 @@ MAX_NOTES_CHARS = 2_000
 MAX_STRING_CHARS = 1_000  # any other string of an entry
 MAX_ABS_NUMBER = 1e15  # any number of an entry
 MAX_STEPS = 10**12
+# The shipped boards (leaderboards/) hold results, not smoke runs of the pipeline: every entry
+# trained at least this many steps per seed (tests/test_leaderboard.py checks it). Tests and
+# users exercise the pipeline on boards of their own (--boards).
+MIN_BOARD_STEPS = 100_000
 
 _INT_TAG = "tag:yaml.org,2002:int"
 _FLOAT_TAG = "tag:yaml.org,2002:float"
@@ -537,8 +552,10 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
         if not pattern.fullmatch(entry[name]):
             problems.append(problem(name, f"must be {rule}, got {_short(entry[name])}"))
 
-    if entry["schema_version"] != SCHEMA_VERSION:
-        problems.append(problem("schema_version", f"must be {SCHEMA_VERSION}, got {entry['schema_version']}"))
+    version = entry["schema_version"]
+    if version not in READABLE_SCHEMA_VERSIONS:
+        problems.append(problem("schema_version", f"must be one of {list(READABLE_SCHEMA_VERSIONS)} "
+                                f"({SCHEMA_VERSION} is written), got {version}"))
     try:
         canonical = registry.get(entry["env"]).id
     except registry.UnknownEnvironmentError as exc:
@@ -570,7 +587,21 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
     if entry["std"] < 0:
         problems.append(problem("std", f"must be >= 0, got {entry['std']}"))
     problems += _validate_curve(entry["curve"], problem)
+    if version == 1:
+        for name in ("task_metrics",):
+            if name in entry:
+                problems.append(problem(name, "is a schema-version-2 field (set schema_version: 2)"))
+        for i, point in enumerate(entry["curve"]):
+            if isinstance(point, Mapping) and ({"per_seed", "metrics"} & set(point)):
+                problems.append(problem(f"curve[{i}]", "per_seed and metrics are schema-version-2 fields "
+                                        "(set schema_version: 2)"))
+    elif version == 2 and not problems:
+        problems += _validate_per_seed(entry, problem)
     protocol = entry["protocol"]
+    play = protocol.get("play_steps")
+    if play is not None and (not _is_int(play) or not 0 <= play <= entry["steps"]):
+        problems.append(problem("protocol.play_steps", f"must be an integer from 0 to steps ({entry['steps']}), "
+                                f"got {_short(play)}"))
     for key in _PROTOCOL_INTS:
         if not _is_int(protocol.get(key)) or protocol[key] <= 0:
             problems.append(problem(f"protocol.{key}", f"must be a positive integer, got {_short(protocol.get(key))}"))
@@ -588,6 +619,73 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
     n_envs = protocol.get("n_envs")
     if n_envs is not None and (not _is_int(n_envs) or n_envs <= 0):
         problems.append(problem("protocol.n_envs", f"must be a positive integer or null, got {_short(n_envs)}"))
+    return problems
+
+
+_METRIC_NAME = re.compile(r"[a-z][a-z0-9_]{0,39}")
+
+
+def _seed_values(values: Any, n_seeds: int) -> str | None:
+    """Why ``values`` is not one number per seed, or None."""
+    if not isinstance(values, list) or not all(_is_number(v) for v in values):
+        return f"must be a list of numbers, one per seed, got {_short(values, 80)}"
+    if len(values) != n_seeds:
+        return f"has {len(values)} values for {n_seeds} seeds"
+    return None
+
+
+def _mean_sd(values: Sequence[float]) -> tuple[float, float]:
+    mean = sum(values) / len(values)
+    return mean, math.sqrt(sum((v - mean) ** 2 for v in values) / len(values))
+
+
+def _close(a: float, b: float) -> bool:
+    return math.isclose(a, b, rel_tol=1e-6, abs_tol=1e-6)
+
+
+def _validate_per_seed(entry: Mapping[str, Any], problem) -> list[Problem]:
+    """Version 2: every curve point's per-seed scores agree with its mean and SD, the last with
+    ``final_returns``; per-seed task metrics have one value per seed."""
+    problems: list[Problem] = []
+    n_seeds = len(entry["seeds"])
+    for i, point in enumerate(entry["curve"]):
+        name = f"curve[{i}]"
+        if "per_seed" not in point:
+            problems.append(problem(f"{name}.per_seed", "missing (required in schema version 2: each seed's score)"))
+            continue
+        if message := _seed_values(point["per_seed"], n_seeds):
+            problems.append(problem(f"{name}.per_seed", message))
+            continue
+        mean, sd = _mean_sd(point["per_seed"])
+        if not (_close(point["mean"], mean) and _close(point["std"], sd)):
+            problems.append(problem(name, f"mean {point['mean']} and std {point['std']} are not the mean and SD "
+                                    f"(ddof=0) of per_seed {_short(point['per_seed'], 80)}"))
+        metrics = point.get("metrics", {})
+        if not isinstance(metrics, Mapping):
+            problems.append(problem(f"{name}.metrics", f"must be a mapping, got {type(metrics).__name__}"))
+            continue
+        for key, values in metrics.items():
+            if not (isinstance(key, str) and _METRIC_NAME.fullmatch(key)):
+                problems.append(problem(f"{name}.metrics", f"metric name {_short(key)} must be 1-40 of a-z 0-9 _"))
+            elif message := _seed_values(values, n_seeds):
+                problems.append(problem(f"{name}.metrics.{key}", message))
+    last = entry["curve"][-1]
+    if not problems and not all(_close(a, b) for a, b in zip(last["per_seed"], entry["final_returns"])):
+        problems.append(problem("final_returns", f"differ from the last curve point's per_seed "
+                                f"{_short(last['per_seed'], 80)}"))
+    for key, value in (entry.get("task_metrics") or {}).items():
+        where = f"task_metrics.{key}"
+        if not (isinstance(key, str) and _METRIC_NAME.fullmatch(key)):
+            problems.append(problem("task_metrics", f"metric name {_short(key)} must be 1-40 of a-z 0-9 _"))
+        elif not isinstance(value, Mapping) or set(value) != {"mean", "std", "per_seed"}:
+            problems.append(problem(where, f"must be a mapping of mean, std, per_seed, got {_short(value, 80)}"))
+        elif message := _seed_values(value["per_seed"], n_seeds):
+            problems.append(problem(f"{where}.per_seed", message))
+        elif not all(_is_number(value[k]) for k in ("mean", "std")):
+            problems.append(problem(where, "mean and std must be numbers"))
+        elif not all(_close(a, b) for a, b in zip((value["mean"], value["std"]), _mean_sd(value["per_seed"]))):
+            problems.append(problem(where, f"mean {value['mean']} and std {value['std']} are not the mean and SD "
+                                    f"(ddof=0) of per_seed {_short(value['per_seed'], 80)}"))
     return problems
 
 
@@ -884,7 +982,11 @@ def plot_learning_curves(series: Sequence[Mapping[str, Any]], path: str | os.Pat
 
 
 def entry_series(entry: Mapping[str, Any], label: str | None = None) -> dict[str, Any]:
-    curve = entry["curve"]
+    """The curve to plot. An entry with a play phase (``protocol.play_steps``, SAR) starts at the
+    end of it, as in the paper's figures (Figure 6 caption: SAR begins at M timesteps); its steps
+    already count the play phase."""
+    play = (entry.get("protocol") or {}).get("play_steps") or 0
+    curve = [p for p in entry["curve"] if p["step"] >= play] or entry["curve"][-1:]
     return {
         "label": label or entry["agent"],
         "agent": entry["agent"],
@@ -896,6 +998,24 @@ def entry_series(entry: Mapping[str, Any], label: str | None = None) -> dict[str
 
 def _sorted_entries(entries: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
     return sorted(entries, key=lambda e: (-e["mean"], -e["steps"], str(e["date"])))
+
+
+def budget_groups(entries: Sequence[Mapping[str, Any]]) -> list[tuple[int, list[Mapping[str, Any]]]]:
+    """``(steps, entries)`` per training budget, largest budget first, each ranked best mean first:
+    entries are only ranked against entries of the same budget."""
+    budgets = sorted({int(e["steps"]) for e in entries}, reverse=True)
+    return [(b, _sorted_entries([e for e in entries if int(e["steps"]) == b])) for b in budgets]
+
+
+METRIC_LABELS = {"success_rate": "success", "drop_rate": "drop", "forward_velocity": "velocity m/s",
+                 "distance": "distance m", "fall_rate": "fall"}
+
+
+def _metrics_cell(entry: Mapping[str, Any]) -> str:
+    metrics = entry.get("task_metrics") or {}
+    parts = [f"{METRIC_LABELS.get(name, name)} {value['mean']:.2f} ± {value['std']:.2f}"
+             for name, value in metrics.items()]
+    return "; ".join(_md(p) for p in parts) or "–"
 
 
 def _md(value: Any) -> str:
@@ -935,8 +1055,10 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
         "edit by hand. Every entry was produced by `python -m agents.evaluate` (protocol in",
         "[harness.md](harness.md)): the final return is the mean undiscounted return of the",
         "deterministic policy over the evaluation episodes at the end of training, then mean ± SD",
-        "(ddof=0) across training seeds. *Steps* is the training budget per seed. Small budgets are",
-        "smoke runs of the pipeline, not reproductions of the paper's results.",
+        "(ddof=0) across training seeds. Entries are grouped by their training budget (steps per",
+        "seed) and ranked only within it. Task metrics are measured on the same evaluation episodes",
+        "(definitions in `agents/harness/metrics.py`). A SAR entry names its play phase (Table A.3);",
+        "its curve starts at the end of it, as in the paper's figures.",
         "",
     ]
     for env_id, entries in boards.items():
@@ -945,28 +1067,36 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
         if not entries:
             lines += ["No results yet.", ""]
             continue
-        lines += [
-            "| # | agent | return (mean ± SD) | steps per seed | seeds | eval episodes | n_envs | date | commit | config |",
-            "|---|---|---|---|---|---|---|---|---|---|",
-        ]
-        ranked = _sorted_entries(entries)
-        for rank, e in enumerate(ranked, 1):
-            protocol = e["protocol"]
-            commit = str(e["git_commit"])[:10] + ("+dirty" if e.get("git_dirty") else "")
-            lines.append(
-                f"| {rank} | {_md(e['agent'])} | {e['mean']:.2f} ± {e['std']:.2f} | {e['steps']:,} | "
-                f"{len(e['seeds'])} ({', '.join(map(str, e['seeds']))}) | {protocol['eval_episodes']} | "
-                f"{_md(protocol.get('n_envs', ''))} | {_md(str(e['date'])[:10])} | `{_md(commit)}` | `{_md(e['agent_config_hash'])}` |"
-            )
-        notes = [f"{rank}. {_md(e['notes'])}" for rank, e in enumerate(ranked, 1) if e.get("notes")]
-        if notes:
-            lines += ["", "Notes: " + " ".join(notes)]
+        for budget, ranked in budget_groups(entries):
+            lines += [
+                f"### {budget:,} steps per seed", "",
+                "| # | agent | return (mean ± SD) | task metrics (final, mean ± SD over seeds) | seeds | "
+                "eval episodes | n_envs | date | commit | config |",
+                "|---|---|---|---|---|---|---|---|---|---|",
+            ]
+            for rank, e in enumerate(ranked, 1):
+                protocol = e["protocol"]
+                commit = str(e["git_commit"])[:10] + ("+dirty" if e.get("git_dirty") else "")
+                agent = _md(e["agent"])
+                if protocol.get("play_steps"):
+                    agent += f" (play {int(protocol['play_steps']):,})"
+                lines.append(
+                    f"| {rank} | {agent} | {e['mean']:.2f} ± {e['std']:.2f} | {_metrics_cell(e)} | "
+                    f"{len(e['seeds'])} ({', '.join(map(str, e['seeds']))}) | {protocol['eval_episodes']} | "
+                    f"{_md(protocol.get('n_envs', ''))} | {_md(str(e['date'])[:10])} | `{_md(commit)}` | "
+                    f"`{_md(e['agent_config_hash'])}` |"
+                )
+            notes = [f"{rank}. {_md(e['notes'])}" for rank, e in enumerate(ranked, 1) if e.get("notes")]
+            if notes:
+                lines += ["", "Notes: " + " ".join(notes)]
+            lines.append("")
+        ranked = [e for _, group in budget_groups(entries) for e in group]
         figure = figures / f"{entry.name}.png"
         plot_learning_curves(
             [entry_series(e, f"{e['agent']} ({e['steps']:,} steps, {len(e['seeds'])} seeds)") for e in ranked],
             figure, title=entry.paper_name)
         relative = os.path.relpath(figure, docs_dir).replace(os.sep, "/")
-        lines += ["", f"![{entry.paper_name} learning curves]({relative})", ""]
+        lines += [f"![{entry.paper_name} learning curves]({relative})", ""]
     out = docs_dir / "leaderboards.md"
     write_text_atomic(out, "\n".join(lines).rstrip() + "\n")
     return out

@@ -18,7 +18,7 @@ ENV = "musclebench/MyoLegsWalk-v0"
 def make_entry(**changes):
     returns = [10.0, 14.0]
     entry = {
-        "schema_version": leaderboard.SCHEMA_VERSION,
+        "schema_version": 1,  # version 1 is still read (the boards before per-seed curves)
         "agent": "sac",
         "agent_config_hash": "0123456789ab",
         "env": ENV,
@@ -172,7 +172,7 @@ def test_submit_merges_into_the_right_board_and_refuses_duplicates(tmp_path, cap
     assert not list(boards.glob(".*tmp"))  # atomic writes leave no temporary files
 
 
-def test_render_lists_every_entry_best_first_with_figures(tmp_path):
+def test_render_ranks_entries_within_their_budget_with_figures(tmp_path):
     boards, docs = tmp_path / "leaderboards", tmp_path / "docs"
     boards.mkdir()
     entries = [make_entry(agent="sac"),
@@ -181,9 +181,16 @@ def test_render_lists_every_entry_best_first_with_figures(tmp_path):
     board(boards / "MyoLegsWalk.yaml", *entries)
     out = leaderboard.render(boards, docs)
     text = out.read_text()
-    rows = [line for line in text.splitlines() if line.startswith("| ") and line[2].isdigit()]
-    assert [row.split("|")[2].strip() for row in rows] == ["dynsyn", "sac", "sar"]
-    assert "35.00 ± 5.00" in rows[0] and "4,000" in rows[2] and "2 (0, 1)" in rows[1]
+    section = text.split("## MyoLegs-Walk (")[1].split("\n## ")[0]
+    # The 4,000-step entry is ranked 1 in its own budget, above the 2,000-step table, although its
+    # return is the lowest: budgets are never ranked against each other.
+    groups = [(block.split(" steps per seed")[0], [row.split("|")[1:3] for row in block.splitlines()
+                                                   if row.startswith("| ") and row[2].isdigit()])
+              for block in section.split("### ")[1:]]
+    assert [(b, [(r.strip(), a.strip()) for r, a in rows]) for b, rows in groups] == [
+        ("4,000", [("1", "sar")]), ("2,000", [("1", "dynsyn"), ("2", "sac")])]
+    rows = [line for line in section.splitlines() if line.startswith("| ") and line[2].isdigit()]
+    assert "35.00 ± 5.00" in rows[1] and "2 (0, 1)" in rows[2]
     for entry in registry.entries():
         assert f"`{entry.id}`" in text
     assert "No results yet." in text
@@ -212,6 +219,14 @@ def test_shipped_boards_cover_the_registry_and_validate():
     assert [str(p) for p in leaderboard.validate_paths(paths)] == []
 
 
+def test_shipped_boards_hold_no_smoke_runs():
+    for path in sorted((REPO_ROOT / "leaderboards").glob("*.yaml")):
+        for index, entry in enumerate(leaderboard.load_yaml(path)["entries"] or [], 1):
+            assert entry["steps"] >= leaderboard.MIN_BOARD_STEPS, (
+                f"{path.name} entry {index} ({entry['agent']}, {entry['steps']} steps) is a smoke run: "
+                "keep it in a board of your own (--boards)")
+
+
 def test_leaderboard_needs_neither_torch_nor_sb3(tmp_path):
     path = write(tmp_path / "r.yaml", make_entry())
     code = ("import sys; sys.modules['torch'] = None; sys.modules['stable_baselines3'] = None; "
@@ -229,3 +244,78 @@ def test_dump_round_trips_numpy_scalars(tmp_path):
     loaded = leaderboard.load_yaml(path)
     assert loaded == make_entry() and leaderboard.validate_paths([path]) == []
     assert copy.deepcopy(loaded)["steps"] == 2000
+
+
+# --------------------------------------------------------------------- schema version 2
+
+
+def make_v2_entry(**changes):
+    """A version-2 entry: per-seed scores at every point, task metrics, a play phase."""
+    entry = make_entry(
+        schema_version=2,
+        steps=4000,
+        curve=[{"step": 0, "mean": 3.0, "std": 1.0, "per_seed": [2.0, 4.0]},
+               {"step": 2000, "mean": 5.0, "std": 0.0, "per_seed": [5.0, 5.0],
+                "metrics": {"fall_rate": [1.0, 0.5]}},
+               {"step": 4000, "mean": 12.0, "std": 2.0, "per_seed": [10.0, 14.0],
+                "metrics": {"fall_rate": [0.0, 0.5]}}],
+        task_metrics={"fall_rate": {"mean": 0.25, "std": 0.25, "per_seed": [0.0, 0.5]}},
+        protocol={"eval_every": 2000, "eval_episodes": 2, "eval_seeds": [10000, 10001], "n_envs": 4,
+                  "deterministic": True, "backend": "local", "play_steps": 2000})
+    entry.update(changes)
+    return entry
+
+
+def test_version_2_entry_with_per_seed_curve_validates_and_version_1_still_reads(tmp_path):
+    assert leaderboard.SCHEMA_VERSION == 2
+    path = board(tmp_path / "MyoLegsWalk.yaml", make_entry(), make_v2_entry())
+    assert problems_of(path) == ""
+
+
+def _with_point(index, **point_changes):
+    entry = make_v2_entry()
+    entry["curve"][index] = dict(entry["curve"][index], **point_changes)
+    return entry
+
+
+@pytest.mark.parametrize(
+    ("entry", "message"),
+    [
+        (_with_point(0, per_seed=[2.0, 5.0]), "curve[0]': mean 3.0 and std 1.0 are not the mean and SD"),
+        (_with_point(1, per_seed=[5.0]), "curve[1].per_seed': has 1 values for 2 seeds"),
+        ({**make_v2_entry(), "curve": [{"step": 0, "mean": 12.0, "std": 2.0}]},
+         "curve[0].per_seed': missing (required in schema version 2"),
+        (_with_point(2, per_seed=[14.0, 10.0]), "final_returns': differ from the last curve point's per_seed"),
+        (_with_point(2, metrics={"fall_rate": [0.0]}), "curve[2].metrics.fall_rate': has 1 values for 2 seeds"),
+        (_with_point(2, metrics={"Fall Rate!": [0.0, 0.5]}), "metric name"),
+        (make_v2_entry(task_metrics={"fall_rate": {"mean": 0.3, "std": 0.25, "per_seed": [0.0, 0.5]}}),
+         "task_metrics.fall_rate': mean 0.3 and std 0.25 are not the mean and SD"),
+        (make_v2_entry(task_metrics={"fall_rate": 0.25}), "must be a mapping of mean, std, per_seed"),
+        (make_entry(task_metrics={}), "task_metrics': is a schema-version-2 field"),
+        (make_entry(curve=[{"step": 2000, "mean": 12.0, "std": 2.0, "per_seed": [10.0, 14.0]}]),
+         "per_seed and metrics are schema-version-2 fields"),
+        (make_v2_entry(schema_version=3), "schema_version': must be one of [1, 2]"),
+        (make_v2_entry(protocol={**make_v2_entry()["protocol"], "play_steps": 5000}),
+         "protocol.play_steps': must be an integer from 0 to steps (4000)"),
+    ],
+)
+def test_version_2_problems_name_the_field(tmp_path, entry, message):
+    path = board(tmp_path / "MyoLegsWalk.yaml", entry)
+    found = problems_of(path)
+    assert message in found, found
+    assert len(found.splitlines()) == 1
+
+
+def test_a_play_phase_entry_is_plotted_from_the_end_of_its_play_phase():
+    series = leaderboard.entry_series(make_v2_entry())
+    assert series["steps"] == [2000, 4000] and series["mean"] == [5.0, 12.0]
+    assert leaderboard.entry_series(make_entry())["steps"] == [0, 2000]
+
+
+def test_render_shows_task_metrics_and_the_play_phase(tmp_path):
+    boards, docs = tmp_path / "leaderboards", tmp_path / "docs"
+    boards.mkdir()
+    board(boards / "MyoLegsWalk.yaml", make_v2_entry(agent="sar"))
+    text = leaderboard.render(boards, docs).read_text()
+    row = next(line for line in text.splitlines() if line.startswith("| 1 |"))
+    assert "sar (play 2,000)" in row and "fall 0.25 ± 0.25" in row and "12.00 ± 2.00" in row

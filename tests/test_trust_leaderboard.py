@@ -21,7 +21,7 @@ TIME_LIMIT_S = 1.0
 
 def make_entry(**changes):
     entry = {
-        "schema_version": leaderboard.SCHEMA_VERSION,
+        "schema_version": 1,  # version 1 is still read (the boards before per-seed curves)
         "agent": "sac",
         "agent_config_hash": "0123456789ab",
         "env": ENV,
