@@ -214,6 +214,78 @@ def test_result_entry_follows_the_protocol_and_validates(reference_run):
     assert (layout.seed_dir("linear", ENV, 0) / "checkpoint" / "state.npz").is_file()
 
 
+def test_entry_keeps_each_seeds_score_and_the_walk_metrics(reference_run):
+    """Schema 2: every curve point holds the seeds' scores; the task metrics are the evaluation's."""
+    out, report = reference_run
+    entry = report.entries[ENV]
+    assert entry["schema_version"] == 2
+    per_seed = curves(out)
+    for i, point in enumerate(entry["curve"]):
+        assert point["per_seed"] == [float(np.mean(per_seed[s][i]["returns"])) for s in (0, 1)]
+        assert point["metrics"] == {name: [per_seed[s][i]["metrics"][name] for s in (0, 1)]
+                                    for name in ("forward_velocity", "distance", "fall_rate")}
+    assert entry["curve"][-1]["per_seed"] == entry["final_returns"]
+    assert set(entry["task_metrics"]) == {"forward_velocity", "distance", "fall_rate"}
+    falls = entry["task_metrics"]["fall_rate"]
+    assert falls["per_seed"] == entry["curve"][-1]["metrics"]["fall_rate"]
+    assert falls["mean"] == pytest.approx(np.mean(falls["per_seed"]))
+    assert "play_steps" not in entry["protocol"]  # no play phase for this agent
+
+
+def test_task_metrics_are_those_of_the_recorded_episodes(reference_run):
+    """Re-running seed 1's final policy reproduces its recorded metrics from the env's info."""
+    out, _ = reference_run
+    agent = LinearRandomSearch.load_checkpoint(Layout(out).seed_dir("linear", ENV, 1) / "checkpoint")
+    from agents.harness.protocol import evaluate_episodes
+
+    env = gymnasium.make(ENV)
+    observation, info = env.reset(seed=10_000)
+    start, velocities = info["com_forward_position"], []
+    while True:
+        observation, _, terminated, truncated, info = env.step(agent.predict(observation))
+        velocities.append(info["forward_velocity"])
+        if terminated or truncated:
+            break
+    env.close()
+    _, _, episodes = evaluate_episodes(agent, ENV, [10_000])
+    assert episodes[0] == {"forward_velocity": pytest.approx(np.mean(velocities)),
+                           "distance": pytest.approx(info["com_forward_position"] - start),
+                           "fall_rate": float(terminated and info["fallen"])}
+    assert curves(out)[1][-1]["metrics"] == pytest.approx(episodes[0])
+
+
+@pytest.mark.parametrize(
+    ("agent", "env", "steps", "overrides", "expected"),
+    [
+        ("sac", "musclebench/MyoHandReorient100-v0", 1_000_000, {}, {"total_timesteps": 1_000_000}),
+        # Table A.3: 1.5e6 + 1.5e6, so half of any budget is the play phase
+        ("sar", "musclebench/MyoHandReorient100-v0", 1_000_000, {},
+         {"play_timesteps": 500_000, "total_timesteps": 500_000}),
+        ("sar", "musclebench/MyoLegsWalk-v0", 1_000_000, {}, {"play_timesteps": 500_000, "total_timesteps": 500_000}),
+        ("sar", "musclebench/OstrichRun-v0", 1_000_000, {}, {"play_timesteps": 400_000, "total_timesteps": 600_000}),
+        ("sar", "musclebench/LegsWalkFast-v0", 3_000_000, {}, {"play_timesteps": 0, "total_timesteps": 3_000_000}),
+        ("sar", "musclebench/MyoLegsWalk-v0", 1000, {"play_timesteps": 100},
+         {"play_timesteps": 100, "total_timesteps": 900}),
+    ],
+)
+def test_the_budget_is_the_whole_run_and_sar_plays_its_share(agent, env, steps, overrides, expected):
+    from agents.config import load_config
+    from agents.harness.protocol import budget_overrides
+
+    result = budget_overrides(agent, env, steps, overrides)
+    assert result == {**expected, **overrides}
+    config = load_config(agent, env, result)
+    assert config.get("play_timesteps", 0) + config["total_timesteps"] == steps
+
+
+def test_a_play_phase_longer_than_the_budget_is_refused_before_anything_runs(tmp_path, capsys):
+    argv = ["sar", "--out", str(tmp_path / "out"), "--steps", "100", "--eval-every", "50",
+            "--set", "play_timesteps=500", "--no-progress"]
+    assert evaluate.main(argv) == 2
+    assert "play_timesteps 500 does not fit the budget of 100 steps" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
 def test_evaluation_is_the_deterministic_policy_on_fixed_seeds(reference_run):
     """Re-evaluating the saved final policy on seed 10_000 gives the recorded final return."""
     out, _ = reference_run
@@ -364,7 +436,9 @@ SMALL = ["--set", "learning_starts=20", "--set", "batch_size=32", "--set", "buff
 TINY = {
     "sac": SMALL,
     "dynsyn": SMALL,
-    "sar": SMALL,
+    # The budget's first half is SAR's play phase (Table A.3), so the synergies are fitted in the
+    # run: from a few rollouts instead of the tutorial's 2,000.
+    "sar": [*SMALL, "--set", "preview_episodes=3", "--set", "collection_episodes=6", "--set", "return_percentile=0"],
 }
 
 
@@ -387,10 +461,38 @@ def test_real_agent_end_to_end(agent, tmp_path):
 
     assert entry["protocol"]["precision"] == resolve_precision(entry["agent_config"]["precision"])
     assert entry["protocol"]["overlap"] is entry["agent_config"]["overlap"]
-    assert entry["protocol"]["sampler_workers"] >= 1
+    assert entry["protocol"]["sampler_workers"] == 0  # SMALL: n_workers=0, the envs in this process
     assert entry["hardware"]["cpu_bf16_native"] is cpu_info()["bf16_native"]
+    assert entry["schema_version"] == 2 and entry["curve"][-1]["per_seed"] == entry["final_returns"]
+    assert set(entry["task_metrics"]) == {"forward_velocity", "distance", "fall_rate"}
+    if agent == "sar":  # half of the 80 steps played, the curve's second half is the training phase
+        assert entry["protocol"]["play_steps"] == 40
+        assert entry["agent_config"]["play_timesteps"] == 40 and entry["agent_config"]["total_timesteps"] == 40
+        assert leaderboard.entry_series(entry)["steps"] == [40, 80]
+    else:
+        assert "play_steps" not in entry["protocol"]
     # resume of a finished run rewrites the same entry without training again
     before = copy.deepcopy(entry)
     assert evaluate.main([*argv, "--resume"]) == 0
     after = yaml.safe_load(result.read_text())
     assert after["final_returns"] == before["final_returns"] and after["curve"] == before["curve"]
+
+
+def test_the_harness_is_deterministic_for_a_real_agent(tmp_path):
+    """Same commit, config, seed and machine: two runs of SAC give the same curve, point for point."""
+    registry = _real_agents()
+    if "sac" not in registry.AGENTS:
+        pytest.skip("agent 'sac' is not in agents.registry.AGENTS yet")
+    overrides = dict(evaluate._override(v) for v in SMALL[1::2])
+    entries = []
+    for name in ("first", "second"):
+        report = run(RunSpec(agent="sac", env_ids=(ENV,), steps=80, seeds=(3,), eval_every=40, eval_episodes=2,
+                             out=tmp_path / name, n_envs=2, config_overrides=overrides, progress_bar=False))
+        assert report.ok, report.failures
+        entries.append(report.entries[ENV])
+    first, second = (curves(tmp_path / n, agent="sac", seeds=(3,))[3] for n in ("first", "second"))
+    assert [p["step"] for p in first] == [0, 40, 80]
+    assert first == second  # every episode's return and length, and the task metrics, bit for bit
+    assert [p["per_seed"] for p in entries[0]["curve"]] == [p["per_seed"] for p in entries[1]["curve"]]
+    # training moved the policy: the scores are not all the untrained policy's
+    assert len({tuple(p["returns"]) for p in first}) > 1

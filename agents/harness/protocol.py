@@ -159,28 +159,73 @@ def evaluate_policy(agent: Any, env_id: str, seeds: Sequence[int], env: Any = No
     ``gymnasium.make(env_id)``, closed afterwards. Each episode starts from ``reset(seed=s)``,
     which determines it completely, so reusing the env does not change the numbers.
     """
+    returns, lengths, _ = evaluate_episodes(agent, env_id, seeds, env)
+    return returns, lengths
+
+
+def evaluate_episodes(agent: Any, env_id: str, seeds: Sequence[int],
+                      env: Any = None) -> tuple[list[float], list[int], list[dict[str, float]]]:
+    """:func:`evaluate_policy` plus each episode's task metrics (``agents.harness.metrics``)."""
     import gymnasium
+
+    from agents.harness.metrics import EpisodeMetrics
 
     owned = env is None
     env = gymnasium.make(env_id) if owned else env
-    returns, lengths = [], []
+    returns, lengths, metrics = [], [], []
     try:
         for seed in seeds:
-            observation, _ = env.reset(seed=int(seed))
+            observation, info = env.reset(seed=int(seed))
+            episode = EpisodeMetrics(info)
             total, length = 0.0, 0
             while True:
                 action = agent.predict(observation, deterministic=True)
-                observation, reward, terminated, truncated, _ = env.step(action)
+                observation, reward, terminated, truncated, info = env.step(action)
+                episode.step(info, terminated)
                 total += float(reward)
                 length += 1
                 if terminated or truncated:
                     break
             returns.append(total)
             lengths.append(length)
+            metrics.append(episode.result())
     finally:
         if owned:
             env.close()
-    return returns, lengths
+    return returns, lengths, metrics
+
+
+def budget_overrides(agent: str, env_id: str, steps: int, overrides: dict[str, Any] | None) -> dict[str, Any]:
+    """The config overrides that make ``steps`` the whole training budget of a seed.
+
+    For every agent, ``total_timesteps = steps`` (the learning-rate schedule spans it and the
+    replay buffer holds at most that many transitions). An agent whose config has a play phase
+    counted apart (SAR: ``play_timesteps`` comes on top of ``total_timesteps``, Table A.3) gets
+    the budget split in its config's proportion, ``play = steps * M / (M + N)``, and
+    ``total_timesteps = steps - play``: 1.5e6 + 1.5e6 in the paper, so a 1e6 run plays 5e5 steps.
+    ``--set`` values win: ``play_timesteps`` given alone leaves ``steps - play`` to training.
+
+    Raises:
+        HarnessError: a play phase longer than the budget.
+    """
+    overrides = dict(overrides or {})
+    try:
+        from agents.config import AGENT_FILES, load_config
+    except ImportError:  # the agents are another package; without them there is nothing to split
+        AGENT_FILES, load_config = {}, None
+    if agent in AGENT_FILES:
+        config = load_config(agent, env_id)
+        if "play_timesteps" in config:
+            play = overrides.get("play_timesteps")
+            if play is None:
+                m, n = int(config["play_timesteps"]), int(config["total_timesteps"])
+                play = int(steps) * m // (m + n) if m + n > 0 else 0
+            play = int(play)
+            if not 0 <= play <= steps:
+                raise HarnessError(f"{agent} on {env_id}: play_timesteps {play} does not fit the budget of {steps} "
+                                   "steps; lower --set play_timesteps or raise --steps")
+            return {"play_timesteps": play, "total_timesteps": int(steps) - play, **overrides}
+    return {"total_timesteps": int(steps), **overrides}
 
 
 def model_sha256(env: Any) -> str:
@@ -341,7 +386,7 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
     else:
         # The run's budget is the training length: the learning-rate schedule spans it and the
         # replay buffer holds at most that many transitions (both recorded in the config hash).
-        overrides = {"total_timesteps": spec.steps, **(spec.config_overrides or {})}
+        overrides = budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides)
         agent = source.make(spec.agent, env_id, seed=seed, config_overrides=overrides,
                             n_envs=spec.n_envs, log_dir=log_dir)
         progress = {
@@ -353,6 +398,8 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
     wall_before = progress["wall_seconds"]
     import gymnasium
 
+    from agents.harness.metrics import mean_over_episodes
+
     # One evaluation env per seed and session, apart from the training envs (the MyoLegs model
     # takes seconds to compile; a fresh env per evaluation point would double a small run).
     eval_env = gymnasium.make(env_id)
@@ -362,8 +409,9 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
 
     def record_evaluation() -> None:
         step = int(agent.num_timesteps)
-        returns, lengths = evaluate_policy(agent, env_id, spec.eval_seeds, eval_env)
-        progress["curve"].append({"step": step, "returns": returns, "lengths": lengths})
+        returns, lengths, episodes = evaluate_episodes(agent, env_id, spec.eval_seeds, eval_env)
+        progress["curve"].append({"step": step, "returns": returns, "lengths": lengths,
+                                  "metrics": mean_over_episodes(episodes)})
         eval_log.add(step, returns, lengths)
         if bar is not None:
             bar.set_postfix(ret=f"{np.mean(returns):.1f}")

@@ -99,11 +99,19 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -
     """The leaderboard entry of one (agent, env) from its seeds' records, in seed order."""
     finals = [seed_final_return(r) for r in records]
     n_points = min(len(r["curve"]) for r in records)
+    steps_of = [[int(p["step"]) for p in r["curve"][:n_points]] for r in records]
+    if any(s != steps_of[0] for s in steps_of):
+        raise RuntimeError(f"seeds of {spec.agent} on {env_id} were evaluated at different steps: "
+                           + "; ".join(f"seed {r['seed']}: {s}" for r, s in zip(records, steps_of)))
     curve = []
     for i in range(n_points):
         per_seed = [float(np.mean(r["curve"][i]["returns"])) for r in records]
-        curve.append({"step": int(records[0]["curve"][i]["step"]),
-                      "mean": float(np.mean(per_seed)), "std": float(np.std(per_seed))})
+        point = {"step": int(records[0]["curve"][i]["step"]),
+                 "mean": float(np.mean(per_seed)), "std": float(np.std(per_seed)), "per_seed": per_seed}
+        metrics = _point_metrics([r["curve"][i] for r in records])
+        if metrics:
+            point["metrics"] = metrics
+        curve.append(point)
     throughput = [r["trained_steps"] / r["train_seconds"] for r in records if r["train_seconds"] > 0]
     hashes = {r["agent_config_hash"] for r in records}
     if len(hashes) != 1:
@@ -140,6 +148,7 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -
             if isinstance(records[0]["agent_config"], dict) else spec.n_envs,
             "backend": spec.backend,
             "trained_steps": [int(r["curve"][-1]["step"]) for r in records],
+            **_play_steps(records),
             **_training_mode(records),
         },
         "steps_per_second": float(np.mean(throughput)) if throughput else 0.0,
@@ -148,12 +157,32 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -
         "date": _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0).isoformat(),
         "assets": {**model_provenance(env_id), "env_model_sha256": model_hashes.pop()},
     }
+    final_metrics = _point_metrics([r["curve"][-1] for r in records])  # beside final_returns
+    if final_metrics:
+        entry["task_metrics"] = {name: {"mean": float(np.mean(values)), "std": float(np.std(values)),
+                                        "per_seed": list(values)} for name, values in final_metrics.items()}
     if spec.notes:
         entry["notes"] = spec.notes
     problems = validate_entry(entry, path=str(Layout(spec.out).result(spec.agent, env_id)))
     if problems:  # the harness must never write what the leaderboard would refuse
         raise ValidationError(problems)
     return entry
+
+
+def _point_metrics(points: Sequence[dict[str, Any]]) -> dict[str, list[float]]:
+    """Each task metric every seed reports at one evaluation point, per seed (seed order)."""
+    per_point = [p.get("metrics") or {} for p in points]
+    names = [n for n in per_point[0] if all(n in m for m in per_point)]
+    return {n: [float(m[n]) for m in per_point] for n in names}
+
+
+def _play_steps(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """``{"play_steps": M}`` for an agent whose config has a play phase (SAR, Table A.3): the
+    steps before its training phase, where its curve starts in the paper's figures."""
+    config = records[0]["agent_config"]
+    if isinstance(config, dict) and config.get("play_timesteps") is not None:
+        return {"play_steps": int(config["play_timesteps"])}
+    return {}
 
 
 def _training_mode(records: Sequence[dict[str, Any]]) -> dict[str, Any]:

@@ -28,6 +28,7 @@ from agents.harness.protocol import (
     folder_lock,
     Layout,
     RunSpec,
+    budget_overrides,
     check_finite,
     run_seed,
     write_json_atomic,
@@ -93,6 +94,8 @@ def prepare(spec: RunSpec, source: Any) -> RunSpec:
         raise HarnessError(f"a seed is listed twice: {list(spec.seeds)}")
     if spec.n_envs is not None and spec.n_envs <= 0:
         raise HarnessError(f"--n-envs must be positive, got {spec.n_envs}")
+    for env_id in spec.env_ids:  # a play phase that does not fit the budget, before anything runs
+        budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides)
     if spec.backend not in ("local", "ray"):
         raise HarnessError(f"unknown backend {spec.backend!r}; use local or ray")
     if spec.out.exists() and not spec.out.is_dir():

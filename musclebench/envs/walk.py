@@ -379,13 +379,15 @@ class WalkEnv(MuscleEnv):
         # lateral · (R f_root) = <R, lateral f_root^T>: one dot with the flat rotation matrix.
         return abs(float(self.data.xmat[self._root_id] @ self._heading_probe))
 
-    def _is_terminated(self) -> bool:
+    def _fallen(self) -> bool:
+        """The fall half of the termination: the COM below its height limit."""
         if self.terrain == "flat":
-            fallen = self._com_height < self.min_height
-        else:
-            feet_height = self.data.xpos[self._feet_ids, 2].mean()
-            fallen = self._com_height - feet_height < self.min_height_above_feet
-        return bool(fallen or self._heading_deviation() > self.max_rotation)
+            return self._com_height < self.min_height
+        feet_height = self.data.xpos[self._feet_ids, 2].mean()
+        return bool(self._com_height - feet_height < self.min_height_above_feet)
+
+    def _is_terminated(self) -> bool:
+        return bool(self._fallen() or self._heading_deviation() > self.max_rotation)
 
     def _step_info(self) -> dict:
         return {
@@ -393,6 +395,11 @@ class WalkEnv(MuscleEnv):
             "lateral_velocity": float(self._com_velocity[1]),
             "com_height": self._com_height,
             "phase": self._phase(),
+            # Task metrics (read by the harness's evaluation, never by the reward): the COM's
+            # position along the forward heading (m; distance walked = last - reset value) and
+            # whether the COM is below its fall limit (a termination by falling, not turning).
+            "com_forward_position": float(self._forward @ self.data.subtree_com[self._root_id]),
+            "fallen": bool(self._fallen()),
         }
 
     # ------------------------------------------------------------------ reset
