@@ -1,0 +1,346 @@
+"""Run, or resume, the reference results of issue 12 through ``python -m agents.evaluate``.
+
+The set (seeds 0, 1, 2; the paper's configuration, Tables A.3/A.4: ``--n-envs 0`` = the
+config's 80 envs)::
+
+    env                   agents             steps per seed  evaluation
+    MyoHand-Reorient100   sac, dynsyn, sar   1e6             every 5e4 steps, 10 episodes
+    MyoLegs-Walk          sac, dynsyn, sar   1e6             every 1e5 steps, 5 episodes
+    Legs-Walk             sac, dynsyn        3e6             every 1e5 steps, 5 episodes
+
+One ``agents.evaluate`` process per (env, agent), one after another, in that order, all in
+one out folder. A finished (env, agent) result is skipped; an unfinished one continues from
+its seeds' checkpoints (``agents.evaluate --resume``). The code is this file's repository at
+its HEAD commit: the script refuses uncommitted changes to the code, records the commit in
+``OUT/reference_set.json`` and refuses to resume under another one, and checks that every
+result entry names it. Run it from a ``git worktree`` of main at a fixed commit, in the
+background at the lowest priority (docs/harness.md, "The reference set")::
+
+    nice -n 19 python benchmarks/reference_set.py --out ../reference-out            # start
+    nice -n 19 python benchmarks/reference_set.py --out ../reference-out --resume   # continue
+    python benchmarks/reference_set.py --out ../reference-out --resume --dry-run    # show what is left
+
+Exit status: 0 when every selected result is written; 1 when a run failed (the others went on;
+rerun with ``--resume``); 2 for a request that cannot start; 130 when interrupted.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import shlex
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path[:1]:
+    sys.path.insert(0, str(ROOT))  # this tree's code, never another checkout's editable install
+
+SEEDS = (0, 1, 2)
+STATE_FILE = "reference_set.json"
+CODE_PATHS = ("musclebench", "agents", "assets", "pyproject.toml", "setup.py")
+
+
+@dataclasses.dataclass(frozen=True)
+class Run:
+    env: str
+    agent: str
+    steps: int
+    eval_every: int
+    eval_episodes: int
+
+    @property
+    def name(self) -> str:
+        return f"{self.env.split('/')[-1].removesuffix('-v0')}/{self.agent}"
+
+    @property
+    def notes(self) -> str:
+        text = "reference set (issue 12): paper configuration, Tables A.3/A.4"
+        if self.agent == "dynsyn":
+            text += ("; the weight bound opens at weight_start = 1e6 steps, so up to 1e6 steps DynSyn acts "
+                     "through its group actions only")
+        if self.agent == "sar":
+            text += "; play phase = half of the budget (Table A.3's split), protocol.play_steps"
+        return text
+
+
+def _runs(env: str, agents: Sequence[str], steps: int, eval_every: int, eval_episodes: int) -> list[Run]:
+    return [Run(env, agent, steps, eval_every, eval_episodes) for agent in agents]
+
+
+REFERENCE_SET: tuple[Run, ...] = (
+    *_runs("musclebench/MyoHandReorient100-v0", ("sac", "dynsyn", "sar"), 1_000_000, 50_000, 10),
+    *_runs("musclebench/MyoLegsWalk-v0", ("sac", "dynsyn", "sar"), 1_000_000, 100_000, 5),
+    *_runs("musclebench/LegsWalk-v0", ("sac", "dynsyn"), 3_000_000, 100_000, 5),
+)
+
+
+class RequestError(Exception):
+    """The set cannot start as asked (the message names the fix)."""
+
+
+# ------------------------------------------------------------------------------- git state
+
+
+def git(root: Path, *args: str) -> str:
+    return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True, check=True,
+                          timeout=60).stdout.strip()
+
+
+def source_commit(root: Path = ROOT, *, allow_dirty: bool = False) -> str:
+    """HEAD of ``root``; refuses uncommitted changes to the code unless ``allow_dirty``."""
+    try:
+        commit = git(root, "rev-parse", "HEAD")
+        dirty = git(root, "status", "--porcelain", "--", *CODE_PATHS)
+    except (OSError, subprocess.SubprocessError) as exc:
+        raise RequestError(f"{root} is not a git checkout ({exc}); run the set from a git worktree of main") from None
+    if dirty and not allow_dirty:
+        first = dirty.splitlines()[0]
+        raise RequestError(f"{root} has uncommitted changes to the code ({first} ...); run the set from a clean "
+                           "worktree at a fixed commit (git worktree add --detach DIR COMMIT), or pass --allow-dirty")
+    return commit
+
+
+def imported_roots(root: Path, python: str) -> dict[str, str]:
+    """Where a child process started like the runs imports ``agents`` and ``musclebench`` from."""
+    code = "import json, agents, musclebench; print(json.dumps({m.__name__: m.__file__ for m in (agents, musclebench)}))"
+    out = subprocess.run([python, "-c", code], cwd=root, env=child_env(root), capture_output=True, text=True,
+                         timeout=300)
+    if out.returncode != 0:
+        raise RequestError(f"{python} cannot import agents and musclebench in {root}: "
+                           f"{out.stderr.strip().splitlines()[-1] if out.stderr.strip() else out.returncode}")
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def child_env(root: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(root), *filter(None, [env.get("PYTHONPATH")])])
+    return env
+
+
+# ---------------------------------------------------------------------------- the runs
+
+
+def select(only: Sequence[str]) -> list[Run]:
+    """The runs named by ``--only ENV/AGENT`` (ENV as in the registry name, ``*`` for any)."""
+    if not only:
+        return list(REFERENCE_SET)
+    chosen = []
+    for pattern in only:
+        env, sep, agent = pattern.partition("/")
+        if not sep:
+            raise RequestError(f"--only expects ENV/AGENT (e.g. MyoHandReorient100/sac or MyoLegsWalk/*), got {pattern!r}")
+        matched = [r for r in REFERENCE_SET if env in ("*", r.name.split("/")[0]) and agent in ("*", r.agent)]
+        if not matched:
+            raise RequestError(f"--only {pattern!r} matches no run of the set; runs: "
+                               + ", ".join(r.name for r in REFERENCE_SET))
+        chosen += [r for r in matched if r not in chosen]
+    return [r for r in REFERENCE_SET if r in chosen]
+
+
+def command(run: Run, out: Path, python: str, *, resume: bool) -> list[str]:
+    argv = [python, "-m", "agents.evaluate", run.agent, "--env", run.env, "--steps", str(run.steps),
+            "--seed-list", ",".join(map(str, SEEDS)), "--eval-every", str(run.eval_every),
+            "--eval-episodes", str(run.eval_episodes), "--n-envs", "0", "--out", str(out),
+            "--no-progress", "--notes", run.notes]
+    return argv + (["--resume"] if resume else [])
+
+
+def _paths(out: Path, run: Run) -> tuple[Path, Path]:
+    name = run.name.split("/")[0]
+    return out / "results" / f"{run.agent}__{name}.yaml", out / "runs" / run.agent / name
+
+
+def status(out: Path, run: Run) -> str:
+    """``done`` (the result entry of this run is written), ``started`` or ``new``."""
+    result, run_dir = _paths(out, run)
+    if result.is_file():
+        from musclebench.leaderboard import load_yaml
+
+        entry = load_yaml(result)
+        if entry.get("steps") == run.steps and entry.get("seeds") == list(SEEDS):
+            return "done"
+    return "started" if run_dir.exists() else "new"
+
+
+def seed_progress(out: Path, run: Run) -> list[str]:
+    """One line per seed: the step and return of its last evaluation (``progress.json``)."""
+    _, run_dir = _paths(out, run)
+    lines = []
+    for seed in SEEDS:
+        path = run_dir / f"seed_{seed}" / "progress.json"
+        try:
+            curve = json.loads(path.read_text())["curve"]
+        except (OSError, ValueError, KeyError):
+            lines.append(f"seed {seed}: not started")
+            continue
+        if not curve:
+            lines.append(f"seed {seed}: no evaluation yet")
+            continue
+        last = curve[-1]
+        score = sum(last["returns"]) / len(last["returns"])
+        lines.append(f"seed {seed}: step {last['step']:,} of {run.steps:,} ({100 * last['step'] / run.steps:.0f} %), "
+                     f"return {score:.2f}")
+    return lines
+
+
+def _log(message: str) -> None:
+    print(f"[{time.strftime('%Y-%m-%d %H:%M:%S')}] {message}", flush=True)
+
+
+def _watch(out: Path, run: Run, stop: threading.Event, every_s: float) -> None:
+    last = None
+    while not stop.wait(every_s):
+        lines = seed_progress(out, run)
+        if lines != last:
+            _log(f"{run.name}: " + "; ".join(lines))
+            last = lines
+
+
+def check_state(out: Path, commit: str, resume: bool) -> None:
+    """The out folder belongs to this commit: written at the first start, compared on resume."""
+    path = out / STATE_FILE
+    if path.is_file():
+        recorded = json.loads(path.read_text()).get("commit")
+        if not resume:
+            raise RequestError(f"{out} already holds a reference set (commit {recorded}); pass --resume to continue "
+                               "it, or choose another --out")
+        if recorded != commit:
+            raise RequestError(f"{out} was started at commit {recorded}, this tree is at {commit}: resume it from "
+                               f"the worktree at {recorded[:12]} (git worktree add --detach DIR {recorded[:12]}), "
+                               "or choose another --out")
+    elif (out / "runs").exists() and not resume:
+        raise RequestError(f"{out} already holds runs; pass --resume to continue them, or choose another --out")
+
+
+def write_state(out: Path, commit: str) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / STATE_FILE
+    if not path.is_file():
+        state = {"commit": commit, "seeds": list(SEEDS),
+                 "runs": [dataclasses.asdict(r) for r in REFERENCE_SET],
+                 "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+        path.write_text(json.dumps(state, indent=1) + "\n")
+
+
+def check_entry(out: Path, run: Run, commit: str) -> None:
+    from musclebench.leaderboard import load_yaml
+
+    result, _ = _paths(out, run)
+    entry = load_yaml(result)
+    if entry.get("git_commit") != commit or entry.get("git_dirty"):
+        raise RuntimeError(f"{result} records commit {entry.get('git_commit')} (dirty: {entry.get('git_dirty')}), "
+                           f"not this tree's {commit}: the run imported another checkout's code")
+
+
+# ------------------------------------------------------------------------------------ CLI
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python benchmarks/reference_set.py", description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", type=Path, required=True,
+                        help="out folder of every run (results/, curves/, figures/, runs/ as agents.evaluate writes)")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue the set in --out: finished results are skipped, started runs resumed")
+    parser.add_argument("--only", action="append", default=[], metavar="ENV/AGENT",
+                        help="only these runs (repeatable; registry names, * for any: MyoLegsWalk/*, */sar)")
+    parser.add_argument("--dry-run", action="store_true", help="print each run's state and command; run nothing")
+    parser.add_argument("--python", default=sys.executable, help="interpreter of the runs (default: this one)")
+    parser.add_argument("--progress-every", type=float, default=300.0, metavar="S",
+                        help="seconds between progress lines of the running seeds (default %(default)s)")
+    parser.add_argument("--allow-dirty", action="store_true",
+                        help="run with uncommitted code changes (the entries then say git_dirty: true)")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    out = args.out.resolve()
+    try:
+        runs = select(args.only)
+        commit = source_commit(ROOT, allow_dirty=args.allow_dirty or args.dry_run)
+        if not args.dry_run:
+            check_state(out, commit, args.resume)
+    except RequestError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    states = {run: status(out, run) for run in runs}
+    _log(f"reference set at commit {commit[:12]} in {ROOT}, out {out}: "
+         + ", ".join(f"{r.name} {states[r]}" for r in runs))
+    if args.dry_run:
+        for run in runs:
+            print(f"# {run.name}: {states[run]}")
+            if states[run] != "done":
+                argv_run = command(run, out, args.python, resume=args.resume and states[run] == "started")
+                print(f"cd {shlex.quote(str(ROOT))} && PYTHONPATH={shlex.quote(str(ROOT))} " + shlex.join(argv_run))
+        return 0
+    try:
+        roots = imported_roots(ROOT, args.python)
+    except RequestError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    foreign = {name: path for name, path in roots.items() if not Path(path).resolve().is_relative_to(ROOT)}
+    if foreign:
+        print(f"error: the runs would import {foreign} from outside {ROOT}; install nothing over it or "
+              "run from the worktree", file=sys.stderr)
+        return 2
+    write_state(out, commit)
+    failed = []
+    for index, run in enumerate(runs, 1):
+        if states[run] == "done":
+            _log(f"[{index}/{len(runs)}] {run.name}: done, skipped")
+            continue
+        argv_run = command(run, out, args.python, resume=states[run] == "started")
+        _log(f"[{index}/{len(runs)}] {run.name}: {'resuming' if states[run] == 'started' else 'starting'}: "
+             + shlex.join(argv_run[1:]))
+        stop = threading.Event()
+        watcher = threading.Thread(target=_watch, args=(out, run, stop, args.progress_every), daemon=True)
+        watcher.start()
+        started = time.perf_counter()
+        child = subprocess.Popen(argv_run, cwd=ROOT, env=child_env(ROOT))
+        try:
+            code = child.wait()
+        except KeyboardInterrupt:
+            child.send_signal(signal.SIGINT)
+            child.wait()
+            stop.set()
+            _log(f"interrupted: every finished evaluation is checkpointed; continue with --resume")
+            return 130
+        finally:
+            stop.set()
+        hours = (time.perf_counter() - started) / 3600
+        if code == 0:
+            try:
+                check_entry(out, run, commit)
+            except RuntimeError as exc:
+                print(f"error: {exc}", file=sys.stderr)
+                return 2
+            _log(f"[{index}/{len(runs)}] {run.name}: finished in {hours:.2f} h this session; "
+                 + "; ".join(seed_progress(out, run)))
+        elif code == 130:
+            _log("interrupted: continue with --resume")
+            return 130
+        elif code == 2:
+            print(f"error: {run.name} could not start (exit 2, message above); fix it, then rerun with --resume",
+                  file=sys.stderr)
+            return 2
+        else:
+            _log(f"[{index}/{len(runs)}] {run.name}: a seed failed (exit {code}); the next run starts, "
+                 "rerun with --resume for this one")
+            failed.append(run.name)
+    if failed:
+        print(f"{len(failed)} run(s) failed: {', '.join(failed)}; rerun with --resume", file=sys.stderr)
+        return 1
+    _log("every selected run of the reference set is written")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

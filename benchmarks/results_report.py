@@ -1,0 +1,177 @@
+"""Figures and tables of reference results, quoted from the harness's result files.
+
+    python benchmarks/results_report.py OUT [OUT ...] --markdown docs/results_tables.md \
+        --figures docs/figures/results
+
+Reads every ``OUT/results/<agent>__<Env>.yaml`` (result entries of ``python -m agents.evaluate``,
+e.g. of ``benchmarks/reference_set.py``) and writes, per env:
+
+* one figure with every agent's curve, mean ± SD over seeds (the band); an agent with a play
+  phase (SAR, ``protocol.play_steps``) starts at the end of it, as in the paper's Figure 6;
+* one table: final return (mean ± SD over seeds), the task metrics of the final evaluation
+  (mean ± SD over seeds), the area under the curve and the steps each agent needs to reach
+  SAC's final return.
+
+Area under the curve: the trapezoidal integral of the mean return over the plotted curve,
+divided by its step range, i.e. the mean return over training (the unit of a return).
+Steps to SAC's final return: the first evaluation step of the plotted mean curve at or above
+SAC's final mean return ("not reached" otherwise; "–" without a SAC entry for the env).
+
+Every number also goes to ``--json`` (default: beside the markdown) with the file it is quoted
+from, so that a page quoting the tables can be checked against it.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path[:1]:
+    sys.path.insert(0, str(ROOT))
+
+from musclebench import registry  # noqa: E402
+from musclebench.leaderboard import (  # noqa: E402
+    METRIC_LABELS,
+    entry_series,
+    load_yaml,
+    plot_learning_curves,
+    validate_entry,
+    write_text_atomic,
+)
+
+AGENT_ORDER = ("dynsyn", "sac", "sar")
+
+
+class ReportError(Exception):
+    pass
+
+
+def collect(out_dirs: Sequence[Path]) -> dict[str, list[tuple[Path, dict[str, Any]]]]:
+    """env id -> [(result file, entry)], agents in AGENT_ORDER; one entry per (env, agent)."""
+    by_env: dict[str, dict[str, tuple[Path, dict[str, Any]]]] = {}
+    for out in out_dirs:
+        paths = sorted((Path(out) / "results").glob("*__*.yaml"))
+        if not paths:
+            raise ReportError(f"{out} holds no result entries (results/<agent>__<Env>.yaml); give a harness --out folder")
+        for path in paths:
+            entry = load_yaml(path)
+            problems = validate_entry(entry, path=str(path))
+            if problems:
+                raise ReportError(str(problems[0]))
+            env_id = registry.get(entry["env"]).id
+            agents = by_env.setdefault(env_id, {})
+            if entry["agent"] in agents:
+                raise ReportError(f"two results of {entry['agent']} on {env_id}: {agents[entry['agent']][0]} and {path}; "
+                                  "give each (env, agent) once")
+            agents[entry["agent"]] = (path, entry)
+    order = {a: i for i, a in enumerate(AGENT_ORDER)}
+    return {env: [agents[a] for a in sorted(agents, key=lambda a: (order.get(a, len(order)), a))]
+            for env, agents in by_env.items()}
+
+
+def area_under_curve(steps: Sequence[float], values: Sequence[float]) -> float:
+    """Trapezoidal integral divided by the step range (the value itself for a single point)."""
+    if len(steps) < 2 or steps[-1] == steps[0]:
+        return float(values[-1])
+    area = sum((steps[i + 1] - steps[i]) * (values[i + 1] + values[i]) / 2 for i in range(len(steps) - 1))
+    return float(area / (steps[-1] - steps[0]))
+
+
+def steps_to_reach(steps: Sequence[int], values: Sequence[float], target: float) -> int | None:
+    return next((int(s) for s, v in zip(steps, values) if v >= target), None)
+
+
+def summarize(env_id: str, results: Sequence[tuple[Path, Mapping[str, Any]]]) -> list[dict[str, Any]]:
+    """One row per agent, every value quoted from (or computed from) its result file."""
+    sac = next((entry for _, entry in results if entry["agent"] == "sac"), None)
+    target = float(sac["mean"]) if sac is not None else None
+    rows = []
+    for path, entry in results:
+        series = entry_series(entry)
+        rows.append({
+            "env": env_id,
+            "agent": entry["agent"],
+            "source": str(path),
+            "git_commit": entry["git_commit"],
+            "steps": int(entry["steps"]),
+            "seeds": list(entry["seeds"]),
+            "play_steps": int((entry["protocol"] or {}).get("play_steps") or 0),
+            "curve_start": int(series["steps"][0]),
+            "final_mean": float(entry["mean"]),
+            "final_std": float(entry["std"]),
+            "final_per_seed": list(entry["final_returns"]),
+            "task_metrics": {k: dict(v) for k, v in (entry.get("task_metrics") or {}).items()},
+            "auc": area_under_curve(series["steps"], series["mean"]),
+            "sac_final_mean": target,
+            "steps_to_sac_final": None if target is None else steps_to_reach(series["steps"], series["mean"], target),
+        })
+    return rows
+
+
+def _fmt_steps(value: int | None, has_target: bool) -> str:
+    if not has_target:
+        return "–"
+    return "not reached" if value is None else f"{value:,}"
+
+
+def markdown(tables: Mapping[str, list[dict[str, Any]]], figures: Mapping[str, Path], relative_to: Path) -> str:
+    lines = []
+    for env_id, rows in tables.items():
+        entry = registry.get(env_id)
+        lines += [f"## {entry.paper_name} (`{env_id}`)", ""]
+        figure = os.path.relpath(figures[env_id], relative_to).replace(os.sep, "/")
+        lines += [f"![{entry.paper_name}: mean ± SD over seeds]({figure})", ""]
+        names = [n for n in METRIC_LABELS if any(n in r["task_metrics"] for r in rows)]
+        header = ["agent", "steps per seed", "seeds", "final return"] + [METRIC_LABELS[n] for n in names] + [
+            "area under curve (mean return)", "steps to SAC's final return"]
+        lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        for r in rows:
+            agent = r["agent"] + (f" (play {r['play_steps']:,})" if r["play_steps"] else "")
+            cells = [agent, f"{r['steps']:,}", str(len(r["seeds"])), f"{r['final_mean']:.2f} ± {r['final_std']:.2f}"]
+            for n in names:
+                m = r["task_metrics"].get(n)
+                cells.append(f"{m['mean']:.2f} ± {m['std']:.2f}" if m else "–")
+            cells += [f"{r['auc']:.2f}", _fmt_steps(r["steps_to_sac_final"], r["sac_final_mean"] is not None)]
+            lines.append("| " + " | ".join(cells) + " |")
+        lines += ["", "Quoted from: " + ", ".join(f"`{Path(r['source']).name}` ({r['git_commit'][:10]})" for r in rows), ""]
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python benchmarks/results_report.py", description=__doc__.split("\n\n")[0])
+    parser.add_argument("outs", nargs="+", type=Path, help="harness out folders (each with results/)")
+    parser.add_argument("--markdown", type=Path, required=True, help="the tables and figure links, as Markdown")
+    parser.add_argument("--figures", type=Path, required=True, help="folder of the figures, one <Env>.png per env")
+    parser.add_argument("--json", type=Path, default=None, help="every number with its source (default: beside --markdown)")
+    args = parser.parse_args(argv)
+    try:
+        results = collect(args.outs)
+    except (ReportError, registry.UnknownEnvironmentError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    tables, figures = {}, {}
+    for env_id, env_results in results.items():
+        tables[env_id] = summarize(env_id, env_results)
+        entry = registry.get(env_id)
+        series = []
+        for _, result in env_results:
+            label = f"{result['agent']} ({len(result['seeds'])} seeds)"
+            if (result["protocol"] or {}).get("play_steps"):
+                label += f", from the end of its play phase"
+            series.append(entry_series(result, label))
+        figures[env_id] = plot_learning_curves(series, args.figures / f"{entry.name}.png",
+                                               title=f"{entry.paper_name}\nmean ± SD over seeds (band)")
+    write_text_atomic(args.markdown, markdown(tables, figures, args.markdown.parent))
+    json_path = args.json or args.markdown.with_suffix(".json")
+    write_text_atomic(json_path, json.dumps({env: rows for env, rows in tables.items()}, indent=1) + "\n")
+    print(f"wrote {args.markdown}, {json_path} and {len(figures)} figure(s) in {args.figures}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,110 @@
+"""benchmarks/reference_set.py: the set, its commands, resume states, the fixed commit."""
+from __future__ import annotations
+
+import importlib.util
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from musclebench import leaderboard
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+spec = importlib.util.spec_from_file_location("reference_set", REPO_ROOT / "benchmarks" / "reference_set.py")
+ref = importlib.util.module_from_spec(spec)
+sys.modules.setdefault("reference_set", ref)  # its dataclasses look their module up
+spec.loader.exec_module(ref)
+
+
+def test_the_set_is_the_issues_table():
+    table = {(r.env, r.agent): (r.steps, r.eval_every, r.eval_episodes) for r in ref.REFERENCE_SET}
+    hand, legs, ms = "musclebench/MyoHandReorient100-v0", "musclebench/MyoLegsWalk-v0", "musclebench/LegsWalk-v0"
+    assert table == {
+        **{(hand, a): (1_000_000, 50_000, 10) for a in ("sac", "dynsyn", "sar")},
+        **{(legs, a): (1_000_000, 100_000, 5) for a in ("sac", "dynsyn", "sar")},
+        **{(ms, a): (3_000_000, 100_000, 5) for a in ("sac", "dynsyn")},
+    }
+    assert ref.SEEDS == (0, 1, 2)
+    # Legs-Walk, the costliest, runs last
+    assert [r.env for r in ref.REFERENCE_SET][-2:] == [ms, ms]
+
+
+def test_commands_go_through_agents_evaluate_at_the_paper_configuration(tmp_path):
+    run = ref.select(["MyoLegsWalk/sar"])[0]
+    argv = ref.command(run, tmp_path, "python", resume=True)
+    assert argv[:4] == ["python", "-m", "agents.evaluate", "sar"]
+    options = dict(zip(argv[4::2], argv[5::2]))
+    assert options["--env"] == "musclebench/MyoLegsWalk-v0" and options["--steps"] == "1000000"
+    assert options["--seed-list"] == "0,1,2" and options["--n-envs"] == "0"
+    assert options["--eval-every"] == "100000" and options["--eval-episodes"] == "5"
+    assert "--resume" in argv and "--set" not in argv  # the configs as they are, nothing overridden
+    # the commands parse, and --n-envs 0 means the config's envs
+    parsed = __import__("agents.evaluate", fromlist=["build_parser"]).build_parser().parse_args(argv[3:])
+    assert parsed.n_envs == 0 and parsed.resume and parsed.steps == 1_000_000
+
+
+def test_only_filters_and_refuses_what_matches_nothing():
+    assert [r.name for r in ref.select(["*/sar"])] == ["MyoHandReorient100/sar", "MyoLegsWalk/sar"]
+    assert [r.name for r in ref.select(["LegsWalk/*", "MyoHandReorient100/sac"])] == [
+        "MyoHandReorient100/sac", "LegsWalk/sac", "LegsWalk/dynsyn"]
+    with pytest.raises(ref.RequestError, match="matches no run"):
+        ref.select(["LegsWalk/sar"])
+    with pytest.raises(ref.RequestError, match="ENV/AGENT"):
+        ref.select(["sac"])
+
+
+def test_states_new_started_done(tmp_path):
+    run = ref.select(["MyoHandReorient100/sac"])[0]
+    assert ref.status(tmp_path, run) == "new"
+    (tmp_path / "runs" / "sac" / "MyoHandReorient100" / "seed_0").mkdir(parents=True)
+    assert ref.status(tmp_path, run) == "started"
+    (tmp_path / "runs" / "sac" / "MyoHandReorient100" / "seed_0" / "progress.json").write_text(
+        json.dumps({"curve": [{"step": 50_000, "returns": [1.0, 3.0]}]}))
+    assert ref.seed_progress(tmp_path, run)[0] == "seed 0: step 50,000 of 1,000,000 (5 %), return 2.00"
+    result = tmp_path / "results" / "sac__MyoHandReorient100.yaml"
+    leaderboard.write_yaml_atomic(result, {"steps": 20_000, "seeds": [0, 1, 2]})
+    assert ref.status(tmp_path, run) == "started"  # another budget's result is not this run's
+    leaderboard.write_yaml_atomic(result, {"steps": 1_000_000, "seeds": [0, 1, 2]})
+    assert ref.status(tmp_path, run) == "done"
+
+
+def test_an_out_folder_stays_with_its_commit(tmp_path):
+    ref.write_state(tmp_path, "a" * 40)
+    ref.check_state(tmp_path, "a" * 40, resume=True)
+    with pytest.raises(ref.RequestError, match="pass --resume"):
+        ref.check_state(tmp_path, "a" * 40, resume=False)
+    with pytest.raises(ref.RequestError, match="was started at commit a{40}, this tree is at b{40}"):
+        ref.check_state(tmp_path, "b" * 40, resume=True)
+
+
+def test_dry_run_prints_what_is_left(tmp_path, capsys):
+    assert ref.main(["--out", str(tmp_path / "out"), "--dry-run", "--only", "*/dynsyn"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("-m agents.evaluate dynsyn") == 3 and "# LegsWalk/dynsyn: new" in out
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.skipif(shutil.which("git") is None, reason="needs git")
+def test_a_worktree_runs_its_own_code_and_records_its_own_head(tmp_path):
+    """The entry's git_commit is the worktree's HEAD: the children import the worktree's code."""
+    try:
+        head = ref.git(REPO_ROOT, "rev-parse", "HEAD")
+    except (OSError, subprocess.SubprocessError):
+        pytest.skip("not a git checkout")
+    tree = tmp_path / "tree"
+    subprocess.run(["git", "-C", str(REPO_ROOT), "worktree", "add", "--detach", "-q", str(tree), head], check=True,
+                   capture_output=True, timeout=120)
+    try:
+        roots = ref.imported_roots(tree, sys.executable)
+        assert all(Path(p).resolve().is_relative_to(tree.resolve()) for p in roots.values()), roots
+        code = "from agents.harness.results import git_state; print(git_state()[0])"
+        recorded = subprocess.run([sys.executable, "-c", code], cwd=tree, env=ref.child_env(tree),
+                                  capture_output=True, text=True, timeout=300, check=True).stdout.strip()
+        assert recorded == ref.git(tree, "rev-parse", "HEAD") == head
+        assert ref.source_commit(tree) == head
+    finally:
+        subprocess.run(["git", "-C", str(REPO_ROOT), "worktree", "remove", "--force", str(tree)], capture_output=True,
+                       timeout=120)

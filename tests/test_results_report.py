@@ -1,0 +1,101 @@
+"""benchmarks/results_report.py on tiny fake harness out folders."""
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from musclebench import leaderboard
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+ENV = "musclebench/MyoHandReorient100-v0"
+
+
+def _module(name):
+    spec = importlib.util.spec_from_file_location(name, REPO_ROOT / "benchmarks" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+report = _module("results_report")
+
+
+def fake_entry(agent, per_seed_curve, steps_of, play_steps=0, success=(0.2, 0.4, 0.6)):
+    """A valid schema-2 entry from each point's per-seed scores."""
+    curve = [{"step": s, "mean": float(np.mean(v)), "std": float(np.std(v)), "per_seed": list(v)}
+             for s, v in zip(steps_of, per_seed_curve)]
+    finals = list(per_seed_curve[-1])
+    protocol = {"eval_every": steps_of[1] - steps_of[0], "eval_episodes": 2, "eval_seeds": [10000, 10001],
+                "n_envs": 80, "deterministic": True, "backend": "local"}
+    if play_steps:
+        protocol["play_steps"] = play_steps
+    entry = {
+        "schema_version": 2, "agent": agent, "agent_config_hash": "0123456789ab", "env": ENV,
+        "musclebench_version": "0.1.0", "git_commit": "a" * 40, "steps": steps_of[-1], "seeds": [0, 1, 2],
+        "final_returns": finals, "mean": float(np.mean(finals)), "std": float(np.std(finals)), "curve": curve,
+        "task_metrics": {"success_rate": {"mean": float(np.mean(success)), "std": float(np.std(success)),
+                                          "per_seed": list(success)}},
+        "protocol": protocol, "steps_per_second": 1000.0, "wall_seconds": 10.0, "hardware": {"cpu": "x"},
+        "date": "2026-01-02T03:04:05+00:00", "assets": {"model": "myohand"},
+    }
+    assert leaderboard.validate_entry(entry) == []
+    return entry
+
+
+STEPS = [0, 100, 200, 300, 400]
+
+
+@pytest.fixture
+def outs(tmp_path):
+    # two out folders, as two sessions' worth of runs might be kept
+    first, second = tmp_path / "a", tmp_path / "b"
+    sac = fake_entry("sac", [(0, 1, 2), (3, 4, 5), (5, 6, 7), (8, 9, 10), (10, 11, 12)], STEPS)
+    dynsyn = fake_entry("dynsyn", [(0, 1, 2), (9, 12, 15), (12, 13, 14), (14, 15, 16), (15, 16, 17)], STEPS)
+    sar = fake_entry("sar", [(0, 1, 2), (1, 2, 3), (1, 1, 1), (2, 3, 4), (4, 5, 6)], STEPS, play_steps=200)
+    leaderboard.write_yaml_atomic(first / "results" / f"sac__MyoHandReorient100.yaml", sac)
+    leaderboard.write_yaml_atomic(first / "results" / f"sar__MyoHandReorient100.yaml", sar)
+    leaderboard.write_yaml_atomic(second / "results" / f"dynsyn__MyoHandReorient100.yaml", dynsyn)
+    return tmp_path, (first, second), {"sac": sac, "dynsyn": dynsyn, "sar": sar}
+
+
+def test_tables_and_figure_from_the_result_files(outs):
+    tmp, folders, entries = outs
+    md, figures = tmp / "docs" / "results_tables.md", tmp / "docs" / "figures" / "results"
+    assert report.main([*map(str, folders), "--markdown", str(md), "--figures", str(figures)]) == 0
+    assert (figures / "MyoHandReorient100.png").stat().st_size > 1000
+    rows = {r["agent"]: r for r in json.loads(md.with_suffix(".json").read_text())[ENV]}
+    assert list(rows) == ["dynsyn", "sac", "sar"]
+    sac_final = entries["sac"]["mean"]
+    for agent, entry in entries.items():
+        row = rows[agent]
+        assert row["final_mean"] == entry["mean"] and row["final_per_seed"] == entry["final_returns"]
+        assert row["task_metrics"] == entry["task_metrics"]
+        plotted = [p for p in entry["curve"] if p["step"] >= entry["protocol"].get("play_steps", 0)]
+        steps, means = [p["step"] for p in plotted], [p["mean"] for p in plotted]
+        assert row["curve_start"] == steps[0]
+        assert row["auc"] == pytest.approx(np.trapezoid(means, steps) / (steps[-1] - steps[0]))
+        reached = [s for s, m in zip(steps, means) if m >= sac_final]
+        assert row["steps_to_sac_final"] == (reached[0] if reached else None)
+    assert rows["sar"]["curve_start"] == 200 and rows["sar"]["steps_to_sac_final"] is None
+    assert rows["dynsyn"]["steps_to_sac_final"] == 100 and rows["sac"]["steps_to_sac_final"] == 400
+    text = md.read_text()
+    line = next(l for l in text.splitlines() if l.startswith("| dynsyn"))
+    assert f"{entries['dynsyn']['mean']:.2f} ± {entries['dynsyn']['std']:.2f}" in line and "| 100 |" in line
+    assert "| sar (play 200) |" in text and "not reached" in text
+    assert "figures/results/MyoHandReorient100.png" in text
+
+
+def test_a_folder_without_results_is_refused(tmp_path, capsys):
+    assert report.main([str(tmp_path), "--markdown", str(tmp_path / "r.md"), "--figures", str(tmp_path)]) == 2
+    assert "holds no result entries" in capsys.readouterr().err
+
+
+def test_the_same_agent_twice_is_refused(outs, capsys):
+    tmp, (first, second), entries = outs
+    leaderboard.write_yaml_atomic(second / "results" / "sac__MyoHandReorient100.yaml", entries["sac"])
+    assert report.main([str(first), str(second), "--markdown", str(tmp / "r.md"), "--figures", str(tmp)]) == 2
+    assert "two results of sac" in capsys.readouterr().err
