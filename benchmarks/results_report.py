@@ -1,7 +1,6 @@
 """Figures and tables of reference results, quoted from the harness's result files.
 
-    python benchmarks/results_report.py OUT [OUT ...] --markdown docs/results_tables.md \
-        --figures docs/figures/results
+    python benchmarks/results_report.py OUT [OUT ...] --markdown TABLES_MD --figures FIGURE_DIR
 
 Reads every ``OUT/results/<agent>__<Env>.yaml`` (result entries of ``python -m agents.evaluate``,
 e.g. of ``benchmarks/reference_set.py``) and writes, per env:

@@ -64,7 +64,7 @@ def outs(tmp_path):
 
 def test_tables_and_figure_from_the_result_files(outs):
     tmp, folders, entries = outs
-    md, figures = tmp / "docs" / "results_tables.md", tmp / "docs" / "figures" / "results"
+    md, figures = (tmp / "docs" / "results_tables").with_suffix(".md"), tmp / "docs" / "figures" / "results"
     assert report.main([*map(str, folders), "--markdown", str(md), "--figures", str(figures)]) == 0
     assert (figures / "MyoHandReorient100.png").stat().st_size > 1000
     rows = {r["agent"]: r for r in json.loads(md.with_suffix(".json").read_text())[ENV]}
@@ -90,12 +90,12 @@ def test_tables_and_figure_from_the_result_files(outs):
 
 
 def test_a_folder_without_results_is_refused(tmp_path, capsys):
-    assert report.main([str(tmp_path), "--markdown", str(tmp_path / "r.md"), "--figures", str(tmp_path)]) == 2
+    assert report.main([str(tmp_path), "--markdown", str((tmp_path / "r").with_suffix(".md")), "--figures", str(tmp_path)]) == 2
     assert "holds no result entries" in capsys.readouterr().err
 
 
 def test_the_same_agent_twice_is_refused(outs, capsys):
     tmp, (first, second), entries = outs
     leaderboard.write_yaml_atomic(second / "results" / "sac__MyoHandReorient100.yaml", entries["sac"])
-    assert report.main([str(first), str(second), "--markdown", str(tmp / "r.md"), "--figures", str(tmp)]) == 2
+    assert report.main([str(first), str(second), "--markdown", str((tmp / "r").with_suffix(".md")), "--figures", str(tmp)]) == 2
     assert "two results of sac" in capsys.readouterr().err
