@@ -16,8 +16,10 @@ steps of warm-up), and all in the same process:
   ``seq`` mode, the cores the learner leaves free in ``ovl`` mode;
 * ``t_update``: one vectorized step's gradient updates alone (``model.train``), no sampling.
 
-Each is measured in ``--repeats`` windows on the same agent and the best is kept (the fastest
-rate, the shortest times): on a shared machine interference only ever slows a window down.
+The agents of one mode are built side by side (SAC with one other at a time by default,
+``--side-by-side``) and each of ``--repeats`` rounds times one window of every agent in turn, so that slow drifts of a shared machine hit them alike. An agent's
+rate and times are its best window (interference only ever slows a window down); its ratio to
+SAC is the median over the rounds of its rate divided by SAC's rate in the same round.
 
 From these, the bounds the rate is judged against:
 
@@ -67,34 +69,55 @@ def _timed(function, repeats: int) -> float:
     return (time.perf_counter() - start) / repeats
 
 
-def measure(name: str, env_id: str, mode: str, args, extra: dict) -> dict:
+def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -> dict[str, dict]:
+    """Every agent of ``names`` in one training mode, built side by side, their windows interleaved.
+
+    Each repeat times one window of every agent in turn (rate, then collection alone, then the
+    updates alone), so slow drifts of the machine hit all agents alike; an agent's ratio to SAC
+    is the median of its per-repeat ratios.
+    """
     overlap, precision = MODES[mode]
-    overrides = {"buffer_size": args.buffer, "overlap": overlap, "precision": precision, **extra}
-    agent = make_agent(name, env_id, seed=0, n_envs=args.envs, config_overrides=overrides)
+    agents = {}
     try:
-        model, n_envs = agent.model, agent.config["n_envs"]
-        warmup = int(agent.config["learning_starts"]) + n_envs * args.warmup
-        agent.learn(warmup)
-        gradient_steps = model.gradient_steps
-        rates, samples, updates = [], [], []
-        for _ in range(args.repeats):  # best of the repeats: interference from outside only ever slows
-            start, before = time.perf_counter(), agent.num_timesteps
-            agent.learn(args.steps * n_envs)
-            rates.append((agent.num_timesteps - before) / (time.perf_counter() - start))
-            model.gradient_steps = 0  # collection alone: policy actions, env step, replay store
-            start = time.perf_counter()
-            agent.learn(args.component_steps * n_envs)
-            samples.append((time.perf_counter() - start) / args.component_steps)
-            model.gradient_steps = gradient_steps
-            updates.append(_timed(lambda: model.train(gradient_steps=gradient_steps, batch_size=model.batch_size),
-                                  args.component_steps))
-        rate, t_sample, t_update = max(rates), min(samples), min(updates)
-        return {"rate": rate, "t_sample": t_sample, "t_update": t_update, "workers": agent.sampler_workers(),
-                "rates": rates, "t_samples": samples, "t_updates": updates,
-                "n_envs": n_envs, "gradient_steps": gradient_steps, "batch_size": model.batch_size,
-                "net_arch": list(agent.config["net_arch"]), "precision": agent.precision}
+        for name in names:
+            overrides = {"buffer_size": args.buffer, "overlap": overlap, "precision": precision, **extras.get(name, {})}
+            agents[name] = make_agent(name, env_id, seed=0, n_envs=args.envs, config_overrides=overrides)
+            agent = agents[name]
+            agent.learn(int(agent.config["learning_starts"]) + agent.config["n_envs"] * args.warmup)
+        windows = {name: {"rates": [], "t_samples": [], "t_updates": []} for name in names}
+        for _ in range(args.repeats):
+            for name, agent in agents.items():
+                model, n_envs, w = agent.model, agent.config["n_envs"], windows[name]
+                gradient_steps = model.gradient_steps
+                start, before = time.perf_counter(), agent.num_timesteps
+                agent.learn(args.steps * n_envs)
+                w["rates"].append((agent.num_timesteps - before) / (time.perf_counter() - start))
+                model.gradient_steps = 0  # collection alone: policy actions, env step, replay store
+                start = time.perf_counter()
+                agent.learn(args.component_steps * n_envs)
+                w["t_samples"].append((time.perf_counter() - start) / args.component_steps)
+                model.gradient_steps = gradient_steps
+                w["t_updates"].append(_timed(
+                    lambda: model.train(gradient_steps=gradient_steps, batch_size=model.batch_size),
+                    args.component_steps))
+        results = {}
+        for name, agent in agents.items():
+            w = windows[name]
+            # best window: interference from outside only ever slows a window down
+            results[name] = {
+                "rate": max(w["rates"]), "t_sample": min(w["t_samples"]), "t_update": min(w["t_updates"]), **w,
+                "workers": agent.sampler_workers(), "n_envs": agent.config["n_envs"],
+                "gradient_steps": agent.model.gradient_steps, "batch_size": agent.model.batch_size,
+                "net_arch": list(agent.config["net_arch"]), "precision": agent.precision,
+            }
+            if "sac" in windows:
+                ratios = np.array(w["rates"]) / np.array(windows["sac"]["rates"])
+                results[name]["vs_sac"] = float(np.median(ratios))
+                results[name]["vs_sac_windows"] = ratios.tolist()
+        return results
     finally:
-        agent.close()
+        for agent in agents.values():
+            agent.close()
 
 
 def bench_env(env_id: str, args) -> list[dict]:
@@ -104,34 +127,49 @@ def bench_env(env_id: str, args) -> list[dict]:
     n_muscles = env.action_space.shape[0]
     env.close()
     modes = [m for m in args.modes if m != "ovl-bf16" or cpu_info()["bf16_native"]]
-    records = []
+    by_mode: dict[str, dict[str, dict]] = {}
     with tempfile.TemporaryDirectory() as tmp:
-        synergy_path = os.path.join(tmp, "synergies.pkl")
+        synergy_path = os.path.join(tmp, "synergies.npz")
         rng = np.random.default_rng(0)  # the training phase's cost does not depend on the synergies' values
         Synergies.fit(rng.uniform(0, 1, (2000, n_muscles)), dim=20).save(synergy_path)
-        for name in args.agents:
-            extra = {"play_timesteps": 0, "synergy_path": synergy_path} if name == "sar" else {}
-            by_mode = {}
-            for mode in modes:
-                by_mode[mode] = measure(name, env_id, mode, args, extra)
-                m = by_mode[mode]
+        extras = {"sar": {"play_timesteps": 0, "synergy_path": synergy_path}}
+        names = list(args.agents)
+        # Side by side: SAC with up to side_by_side - 1 other agents at a time (80 envs of the
+        # MS-Human models take several GiB per agent); SAC's windows of every group are pooled.
+        others = [n for n in names if n != "sac"]
+        size = max(1, args.side_by_side - 1)
+        groups = ([["sac", *others[i:i + size]] for i in range(0, len(others), size)] or [["sac"]]
+                  if "sac" in names else [names[i:i + args.side_by_side] for i in range(0, len(names), args.side_by_side)])
+        for mode in modes:
+            by_mode[mode] = {}
+            for group in groups:
+                for name, result in measure_mode(group, env_id, mode, args, extras).items():
+                    if name in by_mode[mode]:  # SAC again: pool its windows
+                        pooled = by_mode[mode][name]
+                        for key in ("rates", "t_samples", "t_updates"):
+                            pooled[key] = pooled[key] + result[key]
+                        pooled.update(rate=max(pooled["rates"]), t_sample=min(pooled["t_samples"]),
+                                      t_update=min(pooled["t_updates"]))
+                    else:
+                        by_mode[mode][name] = result
+            for name, m in by_mode[mode].items():
                 print(f"  {name:6s} {mode}: {m['rate']:7.1f} steps/s  sample {m['t_sample'] * 1e3:6.1f} ms "
                       f"({m['workers']} workers)  update {m['t_update'] * 1e3:6.1f} ms", flush=True)
-            seq = by_mode["seq-fp32"]
-            for mode, m in by_mode.items():
-                # sampling on the free cores: this mode's own, or (seq row) the overlapped fp32 mode's
-                free = m if mode != "seq-fp32" else by_mode.get("ovl-fp32", {"t_sample": float("nan")})
-                m = {**m, "env": env_id, "agent": name, "mode": mode,
-                     "sequential_bound": seq["n_envs"] / (seq["t_sample"] + seq["t_update"]),
-                     "overlap_bound": m["n_envs"] / max(free["t_sample"], m["t_update"])}
-                m["vs_seq"] = m["rate"] / seq["rate"]
-                m["vs_overlap_bound"] = m["rate"] / m["overlap_bound"]
-                m["hours_3e6"] = RUN_STEPS / m["rate"] / 3600
-                records.append(m)
-    by_key = {(r["agent"], r["mode"]): r for r in records}
-    for r in records:
-        sac = by_key.get(("sac", r["mode"]))
-        r["vs_sac"] = None if sac is None else r["rate"] / sac["rate"]
+    records = []
+    for name in args.agents:
+        seq = by_mode["seq-fp32"][name]
+        for mode in modes:
+            m = by_mode[mode][name]
+            # sampling on the free cores: this mode's own, or (seq row) the overlapped fp32 mode's
+            free = m if mode != "seq-fp32" else by_mode.get("ovl-fp32", {}).get(name, {"t_sample": float("nan")})
+            m = {**m, "env": env_id, "agent": name, "mode": mode,
+                 "sequential_bound": seq["n_envs"] / (seq["t_sample"] + seq["t_update"]),
+                 "overlap_bound": m["n_envs"] / max(free["t_sample"], m["t_update"])}
+            m["vs_seq"] = m["rate"] / seq["rate"]
+            m["vs_overlap_bound"] = m["rate"] / m["overlap_bound"]
+            m["hours_3e6"] = RUN_STEPS / m["rate"] / 3600
+            m.setdefault("vs_sac", None)
+            records.append(m)
     return records
 
 
@@ -150,6 +188,8 @@ def write_tables(records: list[dict], meta: dict) -> None:
         "the same run: sequential = n_envs / (t_sample[all cores] + t_update[fp32]), overlap = n_envs /",
         "max(t_sample[cores the learner leaves free], t_update[mode's precision]). `seq-fp32` is SB3's",
         "alternating loop (`overlap: false, precision: fp32`); `ovl-*` overlap updates with sampling.",
+        "Rates and times: the best of the interleaved windows; x SAC: the median over the rounds of",
+        "the agent's rate / SAC's rate in the same round (older rows: best rate / best rate).",
         "Written by the benchmark; do not edit by hand.",
         "",
     ]
@@ -160,7 +200,8 @@ def write_tables(records: list[dict], meta: dict) -> None:
             "",
             f"{meta_env['date']}, {meta_env['cpu']['model']} ({meta_env['cores']} cores, bf16 native: "
             f"{meta_env['cpu']['bf16_native']}), torch {meta_env['torch']}; best of {meta_env.get('repeats', 1)} "
-            f"windows of {meta_env['steps']} vectorized steps per rate and {meta_env['component_steps']} per component.",
+            f"windows of {meta_env['steps']} vectorized steps per rate and {meta_env['component_steps']} per component"
+            + (f", {meta_env['side_by_side']} agents side by side." if "side_by_side" in meta_env else "."),
             "",
             "| agent | mode | workers | steps/s | x seq-fp32 | x SAC | t_sample ms | t_update ms "
             "| sequential bound | overlap bound | x overlap bound | 3e6 steps (h) |",
@@ -189,6 +230,8 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3,
                         help="measurement windows per mode; the best of them is reported")
     parser.add_argument("--envs", type=int, default=80, help="vectorized envs (the paper's 80)")
+    parser.add_argument("--side-by-side", type=int, default=2,
+                        help="agents alive at once (SAC and side_by_side - 1 others); memory grows with it")
     parser.add_argument("--buffer", type=int, default=100_000, help="replay capacity (does not change the cost)")
     parser.add_argument("--no-save", action="store_true", help="print only; do not update docs/figures/training")
     args = parser.parse_args()
@@ -196,7 +239,7 @@ def main() -> None:
 
     meta = {"date": datetime.date.today().isoformat(), "cpu": cpu_info(), "cores": usable_cores(),
             "torch": torch.__version__, "steps": args.steps, "component_steps": args.component_steps,
-            "repeats": args.repeats}
+            "repeats": args.repeats, "side_by_side": args.side_by_side}
     print(f"{args.env}: {meta['cpu']['model']}, {meta['cores']} cores, bf16 native {meta['cpu']['bf16_native']}",
           flush=True)
     records = bench_env(args.env, args)

@@ -586,18 +586,12 @@ def _verify(
     sources: list[tuple[str, str]],
 ) -> None:
     """Checks every digest the manifest knows; a null one (the ostrich head mesh) is skipped."""
-    size = path.stat().st_size
-    sha256 = hashlib.sha256()
-    # What git verifies, and the only identity known for files too large to pin otherwise.
-    git_blob = hashlib.sha1(b"blob %d\0" % size)
-    with open(path, "rb") as fh:
-        while chunk := fh.read(_CHUNK):
-            sha256.update(chunk)
-            git_blob.update(chunk)
+    size, sha256, git_blob = _file_digests(path)
     checks = [
         ("size", entry.get("size"), size),
-        ("sha256", entry.get("sha256"), sha256.hexdigest()),
-        ("git blob sha1", entry.get("git_blob_sha1"), git_blob.hexdigest()),
+        ("sha256", entry.get("sha256"), sha256),
+        # what git verifies, and the only identity known for files too large to pin otherwise
+        ("git blob sha1", entry.get("git_blob_sha1"), git_blob),
     ]
     if all(expected is None for _, expected, _ in checks):
         raise ValueError(f"manifest entry {entry['path']!r} pins no digest")
