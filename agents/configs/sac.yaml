@@ -35,8 +35,9 @@ default:
   # false = SB3's alternating order. With overlap the sampler leaves one core to the learner.
   overlap: true
   # fp32 | bf16 (autocast, fp32 master weights; only on CPUs with native bf16) | auto (bf16 where
-  # native). See agents/precision.py and docs/agents.md ("Training speed").
-  precision: fp32
+  # native, else fp32). auto since the MyoHand comparison of fp32 and bf16 (3 seeds x 2e5 steps)
+  # found them indistinguishable within the seeds' SD: docs/agents.md ("Training speed").
+  precision: auto
   # torch intra-op threads in the learner. The sampler's worker processes already use the cores;
   # on a 2-core machine torch's default (one thread per core) made each update ~8x slower.
   torch_threads: 1
