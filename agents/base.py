@@ -174,6 +174,8 @@ class Agent:
             spec = probe.spec
             probe.close()
         self.max_episode_steps = spec.max_episode_steps if spec is not None else None
+        # Periodic checkpoints every ``checkpoint_interval`` steps inside ``learn`` go here (None: none;
+        # the harness turns them off, it checkpoints after each evaluation chunk itself).
         self.checkpoint_dir = None if self.log_dir is None else self.log_dir / "checkpoints"
         self._last_checkpoint_step = 0
         self._build()
@@ -316,6 +318,13 @@ class Agent:
         from agents.checkpoint import save_checkpoint
 
         return save_checkpoint(self, Path(directory))
+
+    @staticmethod
+    def prune_checkpoints(directory: str | Path, keep: int = 1) -> list[Path]:
+        """Keep only the ``keep`` newest checkpoints in ``directory`` (the harness does it when a seed finishes)."""
+        from agents.checkpoint import prune_checkpoints
+
+        return prune_checkpoints(Path(directory), keep)
 
     @classmethod
     def load_checkpoint(cls, directory: str | Path) -> Agent:

@@ -219,6 +219,26 @@ def save_checkpoint(agent, directory: Path) -> Path:
     return final
 
 
+def prune_checkpoints(directory: Path, keep: int = 1) -> list[Path]:
+    """Delete all but the ``keep`` newest step directories (never the one ``latest.json`` names).
+
+    For a finished run, whose checkpoint is only needed to extend its budget later: a
+    checkpoint holds the replay buffer (about 7 GB for Legs-Walk at 3e6 steps). Returns what
+    was deleted.
+    """
+    directory = Path(directory)
+    if keep < 1:
+        raise ValueError(f"keep must be >= 1, got {keep}")
+    pointer = directory / "latest.json"
+    latest = json.loads(pointer.read_text()).get("step_dir") if pointer.is_file() else None
+    removed = []
+    for old in sorted(directory.glob("step_*"))[:-keep]:
+        if old.name != latest:
+            shutil.rmtree(old, ignore_errors=True)
+            removed.append(old)
+    return removed
+
+
 def resolve_checkpoint(directory: Path) -> Path:
     """The step directory for ``directory`` (a checkpoint root with latest.json, or a step
     directory): the newest candidate whose files match its manifest."""

@@ -168,8 +168,11 @@ def bench_env(env_id: str, args) -> list[dict]:
             m["vs_seq"] = m["rate"] / seq["rate"]
             m["vs_overlap_bound"] = m["rate"] / m["overlap_bound"]
             m["hours_3e6"] = RUN_STEPS / m["rate"] / 3600
-            m.setdefault("vs_sac", None)
             records.append(m)
+    for r in records:  # agents measured apart from SAC (--side-by-side 1): best rate / SAC's best rate
+        if r.get("vs_sac") is None and "sac" in by_mode[r["mode"]]:
+            r["vs_sac"] = r["rate"] / by_mode[r["mode"]]["sac"]["rate"]
+        r.setdefault("vs_sac", None)
     return records
 
 

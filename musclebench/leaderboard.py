@@ -1124,7 +1124,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     validate_cmd = commands.add_parser("validate", help="check boards or result files")
     validate_cmd.add_argument("paths", nargs="*", type=Path, help="default: every leaderboards/*.yaml")
     submit_cmd = commands.add_parser("submit", help="validate a result and merge it into its board")
-    submit_cmd.add_argument("result", type=Path)
+    submit_cmd.add_argument("result", type=Path, help="a result entry written by python -m agents.evaluate")
     render_cmd = commands.add_parser("render", help="write docs/leaderboards.md and the figures")
     render_cmd.add_argument("--docs", type=Path, default=None, help="docs folder (default: docs/)")
     commands.add_parser("init", help="create an empty board for every registry id that has none")

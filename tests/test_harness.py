@@ -449,8 +449,13 @@ def test_real_agent_end_to_end(agent, tmp_path):
         pytest.skip(f"agent {agent!r} is not in agents.registry.AGENTS yet")
     out = tmp_path / "out"
     argv = [agent, "--out", str(out), "--steps", "80", "--eval-every", "40", "--seeds", "1", "--n-envs", "2",
-            "--eval-episodes", "1", "--no-progress", *TINY[agent]]
+            "--eval-episodes", "1", "--no-progress", "--set", "checkpoint_interval=16", *TINY[agent]]
     assert evaluate.main(argv) == 0
+    # only the harness's own checkpoints, after each evaluation chunk: never a second copy of the run
+    seed_dir = Layout(out).seed_dir(agent, ENV, 0)
+    assert (seed_dir / "checkpoint").is_dir() and not (seed_dir / "logs" / "checkpoints").exists()
+    # a finished seed keeps one checkpoint (three evaluation chunks were saved, checkpoint_keep is 2)
+    assert [p.name for p in (seed_dir / "checkpoint").glob("step_*")] == ["step_000000000080"]
     result = Layout(out).result(agent, ENV)
     assert leaderboard.validate_paths([result]) == []
     entry = yaml.safe_load(result.read_text())

@@ -116,7 +116,7 @@ def _parsers(main, argv) -> list[argparse.ArgumentParser]:
     return parsers
 
 
-@pytest.mark.parametrize("module", ["agents.evaluate", "agents.dynsyn.__main__"])
+@pytest.mark.parametrize("module", ["agents.evaluate", "agents.dynsyn.__main__", "musclebench.leaderboard"])
 def test_every_command_line_option_has_help(module):
     import importlib
 

@@ -439,6 +439,9 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
                 bar.update(max(0, agent.num_timesteps - bar.n))
             record_evaluation()
             save()
+        prune = getattr(agent, "prune_checkpoints", None)
+        if callable(prune):  # finished: one checkpoint (with its replay buffer) is enough to extend it
+            prune(checkpoint_dir, keep=1)
     finally:
         if bar is not None:
             bar.close()

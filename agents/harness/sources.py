@@ -37,8 +37,17 @@ class RegistrySource:
         return tuple(self._registry().AGENTS)
 
     def make(self, name, env_id, *, seed, config_overrides, n_envs, log_dir):
-        return self._registry().make_agent(name, env_id, seed=seed, config_overrides=config_overrides,
-                                           n_envs=n_envs, log_dir=log_dir)
+        agent = self._registry().make_agent(name, env_id, seed=seed, config_overrides=config_overrides,
+                                            n_envs=n_envs, log_dir=log_dir)
+        return self._harness_checkpoints_only(agent)
 
     def load(self, name, directory):
-        return self._registry().AGENTS[name].load_checkpoint(directory)
+        return self._harness_checkpoints_only(self._registry().AGENTS[name].load_checkpoint(directory))
+
+    @staticmethod
+    def _harness_checkpoints_only(agent):
+        # The harness checkpoints after every evaluation chunk. The agent's own periodic
+        # checkpoints (``checkpoint_interval``, into ``log_dir/checkpoints``) would write every
+        # replay buffer a second time and could land between evaluation points.
+        agent.checkpoint_dir = None
+        return agent
