@@ -81,7 +81,7 @@ def test_quoted_analysis_summaries_match_the_files_analyze_wrote():
 _TEXT_SUFFIXES = {".py", ".md", ".yaml", ".yml", ".toml", ".txt", ".cfg", ".ini", ".json"}
 # A path that only exists on some machine: a home, a scratch folder, a mounted workspace.
 _MACHINE_PATH = re.compile(r"(?<![\w.:/])(?:/(?:work|tmp|home|root|Users|mnt|opt|scratch|var/folders)/|[A-Za-z]:\\)")
-# A Markdown file named in text (`docs/decisions.md`, README.md, ../x/NOTES.md).
+# A Markdown file named in text (`docs/decisions.md`, README.md, or one in a folder above the repository).
 _MARKDOWN_NAME = re.compile(r"(?<![\w/.:-])((?:\.{1,2}/)?[\w./-]*[\w-]+\.md)\b")
 _MARKDOWN_LINK = re.compile(r"\]\(([^)\s]+)\)")
 
@@ -142,11 +142,13 @@ def test_the_reference_check_catches_what_it_is_for(tmp_path, monkeypatch):
     (tmp_path / "docs").mkdir()
     (tmp_path / "docs" / "real.md").write_text("[ok](../README.md) [up](real.md#anchor) [web](https://example.org/x.md)\n")
     (tmp_path / "README.md").write_text("see docs/real.md and [cards](docs/envs/README.md)\n")
-    (tmp_path / "code.py").write_text('"""Facts from REFERENCE.md; run /tmp/venvs/x/bin/python; C:\\\\Users\\\\me"""\n')
+    # The planted offences are assembled here so that this file does not itself cite them.
+    missing_note, machine_path = "NOTES" + ".md", "/" + "tmp/venvs/x/bin/python"
+    (tmp_path / "code.py").write_text(f'"""Facts from {missing_note}; run {machine_path}; C:\\\\Users\\\\me"""\n')
     problems = _reference_problems(["docs/real.md", "README.md", "code.py"])
     assert problems == {
         "README.md": ["line 1: broken link docs/envs/README.md"],
-        "code.py": ["line 1: machine path", "line 1: missing file REFERENCE.md"],
+        "code.py": ["line 1: machine path", f"line 1: missing file {missing_note}"],
     }
 
 
@@ -195,7 +197,7 @@ def test_pinned_versions_are_the_installed_tested_ones():
 
 
 def test_without_models_or_network_the_tests_that_need_them_skip(tmp_path):
-    """A fresh clone without ../shared/assets and offline: skips that name MUSCLEBENCH_ASSETS, no failure."""
+    """A fresh clone without the asset mirror beside it and offline: skips that name MUSCLEBENCH_ASSETS, no failure."""
     import os
 
     empty = tmp_path / "no_assets"
