@@ -29,7 +29,6 @@ state in worker processes is not part of a checkpoint.
 """
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import pickle
@@ -42,11 +41,12 @@ import numpy as np
 import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 
+from musclebench.assets import sha256_file
+
 from agents.base import restore_rng_states, rng_states
 
 FORMAT_VERSION = 2  # 2: manifest lists every file's SHA-256; state.pt holds tensors and plain data only
 MANIFEST = "manifest.json"
-_CHUNK = 1 << 20
 
 
 class CheckpointError(RuntimeError):
@@ -97,17 +97,9 @@ def _decode(value: Any) -> Any:
     return value
 
 
-def _sha256(path: Path) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as handle:
-        while chunk := handle.read(_CHUNK):
-            digest.update(chunk)
-    return digest.hexdigest()
-
-
 def _file_table(step_dir: Path) -> dict[str, dict[str, Any]]:
     return {
-        path.relative_to(step_dir).as_posix(): {"size": path.stat().st_size, "sha256": _sha256(path)}
+        path.relative_to(step_dir).as_posix(): {"size": path.stat().st_size, "sha256": sha256_file(path)}
         for path in sorted(step_dir.rglob("*")) if path.is_file() and path.name != MANIFEST
     }
 
@@ -313,7 +305,7 @@ def verify_checkpoint(step_dir: Path) -> dict[str, Any]:
         if size != expected.get("size"):
             raise CheckpointError(f"{path} has {size} bytes, the manifest says {expected.get('size')} (truncated "
                                   "or changed)")
-        digest = _sha256(path)
+        digest = sha256_file(path)
         if digest != expected.get("sha256"):
             raise CheckpointError(f"{path} is corrupt: sha256 {digest}, the manifest says {expected.get('sha256')}")
     unlisted = sorted(set(_listed_files(step_dir)) - set(files))

@@ -533,7 +533,7 @@ def _download_asset(
         manifest = {
             "repository": pinned["repository"],
             "commit": pinned["commit"],
-            "files": {local: _sha256_file(staging / local) for _, local in files},
+            "files": {local: sha256_file(staging / local) for _, local in files},
         }
         (staging / _COMPLETE).write_text(json.dumps(manifest, indent=1))
         if target.exists():  # a folder without .complete: left by hand or by an old version
@@ -640,7 +640,8 @@ def _check_required(name: str, folder: Path, source: str, sources: list[tuple[st
         raise AssetNotFoundError(name, sources, headline=headline)
 
 
-def _sha256_file(path: Path) -> str:
+def sha256_file(path: Path) -> str:
+    """SHA-256 hex digest of a file, read in 1 MiB chunks (assets and agent checkpoints)."""
     digest = hashlib.sha256()
     with open(path, "rb") as fh:
         while chunk := fh.read(_CHUNK):
@@ -651,7 +652,7 @@ def _sha256_file(path: Path) -> str:
 @functools.cache
 def _checksums(root: Path) -> tuple[tuple[str, str], ...]:
     files = sorted(p for p in root.rglob("*") if p.is_file() and not p.name.startswith("."))
-    return tuple((p.relative_to(root).as_posix(), _sha256_file(p)) for p in files)
+    return tuple((p.relative_to(root).as_posix(), sha256_file(p)) for p in files)
 
 
 # ------------------------------------------------------------------------- verification
