@@ -71,10 +71,6 @@ class MuscleSAC(SAC):
         horizon = self.schedule_horizon or total_timesteps
         self._current_progress_remaining = 1.0 - float(num_timesteps) / float(horizon)
 
-    @property
-    def _overlap_env(self) -> OverlapVecEnv:
-        return self.env  # type: ignore[return-value]  # set by Agent._build_model
-
     def flush_updates(self) -> None:
         """Run the queued gradient updates now (no-op when none are queued)."""
         if isinstance(self.env, OverlapVecEnv):
