@@ -1,0 +1,164 @@
+"""Fingerprints of every env's trajectory and of every agent's first training steps.
+
+Issue 15 (the re-cut of ``agents/`` and of the env base) must not change behaviour. This module
+computes, for the same seed, a fingerprint of what each registered env returns (observation,
+reward, termination, truncation and every ``info`` value, step by step) and of what each
+reference agent has learned after its first 2,000 training steps (the weights of every network,
+the replay buffer, the observation normalization). ``tests/test_behaviour_unchanged.py``
+compares the live fingerprints against ``tests/data/behaviour_before_recut.json``, written at the
+commit before the change by::
+
+    python tests/behaviour_record.py --out tests/data/behaviour_before_recut.json
+
+Floats are compared bit for bit when the CPU and the numeric libraries are those of the
+recording (digests), and otherwise through summaries with a tolerance: another CPU's SIMD paths
+(numpy's ``exp``, MuJoCo's solver) may round differently, which is not a change of behaviour.
+"""
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import platform
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ENV_STEPS = 40  # control steps per env: enough to leave the reset pose and exercise every term
+AGENT_ENV = "musclebench/MyoHandReorient100-v0"  # a light model with a shipped DynSyn grouping
+AGENT_STEPS = 2_000
+AGENT_CONFIG = dict(net_arch=[64, 64], gradient_steps=1, n_workers=0, buffer_size=10_000, learning_starts=200,
+                    batch_size=64, torch_threads=1, overlap=False, precision="fp32")
+AGENT_N_ENVS = 4
+
+
+def machine() -> dict[str, Any]:
+    """What decides whether floats can be compared bit for bit."""
+    import mujoco
+
+    flags = ""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("flags"):
+                flags = line
+                break
+    except OSError:
+        pass
+    simd = sorted(flag for flag in flags.split() if flag.startswith(("avx", "amx", "fma", "sse4")))
+    return {"machine": platform.machine(), "simd": simd, "numpy": np.__version__, "mujoco": mujoco.__version__}
+
+
+def _digest(array: np.ndarray) -> str:
+    return hashlib.sha256(np.ascontiguousarray(array).tobytes()).hexdigest()[:16]
+
+
+def _info_values(info: dict[str, Any]) -> dict[str, Any]:
+    """Every ``info`` value as floats (scalars, arrays flattened) or a string, key-sorted."""
+    out: dict[str, Any] = {}
+    for key in sorted(info):
+        value = info[key]
+        if isinstance(value, (bool, np.bool_, str)):
+            out[key] = value if isinstance(value, str) else bool(value)
+        elif isinstance(value, dict):
+            out[key] = _info_values(value)
+        else:
+            try:
+                out[key] = np.asarray(value, dtype=np.float64).ravel().tolist()
+            except (TypeError, ValueError):
+                out[key] = repr(value)
+    return out
+
+
+def record_env(env_id: str, seed: int = 0, steps: int = ENV_STEPS) -> dict[str, Any]:
+    """Reset with ``seed`` and step ``steps`` seeded random actions; one record per step."""
+    import gymnasium as gym
+
+    import musclebench  # noqa: F401  registers the ids
+
+    env = gym.make(env_id)
+    try:
+        env.action_space.seed(seed)
+        observation, info = env.reset(seed=seed)
+        records = [{"obs": _digest(observation), "obs_sum": float(np.sum(observation, dtype=np.float64)),
+                    "obs_abs": float(np.sum(np.abs(observation), dtype=np.float64)), "info": _info_values(info)}]
+        for _ in range(steps):
+            action = env.action_space.sample()
+            observation, reward, terminated, truncated, info = env.step(action)
+            records.append({"obs": _digest(observation), "obs_sum": float(np.sum(observation, dtype=np.float64)),
+                            "obs_abs": float(np.sum(np.abs(observation), dtype=np.float64)),
+                            "reward": float(reward), "terminated": bool(terminated), "truncated": bool(truncated),
+                            "info": _info_values(info)})
+            if terminated or truncated:
+                observation, info = env.reset()
+                records.append({"obs": _digest(observation), "reset": True,
+                                "obs_sum": float(np.sum(observation, dtype=np.float64)),
+                                "obs_abs": float(np.sum(np.abs(observation), dtype=np.float64))})
+        return {"steps": steps, "seed": seed, "records": records}
+    finally:
+        env.close()
+
+
+def agent_fingerprint(agent) -> dict[str, Any]:
+    """Weights of every network, the stored transitions and the normalizer, after training."""
+    out: dict[str, Any] = {"num_timesteps": int(agent.num_timesteps)}
+    for label, model, vec_normalize in agent._models():
+        state = model.policy.state_dict()
+        out[f"{label}.policy"] = {
+            key: {"digest": _digest(value.detach().cpu().numpy()),
+                  "sum": float(value.detach().double().sum()), "abs": float(value.detach().double().abs().sum())}
+            for key, value in sorted(state.items())
+        }
+        buffer = model.replay_buffer
+        size = buffer.buffer_size if buffer.full else buffer.pos
+        stored = {name: np.asarray(getattr(buffer, name))[:size] for name in ("actions", "rewards", "dones")}
+        out[f"{label}.replay"] = {
+            "size": int(size),
+            **{name: {"digest": _digest(array), "sum": float(np.sum(array, dtype=np.float64))}
+               for name, array in stored.items()},
+        }
+        if vec_normalize is not None and vec_normalize.obs_rms is not None:
+            rms = vec_normalize.obs_rms
+            out[f"{label}.obs_rms"] = {"mean": float(np.sum(rms.mean)), "var": float(np.sum(rms.var)),
+                                       "count": float(rms.count)}
+    return out
+
+
+def record_agent(name: str, env_id: str = AGENT_ENV, steps: int = AGENT_STEPS, seed: int = 0) -> dict[str, Any]:
+    from agents.registry import make_agent
+
+    overrides = dict(AGENT_CONFIG, total_timesteps=steps)
+    if name == "sar":
+        overrides["play_timesteps"] = steps // 2
+    agent = make_agent(name, env_id, seed=seed, config_overrides=overrides, n_envs=AGENT_N_ENVS)
+    try:
+        agent.learn(steps)
+        return {"env": env_id, "steps": steps, "seed": seed, "overrides": overrides, "n_envs": AGENT_N_ENVS,
+                "fingerprint": agent_fingerprint(agent)}
+    finally:
+        agent.close()
+
+
+def record_all(env_ids: list[str], agents: list[str]) -> dict[str, Any]:
+    return {"machine": machine(), "envs": {env_id: record_env(env_id) for env_id in env_ids},
+            "agents": {name: record_agent(name) for name in agents}}
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--agents", default="sac,dynsyn,sar")
+    args = parser.parse_args(argv)
+    warnings.filterwarnings("ignore", category=DeprecationWarning)
+    from musclebench.registry import ENVIRONMENTS
+
+    env_ids = [entry.id for entry in ENVIRONMENTS]
+    data = record_all(env_ids, [name for name in args.agents.split(",") if name])
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(data, indent=None, separators=(",", ":")) + "\n")
+    print(f"wrote {args.out}: {len(data['envs'])} envs, {len(data['agents'])} agents")
+
+
+if __name__ == "__main__":
+    main()

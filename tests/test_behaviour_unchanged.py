@@ -1,0 +1,106 @@
+"""Issue 15's re-cut changed no behaviour: every env and every agent against fingerprints recorded before it.
+
+``tests/data/behaviour_before_recut.json`` was written by ``tests/behaviour_record.py`` at the
+commit before the re-cut. On the machine kind of the recording (same SIMD flags, numpy and
+MuJoCo) every observation and weight must match bit for bit; elsewhere, within a tolerance that
+only rounding explains.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import behaviour_record  # noqa: E402
+
+from musclebench.registry import ENVIRONMENTS  # noqa: E402
+
+RECORDED = json.loads((Path(__file__).resolve().parent / "data" / "behaviour_before_recut.json").read_text())
+SAME_MACHINE = behaviour_record.machine() == RECORDED["machine"]
+RTOL = 1e-6
+
+
+def close(a: float, b: float, rtol: float = RTOL) -> bool:
+    return math.isclose(a, b, rel_tol=rtol, abs_tol=rtol) or (math.isnan(a) and math.isnan(b))
+
+
+def same(a: list[float], b: list[float]) -> bool:
+    """Bit-for-bit equal float lists, NaN equal to NaN (an undefined term stays undefined)."""
+    return len(a) == len(b) and all(x == y or (math.isnan(x) and math.isnan(y)) for x, y in zip(a, b))
+
+
+def compare_info(live, recorded, where: str) -> None:
+    assert sorted(live) == sorted(recorded), f"{where}: info keys changed"
+    for key, value in recorded.items():
+        here = live[key]
+        if isinstance(value, dict):
+            compare_info(here, value, f"{where}.{key}")
+        elif isinstance(value, list):
+            assert len(here) == len(value), f"{where}.{key}: length changed"
+            if SAME_MACHINE:
+                assert same(here, value), f"{where}.{key} changed"
+            else:
+                assert all(close(a, b, 1e-4) for a, b in zip(here, value)), f"{where}.{key} changed"
+        else:
+            assert here == value, f"{where}.{key} changed"
+
+
+def compare_records(live: list[dict], recorded: list[dict], where: str) -> None:
+    assert len(live) == len(recorded), f"{where}: episode boundaries changed"
+    for step, (now, before) in enumerate(zip(live, recorded)):
+        at = f"{where} step {step}"
+        assert now.get("reset") == before.get("reset"), f"{at}: reset changed"
+        for flag in ("terminated", "truncated"):
+            assert now.get(flag) == before.get(flag), f"{at}: {flag} changed"
+        if SAME_MACHINE:
+            assert now["obs"] == before["obs"], f"{at}: observation changed"
+            assert now.get("reward") == before.get("reward"), f"{at}: reward changed"
+        else:
+            for key in ("obs_sum", "obs_abs", "reward"):
+                if key in before:
+                    assert close(now[key], before[key], 1e-4), f"{at}: {key} {now[key]} != {before[key]}"
+        if "info" in before:
+            compare_info(now["info"], before["info"], at)
+
+
+@pytest.mark.parametrize(
+    "entry",
+    [pytest.param(entry, id=entry.name, marks=[pytest.mark.slow] if entry.slow else []) for entry in ENVIRONMENTS],
+)
+def test_env_trajectory_unchanged(entry):
+    recorded = RECORDED["envs"][entry.id]
+    live = behaviour_record.record_env(entry.id, seed=recorded["seed"], steps=recorded["steps"])
+    compare_records(live["records"], recorded["records"], entry.id)
+
+
+def compare_fingerprints(live: dict, recorded: dict, where: str) -> None:
+    assert sorted(live) == sorted(recorded), f"{where}: keys changed"
+    for key, value in recorded.items():
+        here = live[key]
+        if isinstance(value, dict):
+            if "digest" in value and SAME_MACHINE:
+                assert here["digest"] == value["digest"], f"{where}.{key} changed"
+            else:
+                compare_fingerprints(here, value, f"{where}.{key}")
+        elif key == "digest":
+            continue  # another machine: the sums below carry the comparison
+        elif isinstance(value, float):
+            # 2,000 steps of SGD amplify rounding differences between CPUs; bit equality is the
+            # real check, on the recording's machine kind.
+            assert SAME_MACHINE or close(here, value, 5e-2), f"{where}.{key}: {here} != {value}"
+            if SAME_MACHINE:
+                assert here == value, f"{where}.{key}: {here} != {value}"
+        else:
+            assert here == value, f"{where}.{key}: {here} != {value}"
+
+
+@pytest.mark.parametrize("name", sorted(RECORDED["agents"]))
+def test_agent_first_training_steps_unchanged(name):
+    recorded = RECORDED["agents"][name]
+    live = behaviour_record.record_agent(name, env_id=recorded["env"], steps=recorded["steps"], seed=recorded["seed"])
+    assert live["overrides"] == recorded["overrides"]
+    compare_fingerprints(live["fingerprint"], recorded["fingerprint"], name)
