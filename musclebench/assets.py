@@ -70,6 +70,7 @@ __all__ = [
     "UnknownAssetError",
     "asset_checksums",
     "asset_file",
+    "asset_tree_digest",
     "cache_dir",
     "load_manifest",
     "load_myo_sim_spec",
@@ -646,6 +647,15 @@ def sha256_file(path: Path) -> str:
     with open(path, "rb") as fh:
         while chunk := fh.read(_CHUNK):
             digest.update(chunk)
+    return digest.hexdigest()
+
+
+def asset_tree_digest(checksums: Mapping[str, str]) -> str:
+    """One sha256 for a whole asset folder: over the sorted ``"<path>\\t<sha256>\\n"`` lines of
+    :func:`asset_checksums`, so anyone can recompute and compare it."""
+    digest = hashlib.sha256()
+    for name in sorted(checksums):
+        digest.update(f"{name}\t{checksums[name]}\n".encode())
     return digest.hexdigest()
 
 

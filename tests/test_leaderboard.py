@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import copy
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -9,38 +10,10 @@ from pathlib import Path
 import pytest
 import yaml
 
+from leaderboard_helpers import ENV, make_entry
 from musclebench import leaderboard, registry
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
-ENV = "musclebench/MyoLegsWalk-v0"
-
-
-def make_entry(**changes):
-    returns = [10.0, 14.0]
-    entry = {
-        "schema_version": 1,  # version 1 is still read (the boards before per-seed curves)
-        "agent": "sac",
-        "agent_config_hash": "0123456789ab",
-        "env": ENV,
-        "musclebench_version": "0.1.0",
-        "git_commit": "f" * 40,
-        "git_dirty": False,
-        "steps": 2000,
-        "seeds": [0, 1],
-        "final_returns": returns,
-        "mean": 12.0,
-        "std": 2.0,
-        "curve": [{"step": 0, "mean": 3.0, "std": 1.0}, {"step": 2000, "mean": 12.0, "std": 2.0}],
-        "protocol": {"eval_every": 1000, "eval_episodes": 2, "eval_seeds": [10000, 10001], "n_envs": 4,
-                     "deterministic": True, "backend": "local"},
-        "steps_per_second": 120.5,
-        "wall_seconds": 33.0,
-        "hardware": {"cpu": "test cpu", "logical_cores": 2},
-        "date": "2026-01-02T03:04:05+00:00",
-        "assets": {"model": "myolegs"},
-    }
-    entry.update(changes)
-    return entry
 
 
 def write(path: Path, data) -> Path:
@@ -319,3 +292,44 @@ def test_render_shows_task_metrics_and_the_play_phase(tmp_path):
     text = leaderboard.render(boards, docs).read_text()
     row = next(line for line in text.splitlines() if line.startswith("| 1 |"))
     assert "sar (play 2,000)" in row and "fall 0.25 ± 0.25" in row and "12.00 ± 2.00" in row
+
+
+# ------------------------------------------------------------------------------- colours
+
+
+def test_the_paper_agents_keep_their_colours_and_any_other_agent_gets_a_stable_one():
+    assert {name: leaderboard.agent_color(name) for name in ("dynsyn", "sac", "sar")} == {
+        "dynsyn": "#d62728", "sac": "#1f77b4", "sar": "#2ca02c"}
+    names = ["ppo", "td3", "my-agent", "x"]
+    colours = {name: leaderboard.agent_color(name) for name in names}
+    assert all(c in leaderboard.AGENT_PALETTE for c in colours.values())
+    assert {name: leaderboard.agent_color(name) for name in reversed(names)} == colours  # not from the order
+    code = f"from musclebench import leaderboard; print([leaderboard.agent_color(n) for n in {names!r}])"
+    other = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                           env={**os.environ, "PYTHONHASHSEED": "123"})
+    assert other.stdout.strip() == repr([colours[n] for n in names])  # nor from the process's str hash
+    assert not set(leaderboard.AGENT_PALETTE) & set(leaderboard.AGENT_COLORS.values())
+
+
+def test_figure_lines_take_their_agents_colours(tmp_path, monkeypatch):
+    import matplotlib.axes
+
+    drawn = []
+    original = matplotlib.axes.Axes.plot
+    monkeypatch.setattr(matplotlib.axes.Axes, "plot",
+                        lambda self, *a, **k: drawn.append((k["label"], k["color"], k["linestyle"]))
+                        or original(self, *a, **k))
+    series = [dict(leaderboard.entry_series(make_entry(agent=agent)), label=label)
+              for agent, label in (("newagent", "new"), ("sac", "sac 1"), ("sac", "sac 2"))]
+    leaderboard.plot_learning_curves(series, tmp_path / "f.png", title="t")
+    assert drawn == [("new", leaderboard.agent_color("newagent"), "-"), ("sac 1", "#1f77b4", "-"),
+                     ("sac 2", "#1f77b4", "--")]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.png"]
+
+
+def test_the_command_line_runs_as_a_module(tmp_path):
+    path = tmp_path / "r.yaml"
+    path.write_text(leaderboard.dump_yaml(make_entry()))
+    run = subprocess.run([sys.executable, "-m", "musclebench.leaderboard", "validate", str(path)],
+                         capture_output=True, text=True, timeout=120)
+    assert (run.returncode, run.stdout) == (0, "1 file(s) valid\n")

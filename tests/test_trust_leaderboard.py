@@ -13,35 +13,15 @@ from pathlib import Path
 import pytest
 import yaml
 
+import leaderboard_helpers
+from leaderboard_helpers import ENV
 from musclebench import leaderboard, registry
 
-ENV = "musclebench/MyoLegsWalk-v0"
 TIME_LIMIT_S = 1.0
 
 
 def make_entry(**changes):
-    entry = {
-        "schema_version": 1,  # version 1 is still read (the boards before per-seed curves)
-        "agent": "sac",
-        "agent_config_hash": "0123456789ab",
-        "env": ENV,
-        "musclebench_version": "0.1.0",
-        "git_commit": "f" * 40,
-        "steps": 2000,
-        "seeds": [0, 1],
-        "final_returns": [10.0, 14.0],
-        "mean": 12.0,
-        "std": 2.0,
-        "curve": [{"step": 2000, "mean": 12.0, "std": 2.0}],
-        "protocol": {"eval_every": 1000, "eval_episodes": 2, "eval_seeds": [10000, 10001]},
-        "steps_per_second": 120.5,
-        "wall_seconds": 33.0,
-        "hardware": {"cpu": "test cpu"},
-        "date": "2026-01-02T03:04:05+00:00",
-        "assets": {"model": "myolegs"},
-    }
-    entry.update(changes)
-    return entry
+    return leaderboard_helpers.make_entry(minimal=True, **changes)
 
 
 def dump(data) -> str:

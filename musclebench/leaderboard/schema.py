@@ -1,0 +1,184 @@
+"""The schema of a leaderboard result entry: its fields, limits, identity and problems.
+
+A result entry is what ``python -m agents.evaluate`` writes for one (agent, environment) pair.
+
+Entry fields (``required`` unless marked optional):
+
+======================  ==========================================================================
+field                   meaning
+======================  ==========================================================================
+schema_version          int: :data:`SCHEMA_VERSION` (2) is written; 1 is still read (no per-seed
+                        curve, no task metrics: the boards written before version 2)
+agent                   agent name (``sac``, ``dynsyn``, ``sar``...)
+agent_config_hash       first 12 hex chars of sha256 of the agent's canonical JSON config
+agent_config            optional; the resolved config itself
+env                     a registry id, ``musclebench/<Name>-v0``
+musclebench_version     the installed package version
+git_commit              commit of the code that ran; ``git_dirty`` (optional bool) says whether
+                        the working tree had uncommitted changes
+steps                   training budget per seed, environment steps summed over parallel envs
+seeds                   training seeds, at least one, no repeats
+final_returns           per seed (same order as ``seeds``): mean return of the final evaluation
+mean, std               mean and population SD (ddof=0) of ``final_returns``
+curve                   list of ``{step, mean, std, per_seed, metrics}``: evaluation points, mean
+                        and SD across seeds; version 2: ``per_seed`` is each seed's score (same
+                        order as ``seeds``; the last point's equals ``final_returns``) and the
+                        optional ``metrics`` maps a task metric to its per-seed values
+task_metrics            optional (version 2): task metric -> ``{mean, std, per_seed}`` at the final
+                        evaluation (``agents/harness/metrics.py``: success_rate, drop_rate,
+                        forward_velocity, distance, fall_rate)
+protocol                ``{eval_every, eval_episodes, eval_seeds, n_envs, deterministic, backend}``;
+                        optional ``play_steps``: steps of a play phase before the agent's training
+                        phase (SAR, Table A.3), where its curve starts in figures
+steps_per_second        training throughput of one seed: env steps / seconds inside ``learn``,
+                        averaged over seeds
+wall_seconds            wall-clock seconds spent on the seeds (setup, training, evaluation,
+                        checkpoints), summed over seeds and over resumed sessions
+hardware                mapping: cpu, cores, memory, gpu, platform, python, torch...
+date                    ISO 8601 date and time the entry was written
+assets                  mapping: provenance of the model files (see ``docs/harness.md``)
+notes                   optional free text (e.g. "harness smoke budget, not a paper result")
+======================  ==========================================================================
+
+Two entries are the same result (a duplicate) when their :func:`entry_identity` agrees:
+``(agent, agent_config_hash, env, steps, sorted seeds, git_commit)``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import datetime as _dt
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from musclebench import registry
+
+SCHEMA_VERSION = 2
+READABLE_SCHEMA_VERSIONS = (1, 2)
+
+_NUMBER = (int, float)
+
+
+@dataclasses.dataclass(frozen=True)
+class Field:
+    name: str
+    types: tuple[type, ...]
+    required: bool = True
+    description: str = ""
+
+
+FIELDS: tuple[Field, ...] = (
+    Field("schema_version", (int,)),
+    Field("agent", (str,)),
+    Field("agent_config_hash", (str,)),
+    Field("agent_config", (dict,), required=False),
+    Field("env", (str,)),
+    Field("musclebench_version", (str,)),
+    Field("git_commit", (str,)),
+    Field("git_dirty", (bool,), required=False),
+    Field("steps", (int,)),
+    Field("seeds", (list,)),
+    Field("final_returns", (list,)),
+    Field("mean", _NUMBER),
+    Field("std", _NUMBER),
+    Field("curve", (list,)),
+    Field("protocol", (dict,)),
+    Field("steps_per_second", _NUMBER),
+    Field("wall_seconds", _NUMBER),
+    Field("hardware", (dict,)),
+    Field("date", (str, _dt.date)),
+    Field("assets", (dict,)),
+    Field("task_metrics", (dict,), required=False),
+    Field("notes", (str,), required=False),
+)
+_FIELD_BY_NAME = {f.name: f for f in FIELDS}
+_PROTOCOL_INTS = ("eval_every", "eval_episodes")
+
+# Limits of an entry's values (the limits of the file it is read from are in yamlio).
+MAX_NOTES_CHARS = 2_000
+MAX_STRING_CHARS = 1_000  # any other string of an entry
+MAX_ABS_NUMBER = 1e15  # any number of an entry
+MAX_STEPS = 10**12
+# The shipped boards (leaderboards/) hold results, not smoke runs of the pipeline: every entry
+# trained at least this many steps per seed (tests/test_leaderboard.py checks it). Tests and
+# users exercise the pipeline on boards of their own (--boards).
+MIN_BOARD_STEPS = 100_000
+
+
+# ----------------------------------------------------------------------------- problems
+
+
+@dataclasses.dataclass(frozen=True)
+class Problem:
+    """One reason a file or entry is not valid."""
+
+    path: str
+    entry: str | None
+    field: str | None
+    message: str
+
+    def __str__(self) -> str:
+        parts = [self.path]
+        if self.entry is not None:
+            parts.append(self.entry)
+        if self.field is not None:
+            parts.append(f"field {_short(self.field, 80)!r}")
+        return _single_line(": ".join(parts) + f": {self.message}")
+
+
+class ValidationError(ValueError):
+    """Raised by :func:`submit` and :func:`load_yaml`; ``problems`` lists every reason."""
+
+    def __init__(self, problems: Sequence[Problem]):
+        self.problems = tuple(problems)
+        super().__init__("\n".join(str(p) for p in self.problems))
+
+
+# ----------------------------------------------------------------------------- text helpers
+
+
+def _one_line(exc: BaseException) -> str:
+    return _short(" ".join(str(exc).split()), 300)
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    text = value if isinstance(value, str) else repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _single_line(text: str) -> str:
+    return "".join(ch if ch.isprintable() else ch.encode("unicode_escape").decode("ascii") for ch in text)
+
+
+# ------------------------------------------------------------------------------- identity
+
+
+def entry_identity(entry: Mapping[str, Any]) -> tuple:
+    """What makes two entries the same result: agent, config, env, budget, seeds, code."""
+    seeds = entry.get("seeds")
+    seeds = tuple(sorted(seeds)) if isinstance(seeds, list) and all(
+        isinstance(s, int) for s in seeds) else repr(seeds)
+    return (
+        entry.get("agent"),
+        entry.get("agent_config_hash"),
+        _canonical_env(entry.get("env")),
+        entry.get("steps"),
+        seeds,
+        entry.get("git_commit"),
+    )
+
+
+def _canonical_env(env: Any) -> Any:
+    try:
+        return registry.get(env).id if isinstance(env, str) else env
+    except registry.UnknownEnvironmentError:
+        return env
+
+
+def describe_entry(entry: Any, index: int | None) -> str:
+    """``entry N (agent=..., env=..., steps=...)``; ``index`` counts from 1 in file order."""
+    where = "entry" if index is None else f"entry {index}"
+    if isinstance(entry, Mapping):
+        return (f"{where} (agent={_short(entry.get('agent'), 40)}, env={_short(entry.get('env'), 60)}, "
+                f"steps={_short(entry.get('steps'), 24)})")
+    return where
+
