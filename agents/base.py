@@ -121,6 +121,17 @@ def make_vec_env(env_id: str, n_envs: int, n_workers: int | None, wrappers: tupl
     return BatchedSubprocVecEnv(env_fns, n_workers=n_workers)
 
 
+class _OnStep(BaseCallback):
+    """A plain function as an SB3 callback: ``False`` from it stops training."""
+
+    def __init__(self, function):
+        super().__init__()
+        self._function = function
+
+    def _on_step(self) -> bool:
+        return self._function() is not False
+
+
 class _CallEveryStep(BaseCallback):
     def __init__(self, function):
         super().__init__()
@@ -175,6 +186,27 @@ class Agent:
         self.checkpoint_dir = None if self.log_dir is None else self.log_dir / "checkpoints"
         self._last_checkpoint_step = 0
         self._build()
+
+    # ------------------------------------------------------------------ budgets (docs/agent_api.md)
+    @classmethod
+    def paper_budget(cls, env_id: str) -> int:
+        """Training steps per seed of the paper's protocol (``total_timesteps``, Tables A.3/A.4)."""
+        return int(load_config(cls.name, env_id)["total_timesteps"])
+
+    @classmethod
+    def budget_overrides(cls, env_id: str, steps: int, overrides: dict[str, Any]) -> dict[str, Any]:
+        """Config overrides making ``steps`` the whole training budget: the learning-rate schedule
+        spans it and the replay buffer holds at most that many transitions. ``overrides`` win."""
+        return {"total_timesteps": int(steps), **overrides}
+
+    @classmethod
+    def check_overrides(cls, env_id: str, overrides: dict[str, Any]) -> str | None:
+        """The problem with ``overrides`` (an unknown key), or None."""
+        try:
+            load_config(cls.name, env_id, overrides)
+        except KeyError as exc:
+            return str(exc.args[0])
+        return None
 
     # ------------------------------------------------------------------ construction
     def _build(self) -> None:
@@ -264,22 +296,34 @@ class Agent:
     def num_timesteps(self) -> int:
         return int(self.model.num_timesteps)
 
-    def learn(self, steps: int, *, callback=None, progress_bar: bool = False) -> None:
-        """Train for ``steps`` more environment steps (summed over envs); the step counter is never reset."""
+    def learn(self, steps: int, *, on_step=None, callback=None, progress_bar: bool = False) -> None:
+        """Train for ``steps`` more environment steps (summed over envs); the step counter is never reset.
+
+        ``on_step(num_timesteps) -> bool | None``: called after every vectorized step with
+        :attr:`num_timesteps` (the harness's progress; ``False`` stops training early). ``callback``:
+        SB3 callbacks, for users of these SB3-based agents; the harness never passes one.
+        """
         if steps < 0:
             raise ValueError(f"steps must be >= 0, got {steps}")
         if steps == 0:
             return
-        self._learn_model(self.model, steps, callback, progress_bar)
+        self._learn_model(self.model, steps, self._callbacks(on_step, callback), progress_bar)
 
-    def _learn_model(self, model, steps: int, callback, progress_bar: bool) -> None:
-        callbacks: list[BaseCallback] = list(self._extra_callbacks())
+    def _callbacks(self, on_step, callback) -> list[BaseCallback]:
+        callbacks: list[BaseCallback] = []
+        if on_step is not None:
+            callbacks.append(_OnStep(lambda: on_step(self.num_timesteps)))
+        if callback is not None:
+            callbacks.extend(callback if isinstance(callback, list) else [callback])
+        return callbacks
+
+    def _learn_model(self, model, steps: int, callbacks: list[BaseCallback], progress_bar: bool) -> None:
+        periodic: list[BaseCallback] = []
         if self.checkpoint_dir is not None and int(self.config["checkpoint_interval"]) > 0:
             from agents.checkpoint import PeriodicCheckpoint
 
-            callbacks.append(PeriodicCheckpoint(self, self.checkpoint_dir, int(self.config["checkpoint_interval"])))
-        if callback is not None:
-            callbacks.extend(callback if isinstance(callback, list) else [callback])
+            periodic.append(PeriodicCheckpoint(self, self.checkpoint_dir, int(self.config["checkpoint_interval"])))
+        callbacks = [*self._extra_callbacks(), *periodic, *callbacks]
         model.learn(
             total_timesteps=int(steps),
             callback=CallbackList(callbacks),

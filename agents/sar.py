@@ -30,6 +30,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnvWrapper
 
 from agents.base import Agent, make_vec_env
+from agents.config import load_config
 
 
 @dataclasses.dataclass
@@ -285,6 +286,32 @@ class SARAgent(Agent):
 
     name = "sar"
 
+    @classmethod
+    def paper_budget(cls, env_id: str) -> int:
+        """Play plus training phase (Table A.3: 1.5e6 + 1.5e6 on the standard tasks)."""
+        config = load_config(cls.name, env_id)
+        return int(config["play_timesteps"]) + int(config["total_timesteps"])
+
+    @classmethod
+    def budget_overrides(cls, env_id: str, steps: int, overrides: dict[str, Any]) -> dict[str, Any]:
+        """The budget split in the config's proportion of play to training: ``play = steps * M / (M + N)``
+        and ``total_timesteps = steps - play`` (1.5e6 + 1.5e6 in the paper, so a 1e6 run plays 5e5
+        steps). ``play_timesteps`` given alone leaves ``steps - play`` to training.
+
+        Raises:
+            ValueError: a play phase longer than the budget.
+        """
+        config = load_config(cls.name, env_id)
+        play = overrides.get("play_timesteps")
+        if play is None:
+            m, n = int(config["play_timesteps"]), int(config["total_timesteps"])
+            play = int(steps) * m // (m + n) if m + n > 0 else 0
+        play = int(play)
+        if not 0 <= play <= steps:
+            raise ValueError(f"{cls.name} on {env_id}: play_timesteps {play} does not fit the budget of {steps} "
+                             "steps; lower --set play_timesteps or raise --steps")
+        return {"play_timesteps": play, "total_timesteps": int(steps) - play, **overrides}
+
     def _build(self) -> None:
         self.play_timesteps = int(self.config["play_timesteps"])
         self.synergies: Synergies | None = None
@@ -323,9 +350,10 @@ class SARAgent(Agent):
     def num_timesteps(self) -> int:
         return self._play_steps_done + int(self.model.num_timesteps)
 
-    def learn(self, steps: int, *, callback=None, progress_bar: bool = False) -> None:
+    def learn(self, steps: int, *, on_step=None, callback=None, progress_bar: bool = False) -> None:
         if steps < 0:
             raise ValueError(f"steps must be >= 0, got {steps}")
+        callback = self._callbacks(on_step, callback)
         remaining = int(steps)
         if self.phase == "play" and remaining > 0:
             play_left = self.play_timesteps - int(self.model.num_timesteps)

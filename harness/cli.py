@@ -29,15 +29,9 @@ if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
 
 import yaml  # noqa: E402
 
-DEFAULTS = {
-    "env": ["musclebench/MyoLegsWalk-v0"],
-    "steps": 2000,
-    "seeds": 2,
-    "n_envs": 4,
-    "eval_every": 1000,
-    "eval_episodes": 2,
-    "out": "results",
-}
+from harness.spec import DEFAULTS  # noqa: E402
+
+
 VIDEO_STEPS = 500
 """Longest episode the --video recording renders."""
 
@@ -103,17 +97,16 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _check_overrides(agent: str, env_ids: Sequence[str], overrides: dict) -> str | None:
-    """The error of a --set key the agent's config does not have (reference agents), else None."""
-    from agents.config import AGENT_FILES, load_config
-
-    if not overrides or agent not in AGENT_FILES:
+def _check_overrides(source, agent: str, env_ids: Sequence[str], overrides: dict) -> str | None:
+    """The error of a --set key the agent's config does not have, else None (the source's
+    ``check_overrides`` of ``docs/agent_api.md``; a source without it accepts any key)."""
+    check = getattr(source, "check_overrides", None)
+    if not overrides or not callable(check):
         return None
     for env_id in env_ids:
-        try:
-            load_config(agent, env_id, overrides)
-        except KeyError as exc:
-            return f"--set: {exc.args[0]}"
+        problem = check(agent, env_id, overrides)
+        if problem:
+            return f"--set: {problem}"
     return None
 
 
@@ -155,7 +148,7 @@ def _record_videos(spec, env_ids, source, progress: bool) -> list[Path]:
 
     from tqdm.auto import tqdm
 
-    from agents.harness.runner import record_video
+    from harness.runner import record_video
 
     videos = []
     for env_id in env_ids:
@@ -171,7 +164,7 @@ def _record_videos(spec, env_ids, source, progress: bool) -> list[Path]:
 
 def _written_files(spec, report, videos: list[Path]) -> list[tuple[Path, str]]:
     """(path, what it is) of every file this invocation wrote or updated, in the out folder."""
-    from agents.harness.protocol import Layout
+    from harness.protocol import Layout
 
     layout = Layout(spec.out)
     files = []
@@ -188,21 +181,20 @@ def _written_files(spec, report, videos: list[Path]) -> list[tuple[Path, str]]:
 
 
 def main(argv: Sequence[str] | None = None, *, source=None) -> int:
-    """The command line; ``source`` replaces ``agents.registry`` (tests)."""
+    """The command line; ``source`` replaces the reference agents (:class:`harness.sources.RegistrySource`)."""
     args = build_parser().parse_args(argv)
-    from agents.harness import HarnessError, RunSpec, run
-    from agents.harness.results import paper_budget, run_kind
-    from agents.harness.sources import RegistrySource
+    from harness import HarnessError, RunSpec, run
+    from harness.results import paper_budget, run_kind
+    from harness.sources import RegistrySource
 
     seeds = args.seed_list or list(range(args.seeds if args.seeds is not None else DEFAULTS["seeds"]))
     env_ids = tuple(args.env or DEFAULTS["env"])
     overrides = dict(args.set)
-    if source is None:
-        problem = _check_overrides(args.agent, env_ids, overrides)
-        if problem:
-            print(f"error: {problem} (nothing was run or written)", file=sys.stderr)
-            return 2
     source = source or RegistrySource()
+    problem = _check_overrides(source, args.agent, env_ids, overrides)
+    if problem:
+        print(f"error: {problem} (nothing was run or written)", file=sys.stderr)
+        return 2
     spec = RunSpec(
         agent=args.agent,
         env_ids=env_ids,
@@ -234,7 +226,7 @@ def main(argv: Sequence[str] | None = None, *, source=None) -> int:
         print(f"{spec.agent} on {env_id}: final return {entry['mean']:.2f} ± {entry['std']:.2f} (SD over seeds) "
               f"over seeds {entry['seeds']} after {entry['steps']} steps; "
               f"{entry['steps_per_second']:.0f} steps/s per seed, {entry['wall_seconds']:.0f} s in seeds")
-        budget = paper_budget(spec.agent, env_id)
+        budget = paper_budget(spec.agent, env_id, source)
         kind = run_kind(int(entry["steps"]), budget)
         if kind:
             paper = f" of the paper's {budget:,}" if budget else ""

@@ -9,12 +9,8 @@ written (``progress.json``), so that ``--resume`` continues from the last evalua
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import json
 import math
-import os
-import platform
-import socket
 import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
@@ -22,98 +18,29 @@ from typing import Any
 
 import numpy as np
 
-from musclebench import registry
-from musclebench.leaderboard import write_text_atomic
+from musclebench import fileio
 
-EVAL_SEED_BASE = 10_000
-PROGRESS_FILE = "progress.json"
-CHECKPOINT_DIR = "checkpoint"
-RUN_FILE = "run.json"
-LOCK_FILE = ".lock"
-
-
-class HarnessError(Exception):
-    """A problem with the user's request (unknown agent, bad budget, occupied out folder)."""
-
-
-@dataclasses.dataclass(frozen=True)
-class RunSpec:
-    """Everything that defines one harness invocation for one agent."""
-
-    agent: str
-    env_ids: tuple[str, ...]
-    steps: int
-    seeds: tuple[int, ...]
-    eval_every: int
-    eval_episodes: int
-    out: Path
-    n_envs: int | None = None
-    config_overrides: dict[str, Any] = dataclasses.field(default_factory=dict)
-    backend: str = "local"
-    address: str | None = None
-    resume: bool = False
-    video: bool = False
-    progress_bar: bool = True
-    notes: str | None = None
-
-    @property
-    def eval_seeds(self) -> list[int]:
-        return [EVAL_SEED_BASE + i for i in range(self.eval_episodes)]
-
-    def fingerprint(self, env_id: str) -> dict[str, Any]:
-        """What must agree between a run and its resumption (``steps`` may grow)."""
-        return {
-            "agent": self.agent,
-            "env": env_id,
-            "steps": self.steps,
-            "seeds": list(self.seeds),
-            "eval_every": self.eval_every,
-            "eval_episodes": self.eval_episodes,
-            "eval_seeds": self.eval_seeds,
-            "n_envs": self.n_envs,
-            "config_overrides": self.config_overrides,
-        }
-
-
-# ---------------------------------------------------------------------------- out folder
-
-
-class Layout:
-    """Paths inside the out folder; every backend writes the same ones."""
-
-    def __init__(self, out: Path):
-        self.out = Path(out)
-
-    @staticmethod
-    def env_name(env_id: str) -> str:
-        return registry.get(env_id).name
-
-    def run_dir(self, agent: str, env_id: str) -> Path:
-        return self.out / "runs" / agent / self.env_name(env_id)
-
-    def seed_dir(self, agent: str, env_id: str, seed: int) -> Path:
-        return self.run_dir(agent, env_id) / f"seed_{seed}"
-
-    def result(self, agent: str, env_id: str) -> Path:
-        return self.out / "results" / f"{agent}__{self.env_name(env_id)}.yaml"
-
-    def curve_csv(self, agent: str, env_id: str) -> Path:
-        return self.out / "curves" / f"{agent}__{self.env_name(env_id)}.csv"
-
-    def figure(self, env_id: str) -> Path:
-        return self.out / "figures" / f"{self.env_name(env_id)}.png"
-
-    def video(self, agent: str, env_id: str, suffix: str) -> Path:
-        return self.out / "videos" / f"{agent}__{self.env_name(env_id)}{suffix}"
+from harness.machine import hardware, model_sha256, training_mode
+from harness.spec import (  # noqa: F401  re-exported: the protocol's names in one place
+    CHECKPOINT_DIR,
+    DEFAULTS,
+    EVAL_SEED_BASE,
+    LOCK_FILE,
+    PROGRESS_FILE,
+    RUN_FILE,
+    HarnessError,
+    Layout,
+    RunSpec,
+)
 
 
 @contextlib.contextmanager
 def folder_lock(folder: Path, what: str) -> Iterator[None]:
     """Hold an exclusive lock on ``folder/.lock`` or refuse at once with a one-line error.
 
-    The lock is the kernel's (``flock``): it ends with the process, however it ends, so a killed
-    run never leaves a stale lock behind; the file itself stays (deleting it would let two
-    processes lock different files of the same name).
+    The lock is the kernel's (``musclebench.fileio.exclusive_lock``): it ends with the process,
+    however it ends, so a killed run never leaves a stale lock behind. The file records the
+    holder's pid and host, which the refusal names.
 
     Raises:
         HarnessError: another process holds the lock.
@@ -121,32 +48,16 @@ def folder_lock(folder: Path, what: str) -> Iterator[None]:
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / LOCK_FILE
     try:
-        import fcntl
-    except ImportError:  # pragma: no cover - Windows: no run lock
-        yield
-        return
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-    try:
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            holder = ""
-            with contextlib.suppress(OSError, ValueError):
-                holder = f" (pid {int(os.pread(fd, 32, 0).decode().split()[0])})"
-            raise HarnessError(f"{what} is in use by another process{holder}, holding {path}; wait for it to "
-                               "finish, or choose another --out") from None
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, f"{os.getpid()} {socket.gethostname()}\n".encode(), 0)
-        try:
+        with fileio.exclusive_lock(path, blocking=False):
             yield
-        finally:
-            fcntl.flock(fd, fcntl.LOCK_UN)
-    finally:
-        os.close(fd)
+    except fileio.LockBusy as busy:
+        holder = f" (pid {busy.pid})" if busy.pid is not None else ""
+        raise HarnessError(f"{what} is in use by another process{holder}, holding {path}; wait for it to "
+                           "finish, or choose another --out") from None
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
-    write_text_atomic(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
+    fileio.write_text_atomic(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
 # ---------------------------------------------------------------------------- evaluation
@@ -165,10 +76,10 @@ def evaluate_policy(agent: Any, env_id: str, seeds: Sequence[int], env: Any = No
 
 def evaluate_episodes(agent: Any, env_id: str, seeds: Sequence[int],
                       env: Any = None) -> tuple[list[float], list[int], list[dict[str, float]]]:
-    """:func:`evaluate_policy` plus each episode's task metrics (``agents.harness.metrics``)."""
+    """:func:`evaluate_policy` plus each episode's task metrics (``harness.metrics``)."""
     import gymnasium
 
-    from agents.harness.metrics import EpisodeMetrics
+    from harness.metrics import EpisodeMetrics
 
     owned = env is None
     env = gymnasium.make(env_id) if owned else env
@@ -195,121 +106,43 @@ def evaluate_episodes(agent: Any, env_id: str, seeds: Sequence[int],
     return returns, lengths, metrics
 
 
-def budget_overrides(agent: str, env_id: str, steps: int, overrides: dict[str, Any] | None) -> dict[str, Any]:
+def budget_overrides(agent: str, env_id: str, steps: int, overrides: dict[str, Any] | None,
+                     source: Any = None) -> dict[str, Any]:
     """The config overrides that make ``steps`` the whole training budget of a seed.
 
-    For every agent, ``total_timesteps = steps`` (the learning-rate schedule spans it and the
-    replay buffer holds at most that many transitions). An agent whose config has a play phase
-    counted apart (SAR: ``play_timesteps`` comes on top of ``total_timesteps``, Table A.3) gets
-    the budget split in its config's proportion, ``play = steps * M / (M + N)``, and
-    ``total_timesteps = steps - play``: 1.5e6 + 1.5e6 in the paper, so a 1e6 run plays 5e5 steps.
-    ``--set`` values win: ``play_timesteps`` given alone leaves ``steps - play`` to training.
+    The agent source decides (``budget_overrides`` of ``docs/agent_api.md``): the reference
+    agents give ``total_timesteps = steps`` (the learning-rate schedule spans it, the replay
+    buffer holds at most that many transitions), and SAR splits it between its play and training
+    phases (Table A.3). A source without that call gets ``total_timesteps = steps``. ``source``
+    None: the reference agents (:class:`harness.sources.RegistrySource`).
 
     Raises:
-        HarnessError: a play phase longer than the budget.
+        HarnessError: a budget the agent cannot take (SAR: a play phase longer than it).
     """
-    overrides = dict(overrides or {})
+    if source is None:
+        from harness.sources import RegistrySource
+
+        source = RegistrySource()
+    split = getattr(source, "budget_overrides", None)
+    if not callable(split):
+        return {"total_timesteps": int(steps), **dict(overrides or {})}
     try:
-        from agents.config import AGENT_FILES, load_config
-    except ImportError:  # the agents are another package; without them there is nothing to split
-        AGENT_FILES, load_config = {}, None
-    if agent in AGENT_FILES:
-        config = load_config(agent, env_id)
-        if "play_timesteps" in config:
-            play = overrides.get("play_timesteps")
-            if play is None:
-                m, n = int(config["play_timesteps"]), int(config["total_timesteps"])
-                play = int(steps) * m // (m + n) if m + n > 0 else 0
-            play = int(play)
-            if not 0 <= play <= steps:
-                raise HarnessError(f"{agent} on {env_id}: play_timesteps {play} does not fit the budget of {steps} "
-                                   "steps; lower --set play_timesteps or raise --steps")
-            return {"play_timesteps": play, "total_timesteps": int(steps) - play, **overrides}
-    return {"total_timesteps": int(steps), **overrides}
-
-
-def model_sha256(env: Any) -> str:
-    """sha256 of an env's compiled MjModel as MJB bytes (``mujoco.mj_saveModel``)."""
-    import hashlib
-
-    import mujoco
-
-    model = env.unwrapped.model
-    buffer = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)
-    mujoco.mj_saveModel(model, None, buffer)
-    return hashlib.sha256(buffer.tobytes()).hexdigest()
-
-
-def training_mode(agent: Any) -> dict[str, Any]:
-    """How the agent trains, where it says (musclebench's agents do): the precision in use (the
-    config may say ``auto``), whether updates overlap sampling, and the sampler's worker count."""
-    mode: dict[str, Any] = {}
-    if getattr(agent, "precision", None) is not None:
-        mode["precision"] = str(agent.precision)
-    config = getattr(agent, "config", None)
-    if isinstance(config, dict) and "overlap" in config:
-        mode["overlap"] = bool(config["overlap"])
-    if callable(getattr(agent, "sampler_workers", None)):
-        mode["sampler_workers"] = int(agent.sampler_workers())
-    return mode
-
-
-def hardware() -> dict[str, Any]:
-    """Where this process runs: the facts that explain a throughput number."""
-    info: dict[str, Any] = {
-        "node": socket.gethostname(),
-        "platform": platform.platform(),
-        "python": platform.python_version(),
-        "cpu": _cpu_model(),
-        "logical_cores": os.cpu_count(),
-    }
-    try:
-        pages, page_size = os.sysconf("SC_PHYS_PAGES"), os.sysconf("SC_PAGE_SIZE")
-        info["memory_gib"] = round(pages * page_size / 2**30, 1)
-    except (ValueError, OSError, AttributeError):
-        pass
-    try:
-        import torch
-
-        info["torch"] = torch.__version__
-        info["torch_threads"] = torch.get_num_threads()
-        info["gpu"] = torch.cuda.get_device_name(0) if torch.cuda.is_available() else None
-        from agents.precision import cpu_info
-
-        cpu = cpu_info()  # what decides precision=auto, and what bf16 results depend on
-        info.update(cpu_arch=cpu["arch"], cpu_bf16_native=cpu["bf16_native"], cpu_bf16_flags=list(cpu["bf16_flags"]),
-                    torch_cpu_capability=cpu["torch_capability"])
-    except ImportError:
-        info["gpu"] = None
-    return info
-
-
-def _cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
+        return split(agent, env_id, int(steps), dict(overrides or {}))
+    except ValueError as exc:
+        raise HarnessError(str(exc)) from None
 
 
 # ------------------------------------------------------------------------------- one seed
 
 
-def _progress_callback(bar):
-    """An SB3 callback moving the bar at every vectorized step; None without SB3."""
-    try:
-        from stable_baselines3.common.callbacks import BaseCallback
-    except ImportError:
-        return None
+def _progress_function(bar):
+    """``on_step`` for ``agent.learn``: moves the bar to the agent's step count (a plain callable,
+    no framework type: ``docs/agent_api.md``)."""
+    def on_step(num_timesteps: int) -> bool:
+        bar.update(max(0, int(num_timesteps) - bar.n))
+        return True
 
-    class _Progress(BaseCallback):
-        def _on_step(self) -> bool:
-            bar.update(max(0, self.model.num_timesteps - bar.n))
-            return True
-
-    return _Progress()
+    return on_step
 
 
 class _EvalLog:
@@ -386,7 +219,7 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
     else:
         # The run's budget is the training length: the learning-rate schedule spans it and the
         # replay buffer holds at most that many transitions (both recorded in the config hash).
-        overrides = budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides)
+        overrides = budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides, source)
         agent = source.make(spec.agent, env_id, seed=seed, config_overrides=overrides,
                             n_envs=spec.n_envs, log_dir=log_dir)
         progress = {
@@ -394,11 +227,11 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
             "train_seconds": 0.0, "trained_steps": 0, "wall_seconds": 0.0,
         }
     progress.update(agent_config=_jsonable(agent.config), agent_config_hash=agent.config_hash,
-                    hardware=hardware(), training=training_mode(agent))
+                    hardware=hardware(source), training=training_mode(agent))
     wall_before = progress["wall_seconds"]
     import gymnasium
 
-    from agents.harness.metrics import mean_over_episodes
+    from harness.metrics import mean_over_episodes
 
     # One evaluation env per seed and session, apart from the training envs (the MyoLegs model
     # takes seconds to compile; a fresh env per evaluation point would double a small run).
@@ -425,12 +258,12 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
         if not progress["curve"] or progress["curve"][-1]["step"] < agent.num_timesteps:
             record_evaluation()
             save()
-        callback = _progress_callback(bar) if bar is not None else None
+        on_step = _progress_function(bar) if bar is not None else None
         while agent.num_timesteps < spec.steps:
             chunk = min(spec.eval_every, spec.steps - agent.num_timesteps)
             before = agent.num_timesteps
             t0 = time.perf_counter()
-            agent.learn(chunk, callback=callback, progress_bar=False)
+            agent.learn(chunk, on_step=on_step)
             progress["train_seconds"] += time.perf_counter() - t0
             progress["trained_steps"] += agent.num_timesteps - before
             if agent.num_timesteps <= before:

@@ -27,10 +27,10 @@ from musclebench.leaderboard import (
     write_yaml_atomic,
 )
 
-from agents.harness.protocol import Layout, RunSpec, seed_final_return
+from harness.protocol import DEFAULTS, Layout, RunSpec, seed_final_return
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
-_CODE_PATHS = ("musclebench", "agents", "assets", "pyproject.toml", "setup.py")
+REPO_ROOT = Path(__file__).resolve().parents[1]
+_CODE_PATHS = ("musclebench", "synergy", "agents", "harness", "assets", "pyproject.toml", "setup.py")
 
 # Third-party asset folders each model key is built from (myo-sim models are handled apart).
 MODEL_ASSETS: dict[str, tuple[str, ...]] = {
@@ -193,7 +193,7 @@ def _training_mode(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     return dict(modes[0])
 
 
-def write_outputs(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -> dict[str, Any]:
+def write_outputs(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], source: Any = None) -> dict[str, Any]:
     layout = Layout(spec.out)
     entry = build_entry(spec, env_id, records)
     write_yaml_atomic(layout.result(spec.agent, env_id), entry)
@@ -205,27 +205,27 @@ def write_outputs(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]])
         writer.writerow([point["step"], repr(point["mean"]), repr(point["std"]),
                          *(repr(float(np.mean(r["curve"][i]["returns"]))) for r in records)])
     write_text_atomic(layout.curve_csv(spec.agent, env_id), buffer.getvalue())
-    plot_out_folder(spec.out, env_id)
+    plot_out_folder(spec.out, env_id, source)
     return entry
 
 
 BAND_LABEL = "mean ± SD over seeds (band)"
 
 
-def paper_budget(agent: str, env_id: str) -> int | None:
-    """The training steps per seed of the paper's protocol (the agent config's ``total_timesteps``,
-    Tables A.3/A.4), or None for an agent without a config in ``agents/configs``."""
-    from agents.config import AGENT_FILES, load_config
+def paper_budget(agent: str, env_id: str, source: Any = None) -> int | None:
+    """The training steps per seed of the paper's protocol (Tables A.3/A.4), as the agent source
+    says (``paper_budget`` of ``docs/agent_api.md``); None where it does not know one. ``source``
+    None: the reference agents."""
+    if source is None:
+        from harness.sources import RegistrySource
 
-    if agent not in AGENT_FILES:
-        return None
-    return int(load_config(agent, env_id)["total_timesteps"])
+        source = RegistrySource()
+    budget = getattr(source, "paper_budget", None)
+    return budget(agent, env_id) if callable(budget) else None
 
 
 def run_kind(steps: int, budget: int | None) -> str | None:
     """"smoke run" (the harness's default budget), "short run" (below the paper's), or None."""
-    from agents.evaluate import DEFAULTS
-
     if steps == DEFAULTS["steps"] and (budget is None or steps < budget):
         return "smoke run"
     if budget is not None and steps < budget:
@@ -233,20 +233,20 @@ def run_kind(steps: int, budget: int | None) -> str | None:
     return None
 
 
-def figure_title(env_id: str, entries: Sequence[dict[str, Any]]) -> str:
+def figure_title(env_id: str, entries: Sequence[dict[str, Any]], source: Any = None) -> str:
     """Task name; the longest entry's steps, against the paper's budget; what the band is."""
     title = registry.get(env_id).paper_name
     if entries:
         longest = max(entries, key=lambda e: int(e["steps"]))
         steps = int(longest["steps"])
-        budget = paper_budget(str(longest["agent"]), env_id)
+        budget = paper_budget(str(longest["agent"]), env_id, source)
         kind = run_kind(steps, budget)
         length = f"{steps:,} of {budget:,} steps" if kind and budget else f"{steps:,} steps"
         title += "\n" + (f"{kind} · {length}" if kind else length)
     return f"{title}\n{BAND_LABEL}"
 
 
-def plot_out_folder(out: Path, env_id: str) -> Path:
+def plot_out_folder(out: Path, env_id: str, source: Any = None) -> Path:
     """The figure of every agent whose result for ``env_id`` is in the out folder."""
     layout = Layout(out)
     name = Layout.env_name(env_id)
@@ -255,4 +255,4 @@ def plot_out_folder(out: Path, env_id: str) -> Path:
         entry = load_yaml(path)
         entries.append(entry)
         series.append(entry_series(entry, f"{entry['agent']} ({len(entry['seeds'])} seeds)"))
-    return plot_learning_curves(series, layout.figure(env_id), title=figure_title(env_id, entries))
+    return plot_learning_curves(series, layout.figure(env_id), title=figure_title(env_id, entries, source))

@@ -1,6 +1,6 @@
 """Run a :class:`RunSpec`: check the request, run every (env, seed) on a backend, write results.
 
-Backends differ only in where :func:`agents.harness.protocol.run_seed` runs: ``local`` runs
+Backends differ only in where :func:`harness.protocol.run_seed` runs: ``local`` runs
 the seeds one after another in this process; ``ray`` submits one task per (env, seed) to a
 local Ray instance (``ray.init(num_cpus=2, include_dashboard=False)``) or to the cluster at
 ``address``. Tasks return their records to this process, which alone writes the result
@@ -21,7 +21,7 @@ from typing import Any
 
 from musclebench import registry
 
-from agents.harness.protocol import (
+from harness.protocol import (
     CHECKPOINT_DIR,
     RUN_FILE,
     HarnessError,
@@ -95,7 +95,7 @@ def prepare(spec: RunSpec, source: Any) -> RunSpec:
     if spec.n_envs is not None and spec.n_envs <= 0:
         raise HarnessError(f"--n-envs must be positive, got {spec.n_envs}")
     for env_id in spec.env_ids:  # a play phase that does not fit the budget, before anything runs
-        budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides)
+        budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides, source)
     if spec.backend not in ("local", "ray"):
         raise HarnessError(f"unknown backend {spec.backend!r}; use local or ray")
     if spec.out.exists() and not spec.out.is_dir():
@@ -131,8 +131,8 @@ def prepare(spec: RunSpec, source: Any) -> RunSpec:
 
 def run(spec: RunSpec, source: Any | None = None) -> RunReport:
     """Check, run and write. Returns what was written and which seeds failed."""
-    from agents.harness.results import write_outputs
-    from agents.harness.sources import RegistrySource
+    from harness.results import write_outputs
+    from harness.sources import RegistrySource
 
     source = source or RegistrySource()
     started = time.perf_counter()
@@ -147,7 +147,7 @@ def run(spec: RunSpec, source: Any | None = None) -> RunReport:
 
 
 def _run_locked(spec: RunSpec, source: Any, layout: Layout, started: float) -> RunReport:
-    from agents.harness.results import write_outputs
+    from harness.results import write_outputs
 
     for env_id in spec.env_ids:
         write_json_atomic(layout.run_dir(spec.agent, env_id) / RUN_FILE, spec.fingerprint(env_id))
@@ -162,7 +162,7 @@ def _run_locked(spec: RunSpec, source: Any, layout: Layout, started: float) -> R
         if env_id in failed_envs:
             continue
         env_records = [records[(env_id, seed)] for seed in spec.seeds]
-        entries[env_id] = write_outputs(spec, env_id, env_records)
+        entries[env_id] = write_outputs(spec, env_id, env_records, source)
         paths.append(layout.result(spec.agent, env_id))
         if spec.video:
             video = record_video(spec, env_id, source)

@@ -1,17 +1,20 @@
 """Where the harness gets its agents from: by default ``agents.registry``.
 
 The harness talks to agents only through the contract of ``docs/agent_api.md`` (``learn`` in
-chunks, ``predict`` on raw observations, ``save_checkpoint``/``load_checkpoint``). An
+chunks with a plain ``on_step`` callable, ``predict`` on raw observations,
+``save_checkpoint``/``load_checkpoint``), never through a learning framework's types. An
 :class:`AgentSource` names the agents it can build, builds one and reloads one from a
-checkpoint; tests pass their own source, the command line always uses :class:`RegistrySource`.
-Sources are pickled into Ray tasks, so they hold no open resources.
+checkpoint, and may say how a budget maps onto an agent's config, what the paper's budget is,
+which config keys exist and what the framework knows about the machine; tests pass their own
+source, the command line always uses :class:`RegistrySource`. Sources are pickled into Ray
+tasks, so they hold no open resources.
 """
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Any, Protocol
 
-from agents.harness.protocol import HarnessError
+from harness.protocol import HarnessError
 
 
 class AgentSource(Protocol):
@@ -21,6 +24,12 @@ class AgentSource(Protocol):
              n_envs: int | None, log_dir: Path | None) -> Any: ...
 
     def load(self, name: str, directory: Path) -> Any: ...
+
+    # Optional (the harness has a default for each; docs/agent_api.md):
+    # budget_overrides(name, env_id, steps, overrides) -> dict   (ValueError: the budget does not fit)
+    # paper_budget(name, env_id) -> int | None
+    # check_overrides(name, env_id, overrides) -> str | None     (the problem with a --set key)
+    # runtime_facts() -> dict                                      (recorded under ``hardware``)
 
 
 class RegistrySource:
@@ -42,7 +51,25 @@ class RegistrySource:
         return self._harness_checkpoints_only(agent)
 
     def load(self, name, directory):
-        return self._harness_checkpoints_only(self._registry().AGENTS[name].load_checkpoint(directory))
+        return self._harness_checkpoints_only(self._registry().agent_class(name).load_checkpoint(directory))
+
+    # An agent name the registry lacks (a result written by another source, read back to plot it)
+    # gets the harness's defaults.
+    def budget_overrides(self, name, env_id, steps, overrides):
+        if name not in self.names():
+            return {"total_timesteps": int(steps), **overrides}
+        return self._registry().agent_class(name).budget_overrides(env_id, steps, overrides)
+
+    def paper_budget(self, name, env_id):
+        return self._registry().agent_class(name).paper_budget(env_id) if name in self.names() else None
+
+    def check_overrides(self, name, env_id, overrides):
+        if name not in self.names():
+            return None
+        return self._registry().agent_class(name).check_overrides(env_id, overrides)
+
+    def runtime_facts(self):
+        return self._registry().runtime_facts()
 
     @staticmethod
     def _harness_checkpoints_only(agent):

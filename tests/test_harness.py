@@ -23,8 +23,8 @@ import musclebench  # noqa: F401  registers the ids
 from musclebench import leaderboard
 
 from agents import evaluate
-from agents.harness import HarnessError, RunSpec, run
-from agents.harness.protocol import PROGRESS_FILE, Layout
+from harness import HarnessError, RunSpec, run
+from harness.protocol import PROGRESS_FILE, Layout
 
 ENV = "musclebench/MyoLegsWalk-v0"
 
@@ -95,7 +95,7 @@ class LinearRandomSearch:
                 break
         return total
 
-    def learn(self, steps, *, callback=None, progress_bar=False):
+    def learn(self, steps, *, on_step=None):
         target = self._num_timesteps + int(steps)
         while self._num_timesteps < target:
             delta = self.rng.standard_normal(self.weights.shape)
@@ -236,7 +236,7 @@ def test_task_metrics_are_those_of_the_recorded_episodes(reference_run):
     """Re-running seed 1's final policy reproduces its recorded metrics from the env's info."""
     out, _ = reference_run
     agent = LinearRandomSearch.load_checkpoint(Layout(out).seed_dir("linear", ENV, 1) / "checkpoint")
-    from agents.harness.protocol import evaluate_episodes
+    from harness.protocol import evaluate_episodes
 
     env = gymnasium.make(ENV)
     observation, info = env.reset(seed=10_000)
@@ -270,7 +270,7 @@ def test_task_metrics_are_those_of_the_recorded_episodes(reference_run):
 )
 def test_the_budget_is_the_whole_run_and_sar_plays_its_share(agent, env, steps, overrides, expected):
     from agents.config import load_config
-    from agents.harness.protocol import budget_overrides
+    from harness.protocol import budget_overrides
 
     result = budget_overrides(agent, env, steps, overrides)
     assert result == {**expected, **overrides}
@@ -290,7 +290,7 @@ def test_evaluation_is_the_deterministic_policy_on_fixed_seeds(reference_run):
     """Re-evaluating the saved final policy on seed 10_000 gives the recorded final return."""
     out, _ = reference_run
     agent = LinearRandomSearch.load_checkpoint(Layout(out).seed_dir("linear", ENV, 1) / "checkpoint")
-    from agents.harness import evaluate_policy
+    from harness import evaluate_policy
 
     returns, lengths = evaluate_policy(agent, ENV, [10_000])
     assert returns == curves(out)[1][-1]["returns"]
@@ -330,7 +330,7 @@ def test_out_folder_holds_several_agents_in_one_figure(reference_run, tmp_path):
     entry = yaml.safe_load((tmp_path / "out" / "results" / "linear__MyoLegsWalk.yaml").read_text())
     leaderboard.write_yaml_atomic(tmp_path / "out" / "results" / "other__MyoLegsWalk.yaml", dict(entry, agent="other"))
     import matplotlib.pyplot as plt
-    from agents.harness.results import plot_out_folder
+    from harness.results import plot_out_folder
 
     calls = []
     original = plt.Axes.plot
@@ -345,7 +345,7 @@ def test_out_folder_holds_several_agents_in_one_figure(reference_run, tmp_path):
 def test_video_of_the_final_policy_or_a_clear_skip(reference_run, tmp_path, capsys):
     import shutil
 
-    from agents.harness.runner import record_video
+    from harness.runner import record_video
 
     out, _ = reference_run
     shutil.copytree(out, tmp_path / "out")

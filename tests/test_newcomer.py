@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from agents import evaluate
-from agents.harness import results
+from harness import results
 from musclebench import assets
 
 from test_harness import LinearSource  # the harness tests' contract agent (tests/ is on sys.path)

@@ -100,7 +100,7 @@ def test_a_worktree_runs_its_own_code_and_records_its_own_head(tmp_path):
     try:
         roots = ref.imported_roots(tree, sys.executable)
         assert all(Path(p).resolve().is_relative_to(tree.resolve()) for p in roots.values()), roots
-        code = "from agents.harness.results import git_state; print(git_state()[0])"
+        code = "from harness.results import git_state; print(git_state()[0])"
         recorded = subprocess.run([sys.executable, "-c", code], cwd=tree, env=ref.child_env(tree),
                                   capture_output=True, text=True, timeout=300, check=True).stdout.strip()
         assert recorded == ref.git(tree, "rev-parse", "HEAD") == head

@@ -8,7 +8,7 @@ import pytest
 import musclebench  # noqa: F401  (registers the ids)
 from musclebench.envs.walk import WalkEnv
 
-from agents.harness.metrics import EpisodeMetrics, mean_over_episodes
+from harness.metrics import EpisodeMetrics, mean_over_episodes
 
 
 @pytest.fixture(scope="module")

@@ -19,8 +19,8 @@ import torch as th
 
 from agents import toy_task
 from agents.checkpoint import CheckpointError, load_checkpoint, verify_checkpoint
-from agents.harness.protocol import PROGRESS_FILE, HarnessError, Layout
-from agents.harness.runner import run
+from harness.protocol import PROGRESS_FILE, HarnessError, Layout
+from harness.runner import run
 from agents.sac import SACAgent
 from agents.sar import Synergies
 
@@ -188,7 +188,7 @@ def test_missing_progress_beside_a_checkpoint_is_an_error_not_a_restart(tmp_path
 HOLD_LOCK = """
 import sys, time
 from pathlib import Path
-from agents.harness.protocol import folder_lock
+from harness.protocol import folder_lock
 with folder_lock(Path(sys.argv[1]), "the run"):
     print("locked", flush=True)
     time.sleep(60)

@@ -1,0 +1,103 @@
+"""What a harness invocation is: its request (:class:`RunSpec`), its out folder (:class:`Layout`), its errors.
+
+``DEFAULTS`` is the embedded smoke run of ``python -m agents.evaluate`` with no options.
+"""
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+from musclebench import registry
+
+DEFAULTS = {
+    "env": ["musclebench/MyoLegsWalk-v0"],
+    "steps": 2000,
+    "seeds": 2,
+    "n_envs": 4,
+    "eval_every": 1000,
+    "eval_episodes": 2,
+    "out": "results",
+}
+"""The smoke run: 2000 training steps per seed where the paper trains 3e6 (``docs/harness.md``)."""
+
+EVAL_SEED_BASE = 10_000
+PROGRESS_FILE = "progress.json"
+CHECKPOINT_DIR = "checkpoint"
+RUN_FILE = "run.json"
+LOCK_FILE = ".lock"
+
+
+class HarnessError(Exception):
+    """A problem with the user's request (unknown agent, bad budget, occupied out folder)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class RunSpec:
+    """Everything that defines one harness invocation for one agent."""
+
+    agent: str
+    env_ids: tuple[str, ...]
+    steps: int
+    seeds: tuple[int, ...]
+    eval_every: int
+    eval_episodes: int
+    out: Path
+    n_envs: int | None = None
+    config_overrides: dict[str, Any] = dataclasses.field(default_factory=dict)
+    backend: str = "local"
+    address: str | None = None
+    resume: bool = False
+    video: bool = False
+    progress_bar: bool = True
+    notes: str | None = None
+
+    @property
+    def eval_seeds(self) -> list[int]:
+        return [EVAL_SEED_BASE + i for i in range(self.eval_episodes)]
+
+    def fingerprint(self, env_id: str) -> dict[str, Any]:
+        """What must agree between a run and its resumption (``steps`` may grow)."""
+        return {
+            "agent": self.agent,
+            "env": env_id,
+            "steps": self.steps,
+            "seeds": list(self.seeds),
+            "eval_every": self.eval_every,
+            "eval_episodes": self.eval_episodes,
+            "eval_seeds": self.eval_seeds,
+            "n_envs": self.n_envs,
+            "config_overrides": self.config_overrides,
+        }
+
+
+# ---------------------------------------------------------------------------- out folder
+
+
+class Layout:
+    """Paths inside the out folder; every backend writes the same ones."""
+
+    def __init__(self, out: Path):
+        self.out = Path(out)
+
+    @staticmethod
+    def env_name(env_id: str) -> str:
+        return registry.get(env_id).name
+
+    def run_dir(self, agent: str, env_id: str) -> Path:
+        return self.out / "runs" / agent / self.env_name(env_id)
+
+    def seed_dir(self, agent: str, env_id: str, seed: int) -> Path:
+        return self.run_dir(agent, env_id) / f"seed_{seed}"
+
+    def result(self, agent: str, env_id: str) -> Path:
+        return self.out / "results" / f"{agent}__{self.env_name(env_id)}.yaml"
+
+    def curve_csv(self, agent: str, env_id: str) -> Path:
+        return self.out / "curves" / f"{agent}__{self.env_name(env_id)}.csv"
+
+    def figure(self, env_id: str) -> Path:
+        return self.out / "figures" / f"{self.env_name(env_id)}.png"
+
+    def video(self, agent: str, env_id: str, suffix: str) -> Path:
+        return self.out / "videos" / f"{agent}__{self.env_name(env_id)}{suffix}"
