@@ -52,7 +52,7 @@ def test_failed_replace_keeps_old_file_and_removes_temp(tmp_path, monkeypatch):
 
 
 def test_failure_midway_through_the_write_removes_temp(tmp_path, monkeypatch):
-    target = tmp_path / "page.md"
+    target = tmp_path / "page.txt"
     target.write_text("old\n")
     real_fsync = os.fsync
 
@@ -64,7 +64,7 @@ def test_failure_midway_through_the_write_removes_temp(tmp_path, monkeypatch):
     with pytest.raises(OSError, match="fsync failed"):
         fileio.write_text_atomic(target, "new " * 10_000)
     assert target.read_text() == "old\n"
-    assert _listing(tmp_path) == ["page.md"]
+    assert _listing(tmp_path) == ["page.txt"]
 
 
 def test_unserializable_json_leaves_nothing(tmp_path):

@@ -93,8 +93,8 @@ def test_a_planted_cache_folder_with_a_bogus_complete_is_refused(server, tmp_pat
 def test_the_check_is_cheap_after_the_first_use_in_a_process(server, monkeypatch):  # noqa: F811
     downloaded_toy(server)
     calls = []
-    original = assets._file_digests
-    monkeypatch.setattr(assets, "_file_digests", lambda path: calls.append(path) or original(path))
+    original = assets.verify._file_digests
+    monkeypatch.setattr(assets.verify, "_file_digests", lambda path: calls.append(path) or original(path))
     assets.resolve("toy", manifest=_toy_manifest())
     assert calls == []  # unchanged size and mtime: nothing re-read
     fresh_process()

@@ -125,7 +125,8 @@ def palm_center(spec: mujoco.MjSpec) -> np.ndarray:
     The centre of the metacarpal skin capsules 2-5 in x and y; z is the highest top of
     those capsules (the surface an object lying across them rests on).
     """
-    model = spec.compile()
+    with assets.quiet_spec_attach():
+        model = spec.compile()
     data = mujoco.MjData(model)
     data.qpos[model.joint("pro_sup_r").qposadr[0]] = PALM_UP_PRONATION
     mujoco.mj_forward(model, data)
@@ -181,7 +182,8 @@ def build() -> HandScene:
     target.add_site(name="target_bottom", pos=[0, 0, -0.05], size=[0.004, 0, 0], rgba=[0.8, 0.1, 0.1, 0.3])
     spec.worldbody.add_site(name="eps_ball", pos=start_pos, size=[0.075, 0, 0], rgba=[0.2, 0.8, 0.2, 0.1], group=3)
 
-    model = spec.compile()
+    with assets.quiet_spec_attach():
+        model = spec.compile()
     object_body = model.body("Object").id
     first_joint = model.joint("OBJTx").id
     names = [model.joint(int(model.body_jntadr[object_body]) + i).name for i in range(model.body_jntnum[object_body])]

@@ -26,7 +26,8 @@ def build(terrain: str = "flat") -> mujoco.MjModel:
     remove_pedestal(spec)
     if terrain != "flat":
         terrain_module.add_heightfield(spec)
-    return spec.compile()
+    with assets.quiet_spec_attach():
+        return spec.compile()
 
 
 def remove_pedestal(spec: mujoco.MjSpec) -> None:
