@@ -9,6 +9,7 @@ import os
 import pickle
 import socket
 import threading
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -350,15 +351,32 @@ def test_shipped_manifest_matches_the_mirror(
 # ---------------------------------------------------------------------- myo-sim and names
 
 
-# pytest resets warning filters after collection, dropping the module's own filter for this
-# message; outside pytest the compile is quiet.
-@pytest.mark.filterwarnings("ignore:Attaching a spec with an empty prefix")
 @pytest.mark.parametrize(("name", "nu"), [("myolegs", 80), ("myohand", 39)])
 def test_myo_sim_specs(name: str, nu: int, capfd: pytest.CaptureFixture[str]) -> None:
     spec = assets.load_myo_sim_spec(name)
     assert isinstance(spec, mujoco.MjSpec)
-    assert spec.compile().nu == nu
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the empty-prefix warning would fail the compile here
+        with assets.quiet_spec_attach():
+            assert spec.compile().nu == nu
     assert "empty prefix" not in capfd.readouterr().err
+
+
+def test_the_empty_prefix_warning_is_silenced_only_inside_the_block() -> None:
+    import subprocess
+    import sys
+
+    code = ("import warnings, musclebench, musclebench.assets, musclebench.models.myolegs\n"
+            "print(sum('empty prefix' in str(f[1]) for f in warnings.filters))")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert run.stdout.strip() == "0", run.stderr  # no process-wide filter at import
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        with assets.quiet_spec_attach():
+            warnings.warn(assets.EMPTY_PREFIX_WARNING + " may prevent the model from being saved", UserWarning)
+            warnings.warn("another warning", UserWarning)
+        warnings.warn(assets.EMPTY_PREFIX_WARNING + " outside", UserWarning)
+    assert [str(w.message) for w in caught] == ["another warning", assets.EMPTY_PREFIX_WARNING + " outside"]
 
 
 def test_unknown_names_list_the_known_ones() -> None:
