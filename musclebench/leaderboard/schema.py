@@ -25,7 +25,7 @@ curve                   list of ``{step, mean, std, per_seed, metrics}``: evalua
                         order as ``seeds``; the last point's equals ``final_returns``) and the
                         optional ``metrics`` maps a task metric to its per-seed values
 task_metrics            optional (version 2): task metric -> ``{mean, std, per_seed}`` at the final
-                        evaluation (``agents/harness/metrics.py``: success_rate, drop_rate,
+                        evaluation (``harness/metrics.py``: success_rate, drop_rate,
                         forward_velocity, distance, fall_rate)
 protocol                ``{eval_every, eval_episodes, eval_seeds, n_envs, deterministic, backend}``;
                         optional ``play_steps``: steps of a play phase before the agent's training
