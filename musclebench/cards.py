@@ -23,15 +23,8 @@ from musclebench import registry
 
 
 def _parameters(env_class: type, registry_kwargs: dict) -> list[tuple[str, str]]:
-    rows = []
-    for name, parameter in inspect.signature(env_class.__init__).parameters.items():
-        if name == "self" or parameter.kind in (parameter.VAR_POSITIONAL, parameter.VAR_KEYWORD):
-            continue
-        if name in ("render_mode", "width", "height", "camera_name"):
-            continue
-        value = registry_kwargs.get(name, parameter.default)
-        rows.append((name, repr(value)))
-    return rows
+    """(name, default) of every constructor keyword argument, the registry's value where it sets one."""
+    return [(name, repr(registry_kwargs.get(name, default))) for name, default in env_class.parameters().items()]
 
 
 def card(entry: registry.EnvironmentEntry, image: str | None = None) -> str:

@@ -38,8 +38,7 @@ def _refresh(env) -> None:
 
 
 def _terms(env) -> dict[str, float]:
-    env._compute_reward_terms(env._reward_values)
-    return {term.name: float(v) for term, v in zip(env.reward_terms, env._reward_values)}
+    return env.evaluate_reward_terms()
 
 
 # ------------------------------------------------------------------ Legs-Walk

@@ -150,7 +150,7 @@ def test_dm_control_actions_go_through_the_sigmoid_unless_asked_not_to():
 
 @pytest.mark.parametrize(
     "action, problem",
-    [(np.zeros(N_MUSCLES + 1), "shape"), (np.full(N_MUSCLES, np.nan), "finite")],
+    [(np.zeros(N_MUSCLES + 1), "shape"), (np.full(N_MUSCLES, np.nan), "NaN")],
     ids=["shape", "nan"],
 )
 def test_dm_control_bad_action_raises_before_stepping(dm_environment, action, problem):
@@ -205,8 +205,7 @@ def test_gym_reward_is_the_centre_of_mass_x_velocity():
     qvel = rng.normal(0.0, 1.0, model.nv)
     env.reset(seed=0)
     _set_state(base.data, model, qpos, qvel)
-    values = np.zeros(1)
-    base._compute_reward_terms(values)
+    velocity = base.evaluate_reward_terms()["velocity"]
 
     # Independent value: central difference of the COM position along qvel (all joints are
     # hinges or slides, so q + h qvel is exactly the integrated position).
@@ -214,7 +213,7 @@ def test_gym_reward_is_the_centre_of_mass_x_velocity():
     h = 1e-6
     expected = (_com_x(model, scratch, qpos + h * qvel) - _com_x(model, scratch, qpos - h * qvel)) / (2 * h)
     assert abs(expected) > 0.05  # a state that actually moves the COM
-    assert values[0] == pytest.approx(expected, rel=1e-5, abs=1e-7)
+    assert velocity == pytest.approx(expected, rel=1e-5, abs=1e-7)
 
     # Through step(): reward = w_v * v_x, and v_x is the COM x velocity MuJoCo computed.
     _, reward, terminated, _, info = env.step(np.zeros(N_MUSCLES, dtype=np.float32))

@@ -25,8 +25,7 @@ def _evaluate(base: ReorientEnv) -> dict[str, float]:
     mujoco.mj_forward(base.model, base.data)
     base._after_physics()
     base._terminated = base._is_terminated()
-    base._compute_reward_terms(base._reward_values)
-    return {term.name: float(v) for term, v in zip(base.reward_terms, base._reward_values)}
+    return base.evaluate_reward_terms()
 
 
 def _construct(base: ReorientEnv, offset: np.ndarray, angle: float, activation: float = 0.0) -> None:
@@ -208,7 +207,7 @@ def test_reward_terms_in_constructed_states(offset, angle, activation, expected)
     info = base._step_info()
     assert info["position_error"] == pytest.approx(expected["position"], abs=1e-9)
     assert info["is_success"] is (expected["bonus"] > 0)
-    weighted = dict(zip([t.name for t in base.reward_terms], base._signed_weights))
+    weighted = {name: signed_weight for name, signed_weight, _ in base.reward_table()}
     assert weighted == {"position": -1.0, "orientation": 1.0, "drop": -5.0, "action_regularization": -5.0, "bonus": 10.0}
 
 

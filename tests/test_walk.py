@@ -40,9 +40,7 @@ def test_reward_terms_match_hand_computed_values(flat):
     _constructed_state(env)
     env.step_count = 25  # phase 0.25
     env._terminated = False
-    values = np.zeros(len(env.reward_terms))
-    env._compute_reward_terms(values)
-    terms = dict(zip([t.name for t in env.reward_terms], values))
+    terms = env.evaluate_reward_terms()
 
     # COM velocity in the heading frame: forward = -y, lateral (left) = +x.
     data = env.data
@@ -127,10 +125,9 @@ def test_phase_advances_per_step_and_wraps(flat):
 def test_velocity_kernel_option_follows_the_paper_formula():
     env = WalkEnv("myolegs", velocity_kernel="sqrt")
     _constructed_state(env)
-    values = np.zeros(len(env.reward_terms))
-    env._compute_reward_terms(values)
+    terms = env.evaluate_reward_terms()
     error = env.target_velocity - env._com_velocity
-    assert values[0] == pytest.approx(np.exp(-np.sqrt(np.abs(error))).sum())
+    assert terms["velocity"] == pytest.approx(np.exp(-np.sqrt(np.abs(error))).sum())
     with pytest.raises(ValueError, match="velocity_kernel"):
         WalkEnv("myolegs", velocity_kernel="cubic")
 

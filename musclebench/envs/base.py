@@ -6,39 +6,48 @@ The base owns what the tasks share (see ``docs/design.md``):
   ``mujoco.mj_step(model, data, nstep=k)`` call;
 * the action space ``Box(-1, 1, (n_muscles,))`` and the sigmoid normalization of the paper
   (Appendix C.1), ``ctrl = 1 / (1 + exp(-5 (a - 0.5)))``;
-* validation of actions (shape, NaN, inf) before anything touches the simulation;
+* validation of actions (shape, NaN, inf) before anything touches the simulation
+  (:mod:`musclebench.envs.actions`);
 * the observation buffer: one preallocated float32 vector, assembled from named blocks that
-  write into their own slice (the common blocks -- time, joint positions and velocities,
-  muscle forces, lengths, velocities and activations -- are provided here);
-* the reward as a weighted sum of named terms, every term reported in ``info``;
+  write into their own slice (:mod:`musclebench.envs.observation`; the common blocks -- time,
+  joint positions and velocities, muscle forces, lengths, velocities and activations -- are
+  provided here);
+* the reward as a weighted sum of named terms (:mod:`musclebench.envs.rewards`): the weights
+  are the keyword arguments ``<term>_weight`` (defaults from the terms), every term is reported
+  in ``info``, and the common terms ``action_regularization`` and ``done`` are computed here;
 * the instability guard: a MuJoCo warning (bad qacc, qpos, qvel) or a non-finite state ends
   the episode with ``info["sim_unstable"] = True``, a finite observation and the task's usual
   ``info`` keys (of the last finite state); stepping again without ``reset()`` raises
   :class:`UnstableEpisodeError`;
-* seeding and rendering.
+* seeding and rendering (the keyword arguments ``render_mode``, ``width``, ``height`` and
+  ``camera_name``, taken here once for every task).
 
 A task subclass declares only what is its own: its observation blocks, its reward terms, its
-termination and its reset distribution.
+termination and its reset distribution. Its constructor takes its own parameters and passes
+``**options`` (reward weights and render options) on to this one.
 """
 from __future__ import annotations
 
-import dataclasses
+import inspect
 import math
-from collections.abc import Callable, Mapping, Sequence
 from typing import Any, ClassVar
 
 import gymnasium
 import mujoco
 import numpy as np
-from scipy.special import expit
+
+# Re-exported: these names have always been importable from the base.
+from musclebench.envs.actions import SATURATION, SIGMOID_CENTER, SIGMOID_STEEPNESS, action_problem, normalize_action
+from musclebench.envs.observation import ObservationBlock, ObservationBuffer, ObservationLayout
+from musclebench.envs.rewards import ACTION_REGULARIZATION, DONE, RewardSum, RewardTerm, weights_from_keywords
+
+__all__ = [
+    "CONTROL_DT", "SATURATION", "SIGMOID_CENTER", "SIGMOID_STEEPNESS", "MuscleEnv", "ObservationBlock",
+    "ObservationBuffer", "ObservationLayout", "RewardTerm", "UnstableEpisodeError", "normalize_action",
+]
 
 CONTROL_DT = 0.01
 """Seconds of simulated time per environment step, for every environment of the paper."""
-
-SIGMOID_STEEPNESS = 5.0
-SIGMOID_CENTER = 0.5
-SATURATION = 1000.0
-"""|a - 0.5| beyond which the excitation is exactly 0.0 or 1.0 in float64 (expit(±5000))."""
 
 _INSTABILITY_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQACC,
@@ -47,104 +56,18 @@ _INSTABILITY_WARNINGS = (
 )
 
 
-def normalize_action(action: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """Map a policy action in [-1, 1] to a muscle excitation in (0, 1) (paper, Appendix C.1).
-
-    ``f(a) = 1 / (1 + exp(-5 (a - 0.5)))``: f(-1) = 5.5e-4, f(0) = 0.076, f(1) = 0.924. The map
-    is defined for every real number, so actions outside [-1, 1] are not clipped.
-
-    The arithmetic is float64 whatever the action's dtype (a float16 action is widened exactly
-    before the map, never rounded by float16 arithmetic). ``a - 0.5`` is limited to
-    ±:data:`SATURATION` first: beyond it f is exactly 0.0 or 1.0 in float64 anyway, and the
-    limit keeps ``5 (a - 0.5)`` from overflowing for actions near the float64 maximum.
-    """
-    out = np.empty(np.shape(action), dtype=np.float64) if out is None else out
-    # Five ufunc calls with no temporaries (this runs every step); dtype= selects the float64 loop.
-    np.subtract(action, SIGMOID_CENTER, out=out, dtype=np.float64)
-    np.minimum(out, SATURATION, out=out)
-    np.maximum(out, -SATURATION, out=out)
-    np.multiply(out, SIGMOID_STEEPNESS, out=out)
-    expit(out, out=out)
-    return out
-
-
 class UnstableEpisodeError(RuntimeError):
     """``step()`` was called after an unstable termination without ``reset()``."""
-
-
-@dataclasses.dataclass(frozen=True)
-class ObservationBlock:
-    """One named part of the observation vector.
-
-    ``write`` receives the block's own float32 view of the observation buffer and fills it.
-    ``description`` is what the env card shows.
-    """
-
-    name: str
-    size: int
-    write: Callable[[np.ndarray], Any]
-    description: str = ""
-
-
-class ObservationLayout:
-    """Names and slices of the observation vector, available as ``env.unwrapped.observation_layout``."""
-
-    def __init__(self, blocks: Sequence[ObservationBlock]):
-        names = [block.name for block in blocks]
-        if len(set(names)) != len(names):
-            raise ValueError(f"observation block names must be unique, got {names}")
-        self.blocks = tuple(blocks)
-        self.slices: dict[str, slice] = {}
-        start = 0
-        for block in blocks:
-            self.slices[block.name] = slice(start, start + block.size)
-            start += block.size
-        self.size = start
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        return tuple(self.slices)
-
-    def split(self, observation: np.ndarray) -> dict[str, np.ndarray]:
-        """The observation as a dict of named parts (views, no copies)."""
-        return {name: observation[..., sl] for name, sl in self.slices.items()}
-
-    def table(self) -> list[tuple[str, int, str, str]]:
-        """Rows (name, size, index range, description) for documentation."""
-        return [
-            (b.name, b.size, f"{self.slices[b.name].start}:{self.slices[b.name].stop}", b.description)
-            for b in self.blocks
-        ]
-
-    def __repr__(self) -> str:
-        """The table: one line per block (name, size, index range, description)."""
-        rows = self.table()
-        name_width = max(len("block"), *(len(r[0]) for r in rows))
-        range_width = max(len("indices"), *(len(r[2]) for r in rows))
-        lines = [f"ObservationLayout({self.size} values, {len(rows)} blocks)",
-                 f"  {'block':<{name_width}}  {'size':>5}  {'indices':<{range_width}}  content"]
-        lines += [f"  {n:<{name_width}}  {k:>5}  {r:<{range_width}}  {d}" for n, k, r, d in rows]
-        return "\n".join(lines)
-
-
-@dataclasses.dataclass(frozen=True)
-class RewardTerm:
-    """A named reward term. The env's reward is ``sum(sign * weight * value)`` over its terms.
-
-    ``weight`` is the constructor keyword argument ``<name>_weight`` (default from Table A.2).
-    """
-
-    name: str
-    sign: float
-    description: str
 
 
 class MuscleEnv(gymnasium.Env):
     """Base class of the musclebench environments (see the module docstring).
 
-    Subclasses call ``super().__init__(model, reward_weights=..., ...)`` once their model is
-    built and implement :meth:`_observation_blocks`, :meth:`_compute_reward_terms`,
-    :meth:`_is_terminated` and :meth:`_reset_state`. They declare ``reward_terms``.
+    Subclasses build their model, then call ``super().__init__(model, **options)``, where
+    ``options`` are the reward weights (``<term>_weight`` for each of ``reward_terms``; the
+    terms' ``default_weight`` where not given) and the render options. They implement
+    :meth:`_observation_blocks`, :meth:`_write_reward_terms`, :meth:`_is_terminated` and
+    :meth:`_reset_state`, and declare ``reward_terms``.
     """
 
     metadata: ClassVar[dict[str, Any]] = {
@@ -158,11 +81,11 @@ class MuscleEnv(gymnasium.Env):
         self,
         model: mujoco.MjModel,
         *,
-        reward_weights: Mapping[str, float],
         render_mode: str | None = None,
         width: int = 480,
         height: int = 480,
         camera_name: str | None = None,
+        **weights: float,
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
@@ -188,25 +111,19 @@ class MuscleEnv(gymnasium.Env):
         self._action_shape = (self.n_muscles,)
         self._excitation = np.zeros(self.n_muscles)
 
-        unknown = set(reward_weights) - {term.name for term in self.reward_terms}
-        missing = {term.name for term in self.reward_terms} - set(reward_weights)
-        if unknown or missing:
-            raise ValueError(
-                f"{type(self).__name__}: reward weights do not match the reward terms "
-                f"(unknown: {sorted(unknown)}, missing: {sorted(missing)})"
-            )
-        self.reward_weights = {term.name: float(reward_weights[term.name]) for term in self.reward_terms}
-        self._signed_weights = np.array([t.sign * self.reward_weights[t.name] for t in self.reward_terms])
-        self._reward_values = np.zeros(len(self.reward_terms))
-        self._contribution_keys = tuple(f"reward_{term.name}" for term in self.reward_terms)
-        self._term_keys = tuple(term.name for term in self.reward_terms)
+        self._reward = RewardSum(
+            self.reward_terms,
+            weights_from_keywords(
+                self.reward_terms, weights, type(self).__name__, ", its render options render_mode, width, height, camera_name"
+            ),
+            type(self).__name__,
+            provided={ACTION_REGULARIZATION: self._action_regularization, DONE: self._done},
+        )
+        self.reward_weights = self._reward.weights
 
-        self.observation_layout = ObservationLayout(self._observation_blocks())
-        self._observation = np.zeros(self.observation_layout.size, dtype=np.float32)
-        self._block_writers = [
-            (block.write, self._observation[self.observation_layout.slices[block.name]])
-            for block in self.observation_layout.blocks
-        ]
+        self._observation_buffer = ObservationBuffer(self._observation_blocks())
+        self.observation_layout = self._observation_buffer.layout
+        self._observation = self._observation_buffer.vector
         self.observation_space = gymnasium.spaces.Box(
             -np.inf, np.inf, shape=(self.observation_layout.size,), dtype=np.float32
         )
@@ -224,12 +141,30 @@ class MuscleEnv(gymnasium.Env):
         self._camera_name = camera_name
         self._renderer = None
 
+    @classmethod
+    def weight_keywords(cls) -> dict[str, float]:
+        """The keyword arguments that set reward weights, with their defaults."""
+        return {term.keyword: term.default_weight for term in cls.reward_terms}
+
+    @classmethod
+    def parameters(cls) -> dict[str, Any]:
+        """Every constructor keyword argument of the task and its default, render options aside:
+        the task's own (its signature), then the reward weights."""
+        own = {
+            name: parameter.default
+            for name, parameter in inspect.signature(cls.__init__).parameters.items()
+            if name != "self" and parameter.kind not in (parameter.VAR_POSITIONAL, parameter.VAR_KEYWORD)
+        }
+        return {**own, **cls.weight_keywords()}
+
     # ------------------------------------------------------------------ task hooks
     def _observation_blocks(self) -> list[ObservationBlock]:
         raise NotImplementedError
 
-    def _compute_reward_terms(self, values: np.ndarray) -> None:
-        """Write the unweighted value of every reward term, in ``reward_terms`` order."""
+    def _write_reward_terms(self, write) -> None:
+        """Pass this step's unweighted value of every task term to ``write``, by name, in one call:
+        ``write(velocity=..., position=...)``. ``action_regularization`` and ``done`` (when
+        declared) are filled in by the base."""
         raise NotImplementedError
 
     def _is_terminated(self) -> bool:
@@ -245,6 +180,22 @@ class MuscleEnv(gymnasium.Env):
     def _step_info(self) -> dict[str, Any]:
         """Task-specific entries for ``info`` (beyond the reward terms)."""
         return {}
+
+    # ------------------------------------------------------------------ common reward terms
+    def _action_regularization(self) -> float:
+        """‖muscle activations‖ / n_muscles."""
+        act = self.data.act
+        return math.sqrt(act @ act) / self.n_muscles
+
+    def _done(self) -> float:
+        """1.0 on the step the episode terminates."""
+        return float(self._terminated)
+
+    def evaluate_reward_terms(self) -> dict[str, float]:
+        """The raw value of every term for the current state (as the next step's reward would
+        compute them from the derived quantities of the last ``_after_physics``)."""
+        self._reward.compute(self._write_reward_terms)
+        return self._reward.as_dict()
 
     # ------------------------------------------------------------------ common blocks
     @property
@@ -329,23 +280,9 @@ class MuscleEnv(gymnasium.Env):
     def validate_action(self, action: Any) -> np.ndarray:
         """Return the action as an array, or raise ``ValueError`` naming the env and the problem."""
         array = np.asarray(action)
-        if array.shape != self._action_shape:
-            raise ValueError(
-                f"{self._env_name()}: action must have shape ({self.n_muscles},) "
-                f"(one value per muscle), got shape {array.shape}"
-            )
-        if array.dtype.kind not in "fiub":
-            raise ValueError(f"{self._env_name()}: action must be real numbers, got dtype {array.dtype}")
-        # NaN propagates through maximum and minimum and inf is their result, so two reductions
-        # answer the common case; unlike a sum they cannot overflow (no warning for huge actions).
-        if array.dtype.kind == "f" and not (
-            math.isfinite(np.maximum.reduce(array)) and math.isfinite(np.minimum.reduce(array))
-        ):
-            bad = np.flatnonzero(~np.isfinite(array))
-            raise ValueError(
-                f"{self._env_name()}: action contains NaN or inf at muscle indices {bad[:10].tolist()}"
-                f"{' ...' if bad.size > 10 else ''}"
-            )
+        problem = action_problem(array, self._action_shape)
+        if problem is not None:
+            raise ValueError(f"{self._env_name()}: {problem}")
         return array
 
     def step(self, action):
@@ -375,13 +312,11 @@ class MuscleEnv(gymnasium.Env):
         self._write_observation()
         terminated = self._is_terminated()
         self._terminated = terminated
-        self._compute_reward_terms(self._reward_values)
-        contributions = self._signed_weights * self._reward_values
-        reward = float(contributions.sum())
+        reward = self._reward.compute(self._write_reward_terms)
         if not (np.isfinite(reward) and np.isfinite(self._observation).all()):
             return self._unstable_step()
 
-        info = self._reward_info(contributions)
+        info = self._reward.info()
         info["sim_unstable"] = False
         info.update(self._step_info())
         if self.render_mode == "human":
@@ -436,13 +371,7 @@ class MuscleEnv(gymnasium.Env):
         return spec.id if spec is not None else type(self).__name__
 
     def _write_observation(self) -> None:
-        for write, view in self._block_writers:
-            write(view)
-
-    def _reward_info(self, contributions: np.ndarray) -> dict[str, Any]:
-        info: dict[str, Any] = dict(zip(self._contribution_keys, contributions.tolist()))
-        info.update(zip(self._term_keys, self._reward_values.tolist()))
-        return info
+        self._observation_buffer.write()
 
     def _instability_warning_count(self) -> int:
         counts = self._warning_counts
@@ -456,8 +385,8 @@ class MuscleEnv(gymnasium.Env):
         self._after_physics()
         self._write_observation()
         np.nan_to_num(self._observation, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
-        self._reward_values[:] = 0.0
-        info = self._reward_info(self._reward_values)
+        self._reward.clear()
+        info = self._reward.info()
         info["sim_unstable"] = True
         # The task's own entries, of the restored (last finite) state, so that every step's
         # info has the same keys.
@@ -469,4 +398,4 @@ class MuscleEnv(gymnasium.Env):
 
     def reward_table(self) -> list[tuple[str, float, str]]:
         """Rows (term, signed weight, description) for documentation."""
-        return [(t.name, t.sign * self.reward_weights[t.name], t.description) for t in self.reward_terms]
+        return self._reward.table()

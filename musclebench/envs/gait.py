@@ -13,7 +13,8 @@ import mujoco
 import numpy as np
 
 from musclebench import assets
-from musclebench.envs.base import MuscleEnv, ObservationBlock, RewardTerm
+from musclebench.envs.base import MuscleEnv, ObservationBlock
+from musclebench.envs.rewards import RewardTerm, done_term
 from musclebench.models import ground, ms_human
 
 GAIT_FILE = "walking_gait.npz"
@@ -163,19 +164,15 @@ class GaitEnv(MuscleEnv):
     """
 
     reward_terms = (
-        RewardTerm("velocity", +1.0, "COM velocity tracking, forward (to the gait's speed) and lateral"),
-        RewardTerm("position", -1.0, "distance of the joint positions to the reference"),
-        RewardTerm("alive", +1.0, "1 while the body has not fallen"),
-        RewardTerm("done", -1.0, "1 when the episode terminates (fall or turn)"),
+        RewardTerm("velocity", +1.0, 0.005, "COM velocity tracking, forward (to the gait's speed) and lateral"),
+        RewardTerm("position", -1.0, 1.0, "distance of the joint positions to the reference"),
+        RewardTerm("alive", +1.0, 1.0, "1 while the body has not fallen"),
+        done_term(10.0),
     )
 
     def __init__(
         self,
         *,
-        velocity_weight: float = 0.005,
-        position_weight: float = 1.0,
-        alive_weight: float = 1.0,
-        done_weight: float = 10.0,
         target_forward_velocity: float | None = None,
         target_lateral_velocity: float = 0.0,
         min_pelvis_height: float = 0.6,
@@ -185,11 +182,10 @@ class GaitEnv(MuscleEnv):
         reset_noise_scale: float = 0.0,
         ground_clearance: float = 0.002,
         motion_file: str | os.PathLike[str] | None = None,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera_name: str | None = None,
+        **options,
     ):
+        """``options``: the reward weights ``<term>_weight`` (defaults: ``reward_terms``) and the
+        render options of :class:`~musclebench.envs.base.MuscleEnv`."""
         if reset_noise_scale < 0:
             raise ValueError(f"reset_noise_scale must be non-negative, got {reset_noise_scale}")
         model = ms_human.build_fullbody()
@@ -207,19 +203,7 @@ class GaitEnv(MuscleEnv):
         self.reset_noise_scale = reset_noise_scale
         self.ground_clearance = ground_clearance
         self._bind(model)
-        super().__init__(
-            model,
-            reward_weights={
-                "velocity": velocity_weight,
-                "position": position_weight,
-                "alive": alive_weight,
-                "done": done_weight,
-            },
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera_name=camera_name,
-        )
+        super().__init__(model, **options)
 
     def _bind(self, model: mujoco.MjModel) -> None:
         self._pelvis_id = model.body("pelvis").id
@@ -251,14 +235,15 @@ class GaitEnv(MuscleEnv):
         self._com_velocity[1] = linvel[1]
 
     # ------------------------------------------------------------------ reward, termination
-    def _compute_reward_terms(self, values: np.ndarray) -> None:
+    def _write_reward_terms(self, write) -> None:
         forward_error = self._com_velocity[0] - self.target_velocity[0]
         lateral_error = self._com_velocity[1] - self.target_velocity[1]
-        values[0] = math.exp(-forward_error * forward_error) + math.exp(-lateral_error * lateral_error)
         error = np.subtract(self.data.qpos, self._reference_qpos, out=self._position_error)
-        values[1] = math.sqrt(error @ error)
-        values[2] = 0.0 if self._terminated else 1.0
-        values[3] = float(self._terminated)
+        write(
+            velocity=math.exp(-forward_error * forward_error) + math.exp(-lateral_error * lateral_error),
+            position=math.sqrt(error @ error),
+            alive=0.0 if self._terminated else 1.0,
+        )
 
     def _heading_deviation(self) -> float:
         """Lateral (world y) component of the pelvis's forward axis: sine of its yaw from +x."""

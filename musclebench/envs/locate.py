@@ -6,11 +6,16 @@ import math
 import mujoco
 import numpy as np
 
-from musclebench.envs.base import MuscleEnv, ObservationBlock, RewardTerm
+from musclebench.envs.base import MuscleEnv, ObservationBlock
+from musclebench.envs.rewards import RewardTerm, action_regularization_term, done_term
 from musclebench.models import ms_human
 
 OBJECT_BODY = "waterbottle"
 PALM_SITE = "palm_site"
+
+POSITION_WEIGHT = 50.0
+ORIENTATION_WEIGHT = 5.0
+"""The paper's weights of the two factors R_p and R_o; their product weighs the product term."""
 
 
 def _wrap_angle(angle: np.ndarray) -> np.ndarray:
@@ -101,31 +106,37 @@ class LocateEnv(MuscleEnv):
     """
 
     reward_terms = (
-        RewardTerm("position_orientation", +1.0, "R_p x R_o: bottle at the target position and tilt"),
-        RewardTerm("reach", +1.0, "palm close to the bottle"),
-        RewardTerm("action_regularization", -1.0, "norm of the muscle activations / n_muscles"),
-        RewardTerm("done", -1.0, "1 when the bottle falls off the table"),
+        RewardTerm(
+            "position_orientation", +1.0, POSITION_WEIGHT * ORIENTATION_WEIGHT,
+            "R_p x R_o: bottle at the target position and tilt",
+        ),
+        RewardTerm("reach", +1.0, 10.0, "palm close to the bottle"),
+        action_regularization_term(1.0),
+        done_term(0.0, "the bottle falls off the table"),
     )
 
     def __init__(
         self,
         *,
-        position_weight: float = 50.0,
-        orientation_weight: float = 5.0,
-        reach_weight: float = 10.0,
-        action_regularization_weight: float = 1.0,
-        done_weight: float = 0.0,
+        position_weight: float = POSITION_WEIGHT,
+        orientation_weight: float = ORIENTATION_WEIGHT,
         target_position_low: tuple[float, float, float] = (-0.1, -0.2, 0.1),
         target_position_high: tuple[float, float, float] = (0.1, 0.2, 0.3),
         target_orientation_low: tuple[float, float] = (-0.4, -0.4),
         target_orientation_high: tuple[float, float] = (0.4, 0.4),
         min_object_height: float = 0.8,
         reset_noise_scale: float = 0.0,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera_name: str | None = None,
+        **options,
     ):
+        """``options``: the reward weights ``reach_weight``, ``action_regularization_weight`` and
+        ``done_weight`` (defaults: ``reward_terms``) and the render options of
+        :class:`~musclebench.envs.base.MuscleEnv`. The product term's weight is
+        ``position_weight * orientation_weight``, the paper's two weights."""
+        if "position_orientation_weight" in options:
+            raise TypeError(
+                "LocateEnv(): the product term's weight is position_weight * orientation_weight; "
+                "pass those two instead of position_orientation_weight"
+            )
         self.target_position_low = np.array(target_position_low, dtype=float)
         self.target_position_high = np.array(target_position_high, dtype=float)
         self.target_orientation_low = np.array(target_orientation_low, dtype=float)
@@ -147,19 +158,14 @@ class LocateEnv(MuscleEnv):
 
         model = ms_human.build_arm()
         self._bind(model)
-        super().__init__(
-            model,
-            reward_weights={
-                "position_orientation": self.position_weight * self.orientation_weight,
-                "reach": reach_weight,
-                "action_regularization": action_regularization_weight,
-                "done": done_weight,
-            },
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera_name=camera_name,
-        )
+        super().__init__(model, position_orientation_weight=self.position_weight * self.orientation_weight, **options)
+
+    @classmethod
+    def weight_keywords(cls) -> dict[str, float]:
+        """The weights a user passes; the product term's comes from position_weight and orientation_weight."""
+        keywords = super().weight_keywords()
+        del keywords["position_orientation_weight"]
+        return keywords
 
     def _bind(self, model: mujoco.MjModel) -> None:
         self._object_id = model.body(OBJECT_BODY).id
@@ -228,12 +234,8 @@ class LocateEnv(MuscleEnv):
         self._reach = math.exp(-10.0 * math.sqrt(reach @ reach))
 
     # ------------------------------------------------------------------ reward, termination
-    def _compute_reward_terms(self, values: np.ndarray) -> None:
-        act = self.data.act
-        values[0] = self._position_factor * self._orientation_factor
-        values[1] = self._reach
-        values[2] = math.sqrt(act @ act) / self.n_muscles
-        values[3] = float(self._terminated)
+    def _write_reward_terms(self, write) -> None:
+        write(position_orientation=self._position_factor * self._orientation_factor, reach=self._reach)
 
     def _is_terminated(self) -> bool:
         return bool(self._object_position[2] < self.min_object_height)

@@ -20,24 +20,28 @@ they produce the same observations, rewards and terminations, bit for bit.
 from __future__ import annotations
 
 import collections
+import dataclasses
 from collections.abc import Mapping
 from typing import Any
 
-import mujoco
 import numpy as np
-from dm_control import mujoco as dm_mujoco
-from dm_control.mujoco import wrapper
 from dm_control.rl import control
 from dm_control.suite import base as suite_base
 from dm_env import specs
 
-from musclebench.envs.base import CONTROL_DT, MuscleEnv, ObservationBlock, ObservationLayout, RewardTerm, normalize_action
+from musclebench.envs.actions import normalize_action, validate_action
+from musclebench.envs.base import CONTROL_DT, MuscleEnv
+from musclebench.envs.observation import ObservationBlock, ObservationBuffer, ObservationLayout
+from musclebench.envs.ostrich_physics import OstrichPhysics
+from musclebench.envs.rewards import RewardSum, RewardTerm, weights_from_keywords
 from musclebench.models import ostrich as ostrich_model
+
+__all__ = ["EPISODE_STEPS", "REWARD_TERMS", "OstrichPhysics", "OstrichRun", "OstrichRunEnv", "RunConditions", "load"]
 
 EPISODE_STEPS = 1000
 TIME_LIMIT = EPISODE_STEPS * CONTROL_DT  # seconds; dm_control counts episodes in time
 
-REWARD_TERMS = (RewardTerm("velocity", +1.0, "centre-of-mass velocity along world x (m/s)"),)
+REWARD_TERMS = (RewardTerm("velocity", +1.0, 1.0, "centre-of-mass velocity along world x (m/s)"),)
 
 # Upstream observes these with clipping at ±100 (OstrichRL run.py); activations are in [0, 1]
 # and lengths are small, so only velocities and scaled forces can reach the clip.
@@ -45,119 +49,47 @@ _CLIP = 100.0
 _FORCE_SCALE = 1e-3
 
 
+@dataclasses.dataclass(frozen=True)
+class RunConditions:
+    """When a run ends by a fall, and how it starts (Table A.2; OstrichRL's reset).
+
+    The episode ends when the head is below ``min_head_height`` (m), the pelvis below
+    ``min_pelvis_height`` (m), or the torso angle (root pitch) outside ``torso_angle_range``
+    (rad). At reset each joint is drawn uniformly in ``reset_range_scale`` x its range.
+    """
+
+    min_head_height: float = 0.9
+    min_pelvis_height: float = 0.6
+    torso_angle_range: tuple[float, float] = (-0.8, 0.8)
+    reset_range_scale: float = 0.2
+
+    def __post_init__(self):
+        low, high = (float(v) for v in self.torso_angle_range)
+        if not low < high:
+            raise ValueError(f"torso_angle_range must be (low, high) with low < high, got {self.torso_angle_range}")
+        if not 0.0 <= self.reset_range_scale <= 1.0:
+            raise ValueError(
+                f"reset_range_scale must be in [0, 1] (a fraction of each joint range), got {self.reset_range_scale}"
+            )
+        for name, value in (
+            ("min_head_height", float(self.min_head_height)),
+            ("min_pelvis_height", float(self.min_pelvis_height)),
+            ("torso_angle_range", (low, high)),
+            ("reset_range_scale", float(self.reset_range_scale)),
+        ):
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def take_from(cls, options: dict[str, Any]) -> RunConditions:
+        """The conditions among ``options`` (removed from it); defaults for the others."""
+        names = [field.name for field in dataclasses.fields(cls)]
+        return cls(**{name: options.pop(name) for name in names if name in options})
+
+
 def _clip_into(values: np.ndarray, bound: float, out: np.ndarray) -> None:
     """``out[:] = clip(values, -bound, bound)``; two ufuncs cost a fraction of ``np.clip``'s wrapper."""
     np.maximum(values, -bound, out=out, casting="same_kind")
     np.minimum(out, bound, out=out)
-
-
-class OstrichPhysics(dm_mujoco.Physics):
-    """dm_control Physics of the ostrich, with the quantities of the run task by name.
-
-    Build it from a model with :meth:`from_mujoco_model`, or around an existing ``MjData`` with
-    :meth:`wrap` (what the Gymnasium env does: the physics then reads and writes that data).
-    Every accessor reads the current ``data``; position-dependent values (heights) are those of
-    MuJoCo's last kinematics pass, as everywhere in MuJoCo after ``mj_step``.
-    """
-
-    HEAD_BODY = "head"
-    PELVIS_GEOM = "pelvis"
-    FEET_BODIES = ("r_pes", "l_pes")
-    TORSO_ANGLE_JOINT = "root_rot_y"  # pitch of the root: the torso's forward/backward tilt
-    ROOT_X_JOINT = "root_x"
-    ROOT_JOINTS = ("root_x", "root_y", "root_z", "root_rot_x", "root_rot_y", "root_rot_z")
-
-    @classmethod
-    def from_mujoco_model(cls, model: mujoco.MjModel) -> OstrichPhysics:
-        return cls.wrap(mujoco.MjData(model))
-
-    @classmethod
-    def wrap(cls, data: mujoco.MjData) -> OstrichPhysics:
-        """A physics that shares ``data`` (and its model) instead of copying it."""
-        return cls(wrapper.MjData(data))
-
-    def _reload_from_data(self, data):
-        super()._reload_from_data(data)
-        self._bind()
-
-    def after_reset(self):
-        # dm_control's default recomputes with actuation disabled, which would report zero
-        # muscle force at reset; the passive force of a stretched muscle is real, and the
-        # Gymnasium path (plain mj_forward) reports it, so do the same here.
-        self.forward()
-
-    def _bind(self) -> None:
-        """Resolve names to indices and keep views of the data arrays, once."""
-        model, data = self.model.ptr, self.data.ptr
-        if not np.all(model.actuator_dyntype == mujoco.mjtDyn.mjDYN_MUSCLE) or model.na != model.nu:
-            raise ValueError("OstrichPhysics: every actuator of the ostrich must be a muscle with one activation")
-        root_joints = [model.joint(name).id for name in self.ROOT_JOINTS]
-        if [int(model.jnt_qposadr[j]) for j in root_joints] != list(range(6)) or model.nq != model.nv:
-            raise ValueError("OstrichPhysics: the model's first six coordinates must be the root's slides and hinges")
-        self._head_id = model.body(self.HEAD_BODY).id
-        self._pelvis_geom_id = model.geom(self.PELVIS_GEOM).id
-        self._feet_ids = np.array([model.body(name).id for name in self.FEET_BODIES])
-        self._torso_angle_adr = int(model.jnt_qposadr[model.joint(self.TORSO_ANGLE_JOINT).id])
-        self._root_x_adr = int(model.jnt_qposadr[model.joint(self.ROOT_X_JOINT).id])
-        sensor = model.sensor(ostrich_model.COM_VELOCITY_SENSOR)
-        adr = int(sensor.adr[0])
-        self._xpos, self._geom_xpos = data.xpos, data.geom_xpos
-        self._qpos, self._qvel, self._act = data.qpos, data.qvel, data.act
-        self._com_velocity = data.sensordata[adr : adr + 3]
-        self._muscle_force = data.actuator_force
-        self._muscle_length = data.actuator_length
-        self._muscle_velocity = data.actuator_velocity
-        self.n_muscles = int(model.nu)
-        # Hinge joints after the root, with their ranges, for the reset pose.
-        self.joint_qpos = np.arange(6, model.nq)
-        self.joint_ranges = model.jnt_range[6:].copy()
-
-    # ------------------------------------------------------------------ named quantities
-    def head_height(self) -> float:
-        """Height of the ``head`` body's frame above the floor (m)."""
-        return float(self._xpos[self._head_id, 2])
-
-    def pelvis_height(self) -> float:
-        """Height of the ``pelvis`` geom's centre (m)."""
-        return float(self._geom_xpos[self._pelvis_geom_id, 2])
-
-    def feet_heights(self, out: np.ndarray | None = None) -> np.ndarray:
-        """Heights of the right and left foot (``r_pes``, ``l_pes`` bodies) (m)."""
-        out = np.empty(2) if out is None else out
-        out[0] = self._xpos[self._feet_ids[0], 2]
-        out[1] = self._xpos[self._feet_ids[1], 2]
-        return out
-
-    def torso_angle(self) -> float:
-        """Pitch of the root (``root_rot_y``, rad): positive tilts the head down."""
-        return float(self._qpos[self._torso_angle_adr])
-
-    def center_of_mass_velocity(self) -> np.ndarray:
-        """Linear velocity of the whole body's centre of mass, world frame (m/s); a view."""
-        return self._com_velocity
-
-    def horizontal_velocity(self) -> float:
-        """Centre-of-mass velocity along world x (m/s): the rewarded quantity."""
-        return float(self._com_velocity[0])
-
-    def joint_positions(self) -> np.ndarray:
-        """qpos without the root's x position (its value is arbitrary in a run); a view."""
-        return self._qpos[self._root_x_adr + 1 :]
-
-    def joint_velocities(self) -> np.ndarray:
-        return self._qvel
-
-    def muscle_activations(self) -> np.ndarray:
-        return self._act
-
-    def muscle_forces(self) -> np.ndarray:
-        return self._muscle_force
-
-    def muscle_lengths(self) -> np.ndarray:
-        return self._muscle_length
-
-    def muscle_velocities(self) -> np.ndarray:
-        return self._muscle_velocity
 
 
 class OstrichRun(suite_base.Task):
@@ -174,33 +106,22 @@ class OstrichRun(suite_base.Task):
     def __init__(
         self,
         *,
-        velocity_weight: float = 1.0,
-        min_head_height: float = 0.9,
-        min_pelvis_height: float = 0.6,
-        torso_angle_range: tuple[float, float] = (-0.8, 0.8),
-        reset_range_scale: float = 0.2,
         termination_discount: float = 0.0,
         normalize_actions: bool = True,
         random: Any = None,
+        **options: Any,
     ):
-        low, high = (float(v) for v in torso_angle_range)
-        if not low < high:
-            raise ValueError(f"torso_angle_range must be (low, high) with low < high, got {torso_angle_range}")
-        if not 0.0 <= reset_range_scale <= 1.0:
-            raise ValueError(f"reset_range_scale must be in [0, 1] (a fraction of each joint range), got {reset_range_scale}")
+        """``options``: the :class:`RunConditions` and the reward weight ``velocity_weight``
+        (default: ``REWARD_TERMS``)."""
+        self.conditions = RunConditions.take_from(options)
         if not 0.0 <= termination_discount <= 1.0:
             raise ValueError(f"termination_discount must be in [0, 1], got {termination_discount}")
         super().__init__(random=random)
-        self.velocity_weight = float(velocity_weight)
-        self.min_head_height = float(min_head_height)
-        self.min_pelvis_height = float(min_pelvis_height)
-        self.torso_angle_range = (low, high)
-        self.reset_range_scale = float(reset_range_scale)
         self.termination_discount = float(termination_discount)
         self.normalize_actions = bool(normalize_actions)
-        self._signed_weights = np.array([REWARD_TERMS[0].sign * self.velocity_weight])
-        self._reward_values = np.zeros(len(REWARD_TERMS))
+        self._reward = RewardSum(REWARD_TERMS, weights_from_keywords(REWARD_TERMS, options, "OstrichRun"), "OstrichRun")
         self._bound_physics: OstrichPhysics | None = None
+        self._observations: ObservationBuffer | None = None
 
     # ------------------------------------------------------------------ shared logic
     def observation_blocks(self, physics: OstrichPhysics) -> list[ObservationBlock]:
@@ -253,18 +174,20 @@ class OstrichRun(suite_base.Task):
             ObservationBlock("horizontal_velocity", 1, horizontal_velocity, "centre-of-mass velocity along x (m/s)"),
         ]
 
-    def write_reward_terms(self, physics: OstrichPhysics, values: np.ndarray) -> None:
-        """Unweighted reward terms, in ``REWARD_TERMS`` order: ``[v_x of the COM]``."""
-        values[0] = physics.horizontal_velocity()
+    def write_reward_terms(self, physics: OstrichPhysics, write) -> None:
+        """Pass the unweighted reward terms to ``write`` by name: the COM's x velocity."""
+        write(velocity=physics.horizontal_velocity())
 
     def termination_reason(self, physics: OstrichPhysics) -> str | None:
         """Which fall condition holds (``"head_height"``, ``"pelvis_height"``, ``"torso_angle"``), or None."""
-        if physics.head_height() < self.min_head_height:
+        conditions = self.conditions
+        if physics.head_height() < conditions.min_head_height:
             return "head_height"
-        if physics.pelvis_height() < self.min_pelvis_height:
+        if physics.pelvis_height() < conditions.min_pelvis_height:
             return "pelvis_height"
         angle = physics.torso_angle()
-        if angle < self.torso_angle_range[0] or angle > self.torso_angle_range[1]:
+        low, high = conditions.torso_angle_range
+        if angle < low or angle > high:
             return "torso_angle"
         return None
 
@@ -277,7 +200,8 @@ class OstrichRun(suite_base.Task):
         qpos, qvel = physics.data.ptr.qpos, physics.data.ptr.qvel
         qpos[:6] = 0.0
         low, high = physics.joint_ranges[:, 0], physics.joint_ranges[:, 1]
-        qpos[physics.joint_qpos] = random.uniform(low * self.reset_range_scale, high * self.reset_range_scale)
+        scale = self.conditions.reset_range_scale
+        qpos[physics.joint_qpos] = random.uniform(low * scale, high * scale)
         qvel[:] = 0.0
 
     # ------------------------------------------------------------------ dm_control Task API
@@ -291,13 +215,7 @@ class OstrichRun(suite_base.Task):
         )
 
     def before_step(self, action, physics: OstrichPhysics) -> None:
-        action = np.asarray(action)
-        if action.shape != (physics.n_muscles,):
-            raise ValueError(
-                f"OstrichRun: action must have shape ({physics.n_muscles},) (one value per muscle), got {action.shape}"
-            )
-        if not np.issubdtype(action.dtype, np.number) or not np.isfinite(action).all():
-            raise ValueError("OstrichRun: action must be finite real numbers (got NaN, inf or a non-numeric dtype)")
+        action = validate_action(action, (physics.n_muscles,), "OstrichRun")
         ctrl = physics.data.ptr.ctrl
         if self.normalize_actions:
             normalize_action(action, out=ctrl)
@@ -312,14 +230,12 @@ class OstrichRun(suite_base.Task):
 
     def get_observation(self, physics: OstrichPhysics) -> collections.OrderedDict:
         layout = self._bind(physics)
-        for write, view in self._writers:
-            write(view)
+        vector = self._observations.write()
         # Copies: dm_control users keep TimeSteps, and the buffer is rewritten every step.
-        return collections.OrderedDict((name, self._buffer[sl].copy()) for name, sl in layout.slices.items())
+        return collections.OrderedDict((name, vector[sl].copy()) for name, sl in layout.slices.items())
 
     def get_reward(self, physics: OstrichPhysics) -> float:
-        self.write_reward_terms(physics, self._reward_values)
-        return float(self._signed_weights @ self._reward_values)
+        return self._reward.compute(self.write_reward_terms, physics)
 
     def get_termination(self, physics: OstrichPhysics) -> float | None:
         return None if self.termination_reason(physics) is None else self.termination_discount
@@ -327,11 +243,9 @@ class OstrichRun(suite_base.Task):
     def _bind(self, physics: OstrichPhysics) -> ObservationLayout:
         """Build (once per physics) the observation writers bound to that physics' arrays."""
         if physics is not self._bound_physics:
-            self._layout = ObservationLayout(self.observation_blocks(physics))
-            self._buffer = np.zeros(self._layout.size, dtype=np.float32)
-            self._writers = [(b.write, self._buffer[self._layout.slices[b.name]]) for b in self._layout.blocks]
+            self._observations = ObservationBuffer(self.observation_blocks(physics))
             self._bound_physics = physics
-        return self._layout
+        return self._observations.layout
 
 
 def load(
@@ -402,43 +316,27 @@ class OstrichRunEnv(MuscleEnv):
     reward_terms = REWARD_TERMS
     default_camera_config = {"distance": 5.0, "elevation": -10.0, "azimuth": 90.0, "lookat": np.array([0.0, 0.0, 1.0])}
 
-    def __init__(
-        self,
-        *,
-        velocity_weight: float = 1.0,
-        min_head_height: float = 0.9,
-        min_pelvis_height: float = 0.6,
-        torso_angle_range: tuple[float, float] = (-0.8, 0.8),
-        reset_range_scale: float = 0.2,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera_name: str | None = None,
-    ):
-        self.task = OstrichRun(
-            velocity_weight=velocity_weight,
-            min_head_height=min_head_height,
-            min_pelvis_height=min_pelvis_height,
-            torso_angle_range=torso_angle_range,
-            reset_range_scale=reset_range_scale,
-        )
+    def __init__(self, **options: Any):
+        """``options``: the :class:`RunConditions` (``min_head_height``, ``min_pelvis_height``,
+        ``torso_angle_range``, ``reset_range_scale``), the reward weight ``velocity_weight``
+        (default: ``REWARD_TERMS``) and the render options of :class:`~musclebench.envs.base.MuscleEnv`."""
+        conditions = RunConditions.take_from(options)
+        weights = {key: options[key] for key in self.weight_keywords() if key in options}
+        self.task = OstrichRun(**dataclasses.asdict(conditions), **weights)
         self.termination: str | None = None
-        super().__init__(
-            ostrich_model.build(),
-            reward_weights={"velocity": velocity_weight},
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera_name=camera_name,
-        )
+        super().__init__(ostrich_model.build(), **options)
+
+    @classmethod
+    def parameters(cls) -> dict[str, Any]:
+        return {**dataclasses.asdict(RunConditions()), **super().parameters()}
 
     def _observation_blocks(self) -> list[ObservationBlock]:
         # The base calls this once, right after creating self.data: the moment to wrap it.
         self.physics = OstrichPhysics.wrap(self.data)
         return self.task.observation_blocks(self.physics)
 
-    def _compute_reward_terms(self, values: np.ndarray) -> None:
-        self.task.write_reward_terms(self.physics, values)
+    def _write_reward_terms(self, write) -> None:
+        self.task.write_reward_terms(self.physics, write)
 
     def _is_terminated(self) -> bool:
         self.termination = self.task.termination_reason(self.physics)

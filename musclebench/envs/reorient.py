@@ -7,7 +7,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from musclebench.envs.base import MuscleEnv, ObservationBlock, RewardTerm
+from musclebench.envs.base import MuscleEnv, ObservationBlock
+from musclebench.envs.rewards import RewardTerm, action_regularization_term
 from musclebench.models import myohand
 
 _PLACEMENT_CLEARANCE = 2e-4  # m left between object and palm at reset
@@ -78,22 +79,17 @@ class ReorientEnv(MuscleEnv):
     """
 
     reward_terms = (
-        RewardTerm("position", -1.0, "distance of the object to its start position (m)"),
-        RewardTerm("orientation", +1.0, "cosine between object axis and target axis"),
-        RewardTerm("drop", -1.0, "1 when the object is farther than drop_threshold from its start"),
-        RewardTerm("action_regularization", -1.0, "norm of the muscle activations / n_muscles"),
-        RewardTerm("bonus", +1.0, "[c > 0.9][d < 0.075] + 5 [c > 0.95][d < 0.075]"),
+        RewardTerm("position", -1.0, 1.0, "distance of the object to its start position (m)"),
+        RewardTerm("orientation", +1.0, 1.0, "cosine between object axis and target axis"),
+        RewardTerm("drop", -1.0, 5.0, "1 when the object is farther than drop_threshold from its start"),
+        action_regularization_term(5.0),
+        RewardTerm("bonus", +1.0, 10.0, "[c > 0.9][d < 0.075] + 5 [c > 0.95][d < 0.075]"),
     )
     default_camera_config = {"distance": 0.6, "elevation": -35.0, "azimuth": 200.0}
 
     def __init__(
         self,
         *,
-        position_weight: float = 1.0,
-        orientation_weight: float = 1.0,
-        drop_weight: float = 5.0,
-        action_regularization_weight: float = 5.0,
-        bonus_weight: float = 10.0,
         drop_threshold: float = 0.075,
         bonus_position_threshold: float = 0.075,
         bonus_cosine_thresholds: tuple[float, float] = (0.9, 0.95),
@@ -101,11 +97,10 @@ class ReorientEnv(MuscleEnv):
         target_euler_low: tuple[float, float, float] = (-1.0, -0.8, 0.0),
         target_euler_high: tuple[float, float, float] = (1.0, 1.2, 0.0),
         muscle_force_scale: float = 1e-3,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera_name: str | None = None,
+        **options,
     ):
+        """``options``: the reward weights ``<term>_weight`` (defaults: ``reward_terms``) and the
+        render options of :class:`~musclebench.envs.base.MuscleEnv`."""
         if not drop_threshold > 0:
             raise ValueError(f"drop_threshold must be a positive distance in metres, got {drop_threshold}")
         low_cos, high_cos = bonus_cosine_thresholds
@@ -138,20 +133,7 @@ class ReorientEnv(MuscleEnv):
         self._distance = 0.0
         self._cosine = 0.0
         self._target_quat = np.zeros(4)
-        super().__init__(
-            scene.model,
-            reward_weights={
-                "position": position_weight,
-                "orientation": orientation_weight,
-                "drop": drop_weight,
-                "action_regularization": action_regularization_weight,
-                "bonus": bonus_weight,
-            },
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera_name=camera_name,
-        )
+        super().__init__(scene.model, **options)
 
     # ------------------------------------------------------------------ observation
     def _observation_blocks(self) -> list[ObservationBlock]:
@@ -211,15 +193,16 @@ class ReorientEnv(MuscleEnv):
         self._cosine = float(axis @ self._target_axis)
 
     # ------------------------------------------------------------------ reward, termination
-    def _compute_reward_terms(self, values: np.ndarray) -> None:
+    def _write_reward_terms(self, write) -> None:
         d, c = self._distance, self._cosine
-        values[0] = d
-        values[1] = c
-        values[2] = float(d > self.drop_threshold)
-        values[3] = np.linalg.norm(self.data.act) / self.n_muscles
         near = d < self.bonus_position_threshold
         low, high = self.bonus_cosine_thresholds
-        values[4] = float(near and c > low) + self.bonus_high_factor * float(near and c > high)
+        write(
+            position=d,
+            orientation=c,
+            drop=float(d > self.drop_threshold),
+            bonus=float(near and c > low) + self.bonus_high_factor * float(near and c > high),
+        )
 
     def _is_terminated(self) -> bool:
         return self._distance > self.drop_threshold

@@ -5,116 +5,18 @@ arguments (body, terrain, target velocity, weights), never by copies of code.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
-from collections.abc import Callable
 
 import mujoco
 import numpy as np
 
-from musclebench.envs.base import MuscleEnv, ObservationBlock, RewardTerm
+from musclebench.envs.base import MuscleEnv, ObservationBlock
+from musclebench.envs.rewards import RewardTerm, action_regularization_term, done_term
+from musclebench.envs.walk_bodies import BODIES, STANDING_CLEARANCE, WalkBody, satisfy_joint_couplings, standing_qpos
 from musclebench.models import ground
 from musclebench.models import terrain as terrain_module
 
-
-@dataclasses.dataclass(frozen=True)
-class WalkBody:
-    """What the walk task needs to know about a legged musculoskeletal model.
-
-    ``forward`` is the world direction the body faces at reset (unit vector in the ground
-    plane); the lateral direction is ``forward`` turned 90 degrees to the left.
-    ``qpos_observation_start`` is the first joint coordinate observed (2 skips the root's
-    horizontal position). ``root_height_qpos`` is the qpos index of the root's vertical
-    position, used to stand the body on the ground at reset.
-    """
-
-    build: Callable[[str], mujoco.MjModel]
-    root_body: str
-    pelvis_body: str
-    torso_body: str
-    feet_bodies: tuple[str, str]  # (left, right)
-    hip_flexion_joints: tuple[str, str]  # (left, right)
-    hip_regularized_joints: tuple[str, ...]  # adduction and rotation, both legs
-    forward: tuple[float, float]
-    qpos_observation_start: int
-    root_height_qpos: int
-
-
-def _build_myolegs(terrain: str) -> mujoco.MjModel:
-    from musclebench.models import myolegs
-
-    return myolegs.build(terrain)
-
-
-def _build_legs(terrain: str) -> mujoco.MjModel:
-    from musclebench.models import ms_human
-
-    return ms_human.build_legs(terrain)
-
-
-BODIES: dict[str, WalkBody] = {
-    "myolegs": WalkBody(
-        build=_build_myolegs,
-        root_body="Full Body",
-        pelvis_body="pelvis",
-        torso_body="torso",
-        feet_bodies=("talus_l", "talus_r"),
-        hip_flexion_joints=("hip_flexion_l", "hip_flexion_r"),
-        hip_regularized_joints=("hip_adduction_l", "hip_adduction_r", "hip_rotation_l", "hip_rotation_r"),
-        forward=(0.0, -1.0),
-        qpos_observation_start=2,
-        root_height_qpos=2,
-    ),
-    # MS-Human-700 Legs: the root is three slide joints (pelvis_tz, _ty, _tx: world -y, +z, +x)
-    # and three hinges; the body faces +x. All 36 coordinates are observed (36 + 36 + 16 + 400
-    # = 488, Table A.1). No joint links the pelvis to the sternum: the sternum stands for the rigid torso.
-    "legs": WalkBody(
-        build=_build_legs,
-        root_body="pelvis",
-        pelvis_body="pelvis",
-        torso_body="sternum",
-        feet_bodies=("talus_l", "talus_r"),
-        hip_flexion_joints=("hip_flexion_l", "hip_flexion_r"),
-        hip_regularized_joints=("hip_adduction_l", "hip_adduction_r", "hip_rotation_l", "hip_rotation_r"),
-        forward=(1.0, 0.0),
-        qpos_observation_start=0,
-        root_height_qpos=1,
-    ),
-}
-
-
-def satisfy_joint_couplings(model: mujoco.MjModel, qpos: np.ndarray) -> None:
-    """Set every joint driven by a joint equality to the value its polynomial prescribes.
-
-    MuJoCo's joint equality reads ``q1 - q1_0 = c0 + c1 (q2 - q2_0) + ... + c4 (q2 - q2_0)^4``
-    (``_0``: the ``qpos0`` values). The knees of MyoLegs and MS-Human-700 have couplings with a
-    non-zero ``c0``, so ``qpos0`` itself violates them by centimetres; starting from it would
-    make the constraint solver snap the knees on the first step.
-    """
-    for e in range(model.neq):
-        if model.eq_type[e] != mujoco.mjtEq.mjEQ_JOINT or not model.eq_active0[e]:
-            continue
-        driven = model.jnt_qposadr[model.eq_obj1id[e]]
-        coefficients = model.eq_data[e, :5]
-        if model.eq_obj2id[e] < 0:
-            qpos[driven] = model.qpos0[driven] + coefficients[0]
-            continue
-        driver = model.jnt_qposadr[model.eq_obj2id[e]]
-        x = qpos[driver] - model.qpos0[driver]
-        qpos[driven] = model.qpos0[driven] + sum(c * x**k for k, c in enumerate(coefficients))
-
-
-STANDING_CLEARANCE = 0.002
-"""Height (m) of the lowest point of the body above the ground in the standing pose at reset."""
-
-
-def standing_qpos(model: mujoco.MjModel, root_height_qpos: int, clearance: float = STANDING_CLEARANCE) -> np.ndarray:
-    """``qpos0`` with its joint couplings satisfied and the root lowered or raised until the
-    lowest foot touches the floor plane."""
-    qpos = model.qpos0.copy()
-    satisfy_joint_couplings(model, qpos)
-    qpos[root_height_qpos] += ground.height_to_touch_floor(model, qpos, root_height_qpos, clearance)
-    return qpos
+__all__ = ["BODIES", "STANDING_CLEARANCE", "WalkBody", "WalkEnv", "satisfy_joint_couplings", "standing_qpos"]
 
 
 class WalkEnv(MuscleEnv):
@@ -171,12 +73,12 @@ class WalkEnv(MuscleEnv):
     """
 
     reward_terms = (
-        RewardTerm("velocity", +1.0, "COM velocity tracking, forward and lateral"),
-        RewardTerm("cyclic_hip", -1.0, "distance of the hip flexions to the cyclic reference"),
-        RewardTerm("reference_rotation", +1.0, "root orientation kept at its reset value"),
-        RewardTerm("joint_angle", +1.0, "hip adduction and rotation kept near zero"),
-        RewardTerm("action_regularization", -1.0, "norm of the muscle activations / n_muscles"),
-        RewardTerm("done", -1.0, "1 when the episode terminates (fall or turn)"),
+        RewardTerm("velocity", +1.0, 5.0, "COM velocity tracking, forward and lateral"),
+        RewardTerm("cyclic_hip", -1.0, 10.0, "distance of the hip flexions to the cyclic reference"),
+        RewardTerm("reference_rotation", +1.0, 10.0, "root orientation kept at its reset value"),
+        RewardTerm("joint_angle", +1.0, 5.0, "hip adduction and rotation kept near zero"),
+        action_regularization_term(1.0),
+        done_term(100.0),
     )
 
     def __init__(
@@ -186,12 +88,6 @@ class WalkEnv(MuscleEnv):
         *,
         target_forward_velocity: float = 1.2,
         target_lateral_velocity: float = 0.0,
-        velocity_weight: float = 5.0,
-        cyclic_hip_weight: float = 10.0,
-        reference_rotation_weight: float = 10.0,
-        joint_angle_weight: float = 5.0,
-        action_regularization_weight: float = 1.0,
-        done_weight: float = 100.0,
         min_height: float = 0.8,
         min_height_above_feet: float = 0.61,
         max_rotation: float = 0.8,
@@ -202,11 +98,10 @@ class WalkEnv(MuscleEnv):
         initial_forward_velocity: float = 0.0,
         hill_height: float = 0.63,
         rough_range: tuple[float, float] = (-0.02, 0.06),
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera_name: str | None = None,
+        **options,
     ):
+        """``options``: the reward weights ``<term>_weight`` (defaults: ``reward_terms``) and the
+        render options of :class:`~musclebench.envs.base.MuscleEnv`."""
         if body not in BODIES:
             raise ValueError(f"unknown walking body {body!r}; choose one of {sorted(BODIES)}")
         if terrain not in terrain_module.TERRAINS:
@@ -239,21 +134,7 @@ class WalkEnv(MuscleEnv):
             "elevation": -15.0,
             "azimuth": float(np.degrees(np.arctan2(self._forward[1], self._forward[0]))) + 90.0,
         }
-        super().__init__(
-            model,
-            reward_weights={
-                "velocity": velocity_weight,
-                "cyclic_hip": cyclic_hip_weight,
-                "reference_rotation": reference_rotation_weight,
-                "joint_angle": joint_angle_weight,
-                "action_regularization": action_regularization_weight,
-                "done": done_weight,
-            },
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera_name=camera_name,
-        )
+        super().__init__(model, **options)
         self._heights = (
             terrain_module.hilly_profile(hill_height) if terrain == "hilly" else np.zeros((terrain_module.HFIELD_ROWS, terrain_module.HFIELD_COLS))
         )
@@ -350,29 +231,29 @@ class WalkEnv(MuscleEnv):
         self._com_height = float(self.data.subtree_com[self._root_id, 2])
 
     # ------------------------------------------------------------------ reward, termination
-    def _compute_reward_terms(self, values: np.ndarray) -> None:
+    def _write_reward_terms(self, write) -> None:
         # Scalar math on a handful of numbers: numpy's per-call overhead would dominate here.
         data = self.data
         forward_error = self.target_velocity[0] - self._com_velocity[0]
         lateral_error = self.target_velocity[1] - self._com_velocity[1]
         if self.velocity_kernel == "gaussian":
-            values[0] = math.exp(-forward_error * forward_error) + math.exp(-lateral_error * lateral_error)
+            velocity = math.exp(-forward_error * forward_error) + math.exp(-lateral_error * lateral_error)
         else:
-            values[0] = math.exp(-math.sqrt(abs(forward_error))) + math.exp(-math.sqrt(abs(lateral_error)))
+            velocity = math.exp(-math.sqrt(abs(forward_error))) + math.exp(-math.sqrt(abs(lateral_error)))
         qpos = data.qpos
         angle = 2.0 * math.pi * self._phase()
         hip_left, hip_right = (qpos[i] for i in self._hip_flexion_qpos)
-        values[1] = math.hypot(
-            self.hip_amplitude * math.cos(angle + math.pi) - hip_left,
-            self.hip_amplitude * math.cos(angle) - hip_right,
-        )
         quat_error = data.xquat[self._root_id] - self._root_quat0
-        values[2] = math.exp(-5.0 * math.sqrt(quat_error @ quat_error))
         a, b, c, d = self._hip_regularized_qpos
-        values[3] = math.exp(-1.25 * (abs(qpos[a]) + abs(qpos[b]) + abs(qpos[c]) + abs(qpos[d])))  # -5 x mean of 4
-        act = data.act
-        values[4] = math.sqrt(act @ act) / self.n_muscles
-        values[5] = float(self._terminated)
+        write(
+            velocity=velocity,
+            cyclic_hip=math.hypot(
+                self.hip_amplitude * math.cos(angle + math.pi) - hip_left,
+                self.hip_amplitude * math.cos(angle) - hip_right,
+            ),
+            reference_rotation=math.exp(-5.0 * math.sqrt(quat_error @ quat_error)),
+            joint_angle=math.exp(-1.25 * (abs(qpos[a]) + abs(qpos[b]) + abs(qpos[c]) + abs(qpos[d]))),  # -5 x mean of 4
+        )
 
     def _heading_deviation(self) -> float:
         """|heading · lateral|: sine of the yaw away from the reset heading."""
