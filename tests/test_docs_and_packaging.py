@@ -1,4 +1,4 @@
-"""Env cards follow the registry, rendering works offscreen, and a wheel carries assets/."""
+"""Env cards follow the registry, rendering works offscreen, and a wheel carries assets/ and the groupings."""
 from __future__ import annotations
 
 import posixpath
@@ -63,8 +63,11 @@ def test_wheel_carries_the_assets_folder(tmp_path):
     names = set(zipfile.ZipFile(wheel).namelist())
     shipped = {f"musclebench_assets/{p.relative_to(REPO / 'assets').as_posix()}" for p in (REPO / "assets").rglob("*.json")}
     assert shipped, "assets/ holds no data files"
+    groupings = {p.relative_to(REPO).as_posix() for p in (REPO / "synergy" / "groupings").glob("*.json")}
+    assert groupings, "synergy/groupings/ holds no groupings"
+    shipped |= groupings
     assert shipped <= names, f"missing from the wheel: {sorted(shipped - names)}"
-    assert "musclebench/envs/base.py" in names and "agents/__init__.py" in names
+    assert "musclebench/envs/base.py" in names and "agents/__init__.py" in names and "synergy/grouping.py" in names
 
 
 def test_quoted_analysis_summaries_match_the_files_analyze_wrote():
