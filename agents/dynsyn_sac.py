@@ -18,6 +18,7 @@ from typing import Any
 
 from agents.base import Agent, _CallEveryStep
 from agents.dynsyn.policy import DynSynPolicy, validate_groups
+from synergy import Grouping, load_default
 
 
 def weight_bound(step: int, start: float, rate: float, scale: float) -> float:
@@ -37,23 +38,15 @@ def resolve_groups(config: dict[str, Any], env_id: str) -> list[list[int]]:
         return _groups_from_file(Path(groups), env_id)
     if groups is not None:
         return groups
-    try:
-        from agents.dynsyn.representation import load_default
-    except ImportError as error:
-        raise FileNotFoundError(
-            f"DynSyn on {env_id}: no explicit 'groups' in the config and agents.dynsyn.representation "
-            f"is not available ({error}); pass config_overrides={{'groups': [[...], ...]}}"
-        ) from error
     return load_default(env_id).groups
 
 
 def _groups_from_file(path: Path, env_id: str) -> list[list[int]]:
-    from agents.dynsyn.representation import Representation
     from musclebench import registry
 
     if not path.is_file():
         raise FileNotFoundError(f"DynSyn on {env_id}: the groups file {path} does not exist")
-    rep = Representation.from_json(path)
+    rep = Grouping.load(path)
     entry = registry.get(env_id)
     if rep.model != entry.model or len(rep.muscles) != entry.n_muscles:
         raise ValueError(

@@ -26,7 +26,10 @@ import warnings
 import mujoco
 import numpy as np
 
-from agents.dynsyn import representation
+from synergy.clustering import cluster
+from synergy.parameters import MODEL_DEFAULTS
+from synergy.rollout import plan_holds, rollout_muscle_lengths, simulation_from_env
+from synergy.similarity import distance_matrix, similarity_matrix
 
 warnings.filterwarnings("ignore", message="Attaching a spec with an empty prefix")
 
@@ -44,10 +47,10 @@ def bench_model(model_key: str, frames: int, repeats: int) -> dict:
     from musclebench import registry
 
     entry = next(e for e in registry.entries() if e.model == model_key and e.standard is None)
-    defaults = representation.MODEL_DEFAULTS[model_key]
-    sim = representation.simulation_from_env(entry.id, 0)
+    defaults = MODEL_DEFAULTS[model_key]
+    sim = simulation_from_env(entry.id, 0)
     model, data = sim.model, sim.data
-    plan = representation.plan_holds(sim, defaults.held_joints, defaults.lift)
+    plan = plan_holds(sim, defaults.held_joints, defaults.lift)
     start_state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION))
     mujoco.mj_getState(model, data, start_state, mujoco.mjtState.mjSTATE_INTEGRATION)
 
@@ -59,7 +62,7 @@ def bench_model(model_key: str, frames: int, repeats: int) -> dict:
 
     def run_rollout():
         restore()
-        lengths_holder["x"], _ = representation.rollout_muscle_lengths(
+        lengths_holder["x"], _ = rollout_muscle_lengths(
             sim, steps=frames, amplitude=defaults.amplitude, period=defaults.period, seed=0, plan=plan, excitation=0.0759
         )
 
@@ -91,10 +94,10 @@ def bench_model(model_key: str, frames: int, repeats: int) -> dict:
     # (their cost depends only on the array shape and the number of muscles).
     tiled = np.resize(lengths_holder["x"], (defaults.steps, sim.muscle_ids.size)).astype(np.float32)
     start = time.perf_counter()
-    similarity = representation.similarity_matrix(tiled)
+    similarity = similarity_matrix(tiled)
     similarity_seconds = time.perf_counter() - start
     start = time.perf_counter()
-    representation.cluster(representation.distance_matrix(similarity), defaults.groups)
+    cluster(distance_matrix(similarity), defaults.groups)
     cluster_seconds = time.perf_counter() - start
     per_frame = rollout / frames
     return {

@@ -1,14 +1,13 @@
-"""Command line of the DynSyn representation (``python -m synergy``, also ``python -m agents.dynsyn``).
+"""Command line of the DynSyn representation: ``python -m synergy``, the same as ``python -m agents.dynsyn``.
 
-    python -m synergy generate --env musclebench/LegsWalk-v0 [--groups K] [--steps N] [--seed S] --out FILE.json
-    python -m synergy analyze --env musclebench/MyoLegsWalk-v0 --out DIR [--steps N] [--seeds 10] [--workers 2]
+    PROG generate --env musclebench/LegsWalk-v0 [--groups K] [--steps N] [--seed S] --out FILE.json
+    PROG analyze --env musclebench/MyoLegsWalk-v0 --out DIR [--steps N] [--seeds 10] [--workers 2]
 """
 from __future__ import annotations
 
 import argparse
 import sys
 import time
-import warnings
 
 from synergy.similarity import SIMILARITIES
 
@@ -58,7 +57,7 @@ def _model_key(env_id: str) -> str:
 
 
 def parser(prog: str = PROG) -> argparse.ArgumentParser:
-    doc = __doc__.replace(PROG, prog)
+    doc = __doc__.replace("    PROG ", f"    {prog} ")
     top = argparse.ArgumentParser(prog=prog, description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = top.add_subparsers(dest="command", required=True)
 
@@ -95,11 +94,12 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None, prog: str = PROG) -> int:
     args = parser(prog).parse_args(argv)
-    # myo-sim's models repeat MuJoCo's harmless "empty prefix" warning on every compile.
-    warnings.filterwarnings("ignore", message="Attaching a spec with an empty prefix")
+    from musclebench.assets import AssetNotFoundError, quiet_spec_attach  # quiet: myo-sim's harmless warning
+
     try:
-        return args.func(args)
-    except (KeyError, ValueError, TypeError, FileNotFoundError) as error:
+        with quiet_spec_attach():
+            return args.func(args)
+    except (KeyError, ValueError, TypeError, FileNotFoundError, AssetNotFoundError) as error:
         message = error.args[0] if isinstance(error, KeyError) and error.args else error
         print(f"error: {message}", file=sys.stderr)
         return 2

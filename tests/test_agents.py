@@ -409,11 +409,11 @@ def test_replay_capacity_is_capped_at_the_run_length():
 
 
 def test_dynsyn_groups_from_a_generated_file(tmp_path):
-    from agents.dynsyn.representation import load_default
     from agents.dynsyn_sac import resolve_groups
+    from synergy import load_default
 
     shipped = load_default("musclebench/MyoLegsWalk-v0")
-    path = shipped.to_json(tmp_path / "myolegs.json")
+    path = shipped.save(tmp_path / "myolegs.json")
     assert resolve_groups({"groups": str(path)}, "musclebench/MyoLegsWalkHilly-v0") == shipped.groups
     assert resolve_groups({"groups": path}, "musclebench/MyoLegsWalk-v0") == shipped.groups
     with pytest.raises(ValueError, match="model 'myolegs'.*but the env uses model 'legs'"):

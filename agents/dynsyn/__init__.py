@@ -1,10 +1,8 @@
-"""DynSyn (paper, Section 4): the dynamical synergistic representation and the DynSyn agent.
+"""DynSyn (paper, Section 4): the DynSyn agent's actor.
 
-- :mod:`agents.dynsyn.representation`: Algorithm 1, the muscle grouping generated from a
-  model's dynamics (``python -m agents.dynsyn generate``).
-- :mod:`agents.dynsyn.analysis`: stability, convergence and cluster-count figures
-  (``python -m agents.dynsyn analyze``).
 - :mod:`agents.dynsyn.policy`: the actor with the group-action and weight heads.
+- ``python -m agents.dynsyn generate|analyze``: the representation's command line, which lives
+  with the representation in the torch-free package :mod:`synergy` (``python -m synergy``).
 
 Nothing is imported here so that each part loads only what it needs.
 """

@@ -1,101 +1,10 @@
-"""Command line of the DynSyn representation.
+"""``python -m agents.dynsyn generate|analyze ...``: the command the README documents.
 
-    python -m agents.dynsyn generate --env musclebench/LegsWalk-v0 [--groups K] [--steps N] [--seed S] --out FILE.json
-    python -m agents.dynsyn analyze --env musclebench/MyoLegsWalk-v0 --out DIR [--steps N] [--seeds 10] [--workers 2]
+The command line lives in :mod:`synergy.cli` (``python -m synergy`` is the same command).
 """
-from __future__ import annotations
-
-import argparse
 import sys
-import time
-import warnings
 
-# The keys of agents.dynsyn.representation.SIMILARITIES, without importing MuJoCo for --help.
-SIMILARITY_CHOICES = ("cosine", "pearson")
-
-
-def _generate(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
-    from agents.dynsyn import representation
-
-    model_key = _model_key(args.env)
-    steps = args.steps if args.steps is not None else representation.MODEL_DEFAULTS.get(model_key, representation.ModelDefaults(0, 0)).steps
-    start = time.perf_counter()
-    with tqdm(total=steps, unit="frame", desc=f"rollout {args.env}", disable=args.quiet, mininterval=1.0) as bar:
-        rep = representation.generate(
-            args.env, groups=args.groups, steps=args.steps, seed=args.seed, amplitude=args.amplitude,
-            period=args.period, restarts=args.restarts, action=args.action, similarity=args.similarity,
-            progress=bar.update,
-        )
-    path = rep.to_json(args.out)
-    print(
-        f"{rep.env}: {len(rep.muscles)} muscles in {rep.n_groups} groups (loss {rep.loss:.6g}), "
-        f"{rep.params['steps']} frames, {time.perf_counter() - start:.1f} s -> {path}"
-    )
-    return 0
-
-
-def _analyze(args: argparse.Namespace) -> int:
-    from agents.dynsyn import analysis
-
-    summary = analysis.analyze(
-        args.env, args.out, max_steps=args.steps, seeds=args.seeds, workers=args.workers, groups=args.groups,
-        k_max=args.k_max, criterion_restarts=args.criterion_restarts, similarity=args.similarity,
-        progress=not args.quiet,
-    )
-    print(analysis.summary_markdown(summary))
-    return 0
-
-
-def _model_key(env_id: str) -> str:
-    from musclebench import registry
-
-    return registry.get(env_id).model
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m agents.dynsyn", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = parser.add_subparsers(dest="command", required=True)
-
-    gen = sub.add_parser("generate", help="generate a muscle grouping (Algorithm 1) and write it as JSON")
-    gen.add_argument("--env", required=True, help="environment id, e.g. musclebench/MyoLegsWalk-v0")
-    gen.add_argument("--groups", type=int, default=None, help="number of groups N_g (default: Table A.3)")
-    gen.add_argument("--steps", type=int, default=None, help="rollout frames N_s (default 500000)")
-    gen.add_argument("--seed", type=int, default=0, help="seed of the rollout and of the k-medoids restarts (default 0)")
-    gen.add_argument("--amplitude", type=float, default=None, help="joint velocity amplitude A_c (default: Table A.3)")
-    gen.add_argument("--period", type=int, default=None, help="frames between velocity draws T (default 10)")
-    gen.add_argument("--restarts", type=int, default=20, help="k-medoids restarts (lowest loss kept)")
-    gen.add_argument("--action", type=float, default=0.0, help="policy action held on every muscle (default 0: excitation 0.0759)")
-    gen.add_argument("--similarity", choices=SIMILARITY_CHOICES, default="cosine",
-                     help="cosine: Equation 3 (default); pearson: lengths centred per segment first")
-    gen.add_argument("--out", required=True, help="output JSON file")
-    gen.add_argument("--quiet", action="store_true", help="no progress bar")
-    gen.set_defaults(func=_generate)
-
-    ana = sub.add_parser("analyze", help="stability, convergence, cluster-count and t-SNE figures")
-    ana.add_argument("--env", required=True, help="environment id, e.g. musclebench/MyoLegsWalk-v0")
-    ana.add_argument("--out", required=True, help="output folder for the PNG figures and summary")
-    ana.add_argument("--steps", type=int, default=102_400, help="largest sample size (rollout frames per seed)")
-    ana.add_argument("--seeds", type=int, default=10, help="independent rollouts, seeds 0..K-1 (default 10)")
-    ana.add_argument("--workers", type=int, default=2, help="processes (one seed each at a time)")
-    ana.add_argument("--groups", type=int, default=None, help="number of groups N_g (default: Table A.3)")
-    ana.add_argument("--k-max", type=int, default=None, help="largest K of the cluster-count criterion (default n_muscles - 1)")
-    ana.add_argument("--criterion-restarts", type=int, default=5, help="k-medoids restarts per K of the cluster-count criterion (default 5)")
-    ana.add_argument("--similarity", choices=SIMILARITY_CHOICES, default="cosine",
-                     help="cosine: Equation 3 (default); pearson: lengths centred per segment first")
-    ana.add_argument("--quiet", action="store_true", help="no progress bars")
-    ana.set_defaults(func=_analyze)
-
-    args = parser.parse_args(argv)
-    warnings.filterwarnings("ignore", message="Attaching a spec with an empty prefix")
-    try:
-        return args.func(args)
-    except (KeyError, ValueError, TypeError, FileNotFoundError) as error:
-        message = error.args[0] if isinstance(error, KeyError) and error.args else error
-        print(f"error: {message}", file=sys.stderr)
-        return 2
-
+from synergy.cli import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(prog="python -m agents.dynsyn"))

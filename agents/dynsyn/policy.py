@@ -31,24 +31,12 @@ from stable_baselines3.common.torch_layers import create_mlp
 from stable_baselines3.sac.policies import LOG_STD_MAX, LOG_STD_MIN, Actor, SACPolicy
 from torch import nn
 
+from synergy.grouping import group_of_muscle as muscle_groups, partition
+
 
 def validate_groups(groups, n_muscles: int) -> list[list[int]]:
     """Groups as sorted lists of ints, sorted by first member; raises ValueError unless a partition of range(n_muscles)."""
-    try:
-        cleaned = [sorted(int(m) for m in group) for group in groups]
-    except TypeError as error:
-        raise ValueError(f"groups must be a list of lists of muscle indices, got {groups!r}") from error
-    if any(len(group) == 0 for group in cleaned):
-        raise ValueError("groups must not be empty")
-    members = sorted(m for group in cleaned for m in group)
-    if members != list(range(n_muscles)):
-        missing = sorted(set(range(n_muscles)) - set(members))
-        extra = sorted(m for m in set(members) if not 0 <= m < n_muscles or members.count(m) > 1)
-        raise ValueError(
-            f"groups must be a partition of the {n_muscles} muscle indices 0..{n_muscles - 1}; "
-            f"missing {missing[:10]}, out of range or repeated {extra[:10]}"
-        )
-    return sorted(cleaned, key=lambda group: group[0])
+    return partition(groups, n_muscles)
 
 
 def expansion_indices(groups: list[list[int]], n_muscles: int) -> tuple[np.ndarray, np.ndarray]:
@@ -57,12 +45,11 @@ def expansion_indices(groups: list[list[int]], n_muscles: int) -> tuple[np.ndarr
     ``weight_column[m]`` indexes ``[ones(N_g) | weights(N_m - N_g)]``: the first member of group g
     reads column g (weight 1), the k-th non-first muscle in group-concatenation order reads N_g + k.
     """
-    group_of_muscle = np.empty(n_muscles, dtype=np.int64)
+    group_of_muscle = muscle_groups(groups, n_muscles)
     weight_column = np.empty(n_muscles, dtype=np.int64)
     n_groups = len(groups)
     k = 0
     for g, group in enumerate(groups):
-        group_of_muscle[group] = g
         weight_column[group[0]] = g
         for m in group[1:]:
             weight_column[m] = n_groups + k
