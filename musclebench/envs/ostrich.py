@@ -7,15 +7,18 @@ The task is written once, in dm_control's terms, and served two ways:
 * :class:`OstrichRunEnv` is ``musclebench/OstrichRun-v0``, a :class:`~musclebench.envs.base.MuscleEnv`
   with the conventions of every musclebench environment.
 
-Where the logic lives: :class:`OstrichPhysics` (a ``dm_control.mujoco.Physics``) names the
-quantities -- head height, pelvis height, feet heights, torso angle, centre-of-mass velocity,
-muscle state. :class:`OstrichRun` (a ``dm_control.suite.base.Task``) is the only place that
+Where the logic lives: :class:`OstrichPhysics` (a ``dm_control.mujoco.Physics``, in
+:mod:`musclebench.envs.ostrich_physics`) names the quantities -- head height, pelvis height,
+feet heights, torso angle, centre-of-mass velocity, muscle state. :class:`OstrichRun` (a ``dm_control.suite.base.Task``) is the only place that
 turns them into the observation, the reward terms, the termination test and the reset pose.
 The Gymnasium env holds an ``OstrichRun`` and an ``OstrichPhysics`` that wraps the env's own
 ``MjData`` (no copy: ``wrapper.MjData(env.data)`` shares the buffers) and delegates every one of
 those four things to the task. Both paths step with one ``mj_step(nstep=4)`` (the dm_control
 environment is built with ``legacy_step=False``), so for the same state and the same actions
-they produce the same observations, rewards and terminations, bit for bit.
+they produce the same observations, rewards and terminations, bit for bit. Both observe
+through the same :class:`~musclebench.envs.observation.ObservationBuffer`, check actions with
+the same :func:`~musclebench.envs.actions.validate_action` and sum the reward with the same
+:class:`~musclebench.envs.rewards.RewardSum`.
 """
 from __future__ import annotations
 
