@@ -27,7 +27,7 @@ import numpy as np
 
 from synergy.clustering import cluster, most_frequent_loss_choice
 from synergy.generate import COMMAND
-from synergy.grouping import same_group_matrix
+from synergy.grouping import same_group_matrix, side_of
 from synergy.parameters import RESTARTS, check_group_count, defaults_for
 from synergy.rollout import rollout
 from synergy.similarity import check_similarity, distance_matrix, similarity_matrix
@@ -45,14 +45,6 @@ def sample_sizes(max_steps: int, base: int = BASE_SAMPLE_SIZE) -> list[int]:
         n *= 2
     sizes.append(max_steps)
     return sizes
-
-
-def side_of(name: str) -> str | None:
-    if name.endswith("_l"):
-        return "l"
-    if name.endswith("_r"):
-        return "r"
-    return None
 
 
 def symmetry(groups: list[list[int]], names: tuple[str, ...]) -> dict[str, int]:
@@ -73,15 +65,6 @@ def symmetry(groups: list[list[int]], names: tuple[str, ...]) -> dict[str, int]:
         if None not in mirror and frozenset(mirror) in group_sets:
             mirrored += 1
     return {"groups": len(groups), "groups_with_both_legs": both, "one_leg_groups": one_sided, "one_leg_groups_with_mirror": mirrored}
-
-
-def display_order(names: tuple[str, ...]) -> np.ndarray:
-    """Left-leg muscles first, then the right-leg muscles in the mirrored order, then the rest."""
-    left = [i for i, n in enumerate(names) if side_of(n) == "l"]
-    index = {n: i for i, n in enumerate(names)}
-    right = [index[names[i][:-1] + "r"] for i in left if names[i][:-1] + "r" in index]
-    rest = [i for i in range(len(names)) if i not in set(left) | set(right)]
-    return np.array(left + right + rest, dtype=np.intp)
 
 
 def _seed_job(job: dict[str, Any]) -> dict[str, Any]:

@@ -9,8 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from synergy.analysis import display_order, side_of
-from synergy.grouping import group_of_muscle
+from synergy.grouping import display_order, group_of_muscle, side_of
 
 
 def write_figures(out_dir: Path, summary: dict[str, Any], grouping: dict[int, np.ndarray], seed0: dict[str, Any], names) -> None:

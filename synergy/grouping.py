@@ -252,3 +252,24 @@ def load_default(env_id: str) -> Grouping:
             f"make it with: python -m synergy generate --env {entry.standard_id} --out synergy/groupings/{entry.model}.json"
         )
     return Grouping.load(path)
+
+
+# ------------------------------------------------------------------ muscle names
+
+
+def side_of(name: str) -> str | None:
+    """``"l"``/``"r"`` for a muscle of the left/right leg (name suffix ``_l``/``_r``), else None."""
+    if name.endswith("_l"):
+        return "l"
+    if name.endswith("_r"):
+        return "r"
+    return None
+
+
+def display_order(names: tuple[str, ...]) -> np.ndarray:
+    """Left-leg muscles first, then the right-leg muscles in the mirrored order, then the rest."""
+    left = [i for i, n in enumerate(names) if side_of(n) == "l"]
+    index = {n: i for i, n in enumerate(names)}
+    right = [index[names[i][:-1] + "r"] for i in left if names[i][:-1] + "r" in index]
+    rest = [i for i in range(len(names)) if i not in set(left) | set(right)]
+    return np.array(left + right + rest, dtype=np.intp)

@@ -13,7 +13,7 @@ import pytest
 from musclebench import registry
 from synergy import Grouping, GroupingFileError, analysis, cli, default_path, load_default
 from synergy.generate import generate
-from synergy.grouping import MAX_FILE_BYTES, group_of_muscle, partition
+from synergy.grouping import MAX_FILE_BYTES, display_order, group_of_muscle, partition
 from synergy.parameters import MODEL_DEFAULTS
 from synergy.rollout import Simulation, rollout
 from synergy.similarity import SIMILARITIES, distance_matrix, similarity_matrix
@@ -272,7 +272,7 @@ def test_symmetry_counts():
     assert analysis.symmetry([[0, 1], [2, 3], [4]], names) == {
         "groups": 3, "groups_with_both_legs": 0, "one_leg_groups": 3, "one_leg_groups_with_mirror": 2}
     assert analysis.symmetry([[0, 2], [1, 3], [4]], names)["groups_with_both_legs"] == 2
-    order = analysis.display_order(names)
+    order = display_order(names)
     assert [names[i] for i in order] == ["a_l", "b_l", "a_r", "b_r", "c_r"]
 
 
