@@ -1,14 +1,21 @@
-"""The reference agents by name (the interface: docs/agent_api.md)."""
+"""The reference agents by name (the interface: docs/agent_api.md).
+
+Each agent class declares its name, config files and typed config once (``Agent.name``,
+``config_files``, ``config_class``); adding an agent is its class, its YAML under
+``agents/configs/`` and its line in :data:`AGENT_CLASSES`.
+"""
 from __future__ import annotations
 
 from pathlib import Path
 
-from agents.base import Agent
-from agents.dynsyn_sac import DynSynAgent
+from agents.common.agent import Agent
+from agents.common.config import SACConfig
+from agents.dynsyn.agent import DynSynAgent
 from agents.sac import SACAgent
 from agents.sar import SARAgent
 
-AGENTS: dict[str, type[Agent]] = {"sac": SACAgent, "dynsyn": DynSynAgent, "sar": SARAgent}
+AGENT_CLASSES: tuple[type[Agent], ...] = (SACAgent, DynSynAgent, SARAgent)
+AGENTS: dict[str, type[Agent]] = {cls.name: cls for cls in AGENT_CLASSES}
 
 
 def agent_class(name: str) -> type[Agent]:
@@ -18,13 +25,25 @@ def agent_class(name: str) -> type[Agent]:
     return AGENTS[name]
 
 
+def load_config(name: str, env_id: str, overrides: dict | None = None) -> SACConfig:
+    """The checked config of agent ``name`` on ``env_id`` (``Agent.load_config``)."""
+    return agent_class(name).load_config(env_id, overrides)
+
+
+def load_agent(directory: str | Path) -> Agent:
+    """The agent of any reference agent's checkpoint, by the name its manifest records."""
+    from agents.common.checkpoint import checkpoint_agent
+
+    return agent_class(checkpoint_agent(Path(directory))).load_checkpoint(directory)
+
+
 def runtime_facts() -> dict:
     """What the agents' framework knows about this machine, for result entries: torch's version
     and threads, the GPU, and the CPU's bf16 capability (what decides ``precision: auto`` and
     what bf16 results depend on)."""
     import torch
 
-    from agents.precision import cpu_info
+    from agents.common.precision import cpu_info
 
     cpu = cpu_info()
     return {
@@ -49,8 +68,6 @@ def make_agent(
     verbose: int = 0,
 ) -> Agent:
     """Build agent ``name`` ("sac", "dynsyn", "sar") for ``env_id`` with its Table A.3/A.4 config."""
-    if name not in AGENTS:
-        raise KeyError(f"unknown agent {name!r}; known agents: {', '.join(AGENTS)}")
-    return AGENTS[name](
+    return agent_class(name)(
         env_id, seed=seed, config_overrides=config_overrides, n_envs=n_envs, log_dir=log_dir, verbose=verbose
     )

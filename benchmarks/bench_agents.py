@@ -24,7 +24,7 @@ from agents.sar import Synergies  # noqa: E402
 def measure(name: str, env_id: str, steps: int, n_envs: int, overrides: dict) -> float:
     agent = make_agent(name, env_id, seed=0, n_envs=n_envs, config_overrides=overrides)
     try:
-        agent.learn(max(int(agent.config["learning_starts"]) * 2, n_envs * 2))  # warm-up, env start
+        agent.learn(max(int(agent.config.learning_starts) * 2, n_envs * 2))  # warm-up, env start
         start = time.perf_counter()
         before = agent.num_timesteps
         agent.learn(steps)

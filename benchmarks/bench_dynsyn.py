@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import time
-import warnings
 
 import mujoco
 import numpy as np
@@ -30,8 +29,6 @@ from synergy.clustering import cluster
 from synergy.parameters import MODEL_DEFAULTS
 from synergy.rollout import plan_holds, rollout_muscle_lengths, simulation_from_env
 from synergy.similarity import distance_matrix, similarity_matrix
-
-warnings.filterwarnings("ignore", message="Attaching a spec with an empty prefix")
 
 
 def _best(fn, repeats: int) -> float:

@@ -1,4 +1,4 @@
-"""Sampling throughput (env steps/s) of agents.vec_env.BatchedSubprocVecEnv vs a single-env loop and SB3's SubprocVecEnv.
+"""Sampling throughput (env steps/s) of agents.common.vec_env.BatchedSubprocVecEnv vs a single-env loop and SB3's SubprocVecEnv.
 
 All three in one run, on the same env, with random actions (no policy), so the numbers isolate
 the sampler. SB3's SubprocVecEnv uses one process per env (``--subproc-envs``, 8 by default to
@@ -20,8 +20,8 @@ import numpy as np
 os.environ.setdefault("MUSCLEBENCH_ASSETS", os.path.join(os.path.dirname(__file__), "..", "..", "shared", "assets"))
 
 import musclebench  # noqa: E402,F401
-from agents.base import make_env  # noqa: E402
-from agents.vec_env import BatchedSubprocVecEnv, usable_cores  # noqa: E402
+from agents.common.agent import make_env  # noqa: E402
+from agents.common.vec_env import BatchedSubprocVecEnv, usable_cores  # noqa: E402
 
 
 def single_env_rate(env_id: str, steps: int) -> float:

@@ -52,10 +52,10 @@ REPO = Path(__file__).resolve().parents[1]
 os.environ.setdefault("MUSCLEBENCH_ASSETS", str(REPO.parent / "shared" / "assets"))
 sys.path.insert(0, str(REPO))
 
-from agents.precision import cpu_info  # noqa: E402
+from agents.common.precision import cpu_info  # noqa: E402
 from agents.registry import make_agent  # noqa: E402
 from agents.sar import Synergies  # noqa: E402
-from agents.vec_env import usable_cores  # noqa: E402
+from agents.common.vec_env import usable_cores  # noqa: E402
 
 OUT = REPO / "docs" / "figures" / "training"
 MODES = {"seq-fp32": (False, "fp32"), "ovl-fp32": (True, "fp32"), "ovl-bf16": (True, "bf16")}
@@ -83,11 +83,11 @@ def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -
             overrides = {"buffer_size": args.buffer, "overlap": overlap, "precision": precision, **extras.get(name, {})}
             agents[name] = make_agent(name, env_id, seed=0, n_envs=args.envs, config_overrides=overrides)
             agent = agents[name]
-            agent.learn(int(agent.config["learning_starts"]) + agent.config["n_envs"] * args.warmup)
+            agent.learn(int(agent.config.learning_starts) + agent.config.n_envs * args.warmup)
         windows = {name: {"rates": [], "t_samples": [], "t_updates": []} for name in names}
         for _ in range(args.repeats):
             for name, agent in agents.items():
-                model, n_envs, w = agent.model, agent.config["n_envs"], windows[name]
+                model, n_envs, w = agent.model, agent.config.n_envs, windows[name]
                 gradient_steps = model.gradient_steps
                 start, before = time.perf_counter(), agent.num_timesteps
                 agent.learn(args.steps * n_envs)
@@ -106,9 +106,9 @@ def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -
             # best window: interference from outside only ever slows a window down
             results[name] = {
                 "rate": max(w["rates"]), "t_sample": min(w["t_samples"]), "t_update": min(w["t_updates"]), **w,
-                "workers": agent.sampler_workers(), "n_envs": agent.config["n_envs"],
+                "workers": agent.sampler_workers(), "n_envs": agent.config.n_envs,
                 "gradient_steps": agent.model.gradient_steps, "batch_size": agent.model.batch_size,
-                "net_arch": list(agent.config["net_arch"]), "precision": agent.precision,
+                "net_arch": list(agent.config.net_arch), "precision": agent.precision,
             }
             if "sac" in windows:
                 ratios = np.array(w["rates"]) / np.array(windows["sac"]["rates"])

@@ -2,7 +2,7 @@
 
 For every environment of Table A.1 (observation and action sizes from the musclebench registry
 where the env is registered, from Table A.1 otherwise) a small buffer (``--probe`` transitions,
-80 envs) of ``agents.replay.CompactReplayBuffer`` and of SB3's default ``ReplayBuffer`` is
+80 envs) of ``agents.common.replay.CompactReplayBuffer`` and of SB3's default ``ReplayBuffer`` is
 allocated; the bytes its arrays hold, divided by the transitions, are scaled to ``--size``
 transitions (3e6, Table A.3) and to the configured default (agents/configs/sac.yaml).
 
@@ -16,8 +16,8 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.buffers import ReplayBuffer
 
-from agents.config import load_config
-from agents.replay import CompactReplayBuffer
+from agents.registry import load_config
+from agents.common.replay import CompactReplayBuffer
 
 # Table A.1: (action dims, state dims, episode length); registry values win when registered.
 TABLE_A1 = {
@@ -61,7 +61,7 @@ def main() -> None:
         sb3 = bytes_per_transition(ReplayBuffer, n_actions, n_obs, episode, args.probe)
         compact = bytes_per_transition(CompactReplayBuffer, n_actions, n_obs, episode, args.probe,
                                        min_episode_steps=episode)
-        default = load_config("sac", name)["buffer_size"] if name in ("MyoLegsWalk",) else _default_size(name)
+        default = load_config("sac", name).buffer_size if name in ("MyoLegsWalk",) else _default_size(name)
         print(f"{name:20s} {n_obs:5d} {n_actions:4d} {sb3 * args.size / GIB:8.2f} {compact * args.size / GIB:12.2f} "
               f"{default:12.0f} {compact * default / GIB:11.2f}")
 
@@ -69,7 +69,7 @@ def main() -> None:
 def _default_size(name: str) -> int:
     import yaml
 
-    from agents.config import CONFIG_DIR
+    from agents.common.config import CONFIG_DIR
 
     data = yaml.safe_load(open(CONFIG_DIR / "sac.yaml"))
     return int((data["envs"].get(name) or {}).get("buffer_size", data["default"]["buffer_size"]))

@@ -16,10 +16,11 @@ import pytest
 import torch as th
 
 from agents import toy_task
-from agents.config import config_hash, load_config
+from agents.common.config import config_hash
+from agents.registry import load_config
 from agents.dynsyn.policy import DynSynActor, expansion_indices, validate_groups
-from agents.dynsyn_sac import DynSynAgent, weight_bound
-from agents.replay import CompactReplayBuffer
+from agents.dynsyn.agent import DynSynAgent, weight_bound
+from agents.common.replay import CompactReplayBuffer
 from agents.sac import SACAgent
 from agents.sar import SARAgent, Synergies, SynergyVecWrapper
 
@@ -47,25 +48,56 @@ def evaluate(agent, episodes: int = 10) -> float:
 # ---------------------------------------------------------------------------------------- configs
 def test_config_follows_tables_a3_a4():
     sac = load_config("sac", "musclebench/MyoLegsWalk-v0")
-    assert (sac["gamma"], sac["tau"], sac["buffer_size"], sac["n_envs"]) == (0.98, 0.02, 3_000_000, 80)
-    assert (sac["batch_size"], sac["learning_starts"], sac["gradient_steps"], sac["train_freq"]) == (256, 100, 4, 1)
-    assert sac["net_arch"] == [256, 256] and sac["total_timesteps"] == 3_000_000
-    assert sac["normalize_observation"] and not sac["normalize_reward"] and sac["clip_observation"] == 10
+    assert (sac.gamma, sac.tau, sac.buffer_size, sac.n_envs) == (0.98, 0.02, 3_000_000, 80)
+    assert (sac.batch_size, sac.learning_starts, sac.gradient_steps, sac.train_freq) == (256, 100, 4, 1)
+    assert sac.net_arch == [256, 256] and sac.total_timesteps == 3_000_000
+    assert sac.normalize_observation and not sac.normalize_reward and sac.clip_observation == 10
     dynsyn = load_config("dynsyn", "musclebench/MyoLegsWalkHilly-v0")
-    assert (dynsyn["weight_start"], dynsyn["weight_rate"], dynsyn["gamma"]) == (1e6, 5e-8, 0.98)
+    assert (dynsyn.weight_start, dynsyn.weight_rate, dynsyn.gamma) == (1e6, 5e-8, 0.98)
     sar = load_config("sar", "musclebench/MyoLegsWalkRough-v0")
-    assert (sar["play_timesteps"], sar["total_timesteps"], sar["synergy_dim"]) == (0, 3_000_000, 20)
-    assert load_config("sar", "musclebench/MyoLegsWalk-v0")["play_timesteps"] == 1_500_000
+    assert (sar.play_timesteps, sar.total_timesteps, sar.synergy_dim) == (0, 3_000_000, 20)
+    assert load_config("sar", "musclebench/MyoLegsWalk-v0").play_timesteps == 1_500_000
 
 
 def test_config_overrides_and_errors():
     config = load_config("sac", TOY, {"gamma": 0.9})
-    assert config["gamma"] == 0.9 and config_hash(config) != config_hash(load_config("sac", TOY))
-    assert config_hash(config) == config_hash(dict(reversed(list(config.items()))))
+    assert config.gamma == 0.9 and config_hash(config) != config_hash(load_config("sac", TOY))
+    plain = config.as_dict()
+    assert config_hash(config) == config_hash(plain) == config_hash(dict(reversed(list(plain.items()))))
     with pytest.raises(KeyError, match="unknown config keys"):
         load_config("sac", TOY, {"gama": 0.9})
     with pytest.raises(KeyError, match="known agents"):
         load_config("ppo", TOY)
+
+
+def test_typed_configs_check_every_value_when_loaded():
+    """A wrong type or a value out of range is a one-line error naming the key, at load time."""
+    with pytest.raises(TypeError, match="config key 'batch_size' must be int, got 25.6"):
+        load_config("sac", TOY, {"batch_size": 25.6})
+    with pytest.raises(TypeError, match="config key 'overlap' must be bool"):
+        load_config("sac", TOY, {"overlap": "yes"})
+    with pytest.raises(ValueError, match="config key 'gamma' must be <= 1"):
+        load_config("sac", TOY, {"gamma": 2})
+    with pytest.raises(ValueError, match="config key 'precision' must be one of fp32, bf16, auto"):
+        load_config("sac", TOY, {"precision": "fp16"})
+    with pytest.raises(ValueError, match="config key 'blend_weight' must lie in"):
+        load_config("sar", TOY, {"blend_weight": 1.5})
+    with pytest.raises(KeyError, match="unknown config keys for agent 'sac'.*weight_start"):
+        load_config("sac", TOY, {"weight_start": 10})  # DynSyn's key is not SAC's
+    assert load_config("dynsyn", TOY, {"weight_start": 10}).weight_start == 10
+
+
+def test_the_typed_config_hashes_as_the_yaml_gave_it():
+    """The hash recorded in result entries is the hash of the plain YAML values (ints stay ints)."""
+    import json
+
+    config = load_config("sar", "musclebench/MyoLegsWalk-v0")
+    plain = config.as_dict()
+    assert type(plain["return_percentile"]) is int and type(plain["learning_starts"]) is int
+    canonical = json.dumps(plain, sort_keys=True, separators=(",", ":"), default=str)
+    import hashlib
+
+    assert config_hash(config) == hashlib.sha256(canonical.encode()).hexdigest()[:12]
 
 
 # ---------------------------------------------------------------------------------------- DynSyn
@@ -193,7 +225,7 @@ def test_compact_replay_save_load(tmp_path):
 def test_batched_vec_env_matches_dummy_vec_env():
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    from agents.vec_env import BatchedSubprocVecEnv
+    from agents.common.vec_env import BatchedSubprocVecEnv
 
     fns = [lambda: gym.make(TOY) for _ in range(5)]
     batched = BatchedSubprocVecEnv(fns, n_workers=2)
@@ -398,7 +430,7 @@ def test_replay_capacity_is_capped_at_the_run_length():
     agent = SACAgent(TOY, seed=0, config_overrides={**TOY_CONFIG, "total_timesteps": 300}, n_envs=2)
     try:
         assert agent.model.buffer_size == 302  # 300 transitions + one vec step of slack
-        assert agent.config["buffer_size"] == TOY_CONFIG["buffer_size"]  # the config keeps the paper's value
+        assert agent.config.buffer_size == TOY_CONFIG["buffer_size"]  # the config keeps the paper's value
     finally:
         agent.close()
     agent = SACAgent(TOY, seed=0, config_overrides={**TOY_CONFIG, "total_timesteps": 10**7}, n_envs=2)
@@ -409,14 +441,14 @@ def test_replay_capacity_is_capped_at_the_run_length():
 
 
 def test_dynsyn_groups_from_a_generated_file(tmp_path):
-    from agents.dynsyn_sac import resolve_groups
+    from agents.dynsyn.agent import resolve_groups
     from synergy import load_default
 
     shipped = load_default("musclebench/MyoLegsWalk-v0")
     path = shipped.save(tmp_path / "myolegs.json")
-    assert resolve_groups({"groups": str(path)}, "musclebench/MyoLegsWalkHilly-v0") == shipped.groups
-    assert resolve_groups({"groups": path}, "musclebench/MyoLegsWalk-v0") == shipped.groups
+    assert resolve_groups(str(path), "musclebench/MyoLegsWalkHilly-v0") == shipped.groups
+    assert resolve_groups(path, "musclebench/MyoLegsWalk-v0") == shipped.groups
     with pytest.raises(ValueError, match="model 'myolegs'.*but the env uses model 'legs'"):
-        resolve_groups({"groups": str(path)}, "musclebench/LegsWalk-v0")
+        resolve_groups(str(path), "musclebench/LegsWalk-v0")
     with pytest.raises(FileNotFoundError, match="does not exist"):
-        resolve_groups({"groups": str(tmp_path / "missing.json")}, "musclebench/MyoLegsWalk-v0")
+        resolve_groups(str(tmp_path / "missing.json"), "musclebench/MyoLegsWalk-v0")

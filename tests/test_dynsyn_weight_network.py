@@ -7,7 +7,7 @@ import pytest
 import torch as th
 from torch import nn
 
-from agents.config import load_config
+from agents.registry import load_config
 from agents.dynsyn.policy import DynSynPolicy
 
 N_MUSCLES, N_OBS = 7, 5
@@ -28,7 +28,7 @@ def _policy(weight_network: str | None) -> DynSynPolicy:
 
 
 def test_the_default_is_the_upstream_shared_trunk():
-    assert load_config("dynsyn", "musclebench/MyoLegsWalk-v0")["weight_network"] == "shared"
+    assert load_config("dynsyn", "musclebench/MyoLegsWalk-v0").weight_network == "shared"
     actor = _policy(None).actor
     assert actor.weight_network == "shared"
     assert isinstance(actor.weight_mu, nn.Linear) and actor.weight_mu.in_features == 8

@@ -1,4 +1,4 @@
-"""The training loop's speed options (agents/base.py, agents/precision.py): ``overlap`` and ``precision``.
+"""The training loop's speed options (agents/common/agent.py, agents/common/precision.py): ``overlap`` and ``precision``.
 
 ``overlap: false`` must be SB3's loop exactly; ``overlap: true`` may change only which policy
 picks the next step's actions (the one before the last step's updates). Every transition, the
@@ -16,9 +16,10 @@ import torch as th
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from agents import precision, toy_task
-from agents.base import make_env
-from agents.dynsyn_sac import DynSynAgent, weight_bound
+from agents import toy_task
+from agents.common import precision
+from agents.common.agent import make_env
+from agents.dynsyn.agent import DynSynAgent, weight_bound
 from agents.sac import SACAgent
 from agents.sar import SARAgent, Synergies
 

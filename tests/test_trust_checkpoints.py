@@ -18,7 +18,8 @@ import pytest
 import torch as th
 
 from agents import toy_task
-from agents.checkpoint import CheckpointError, load_checkpoint, verify_checkpoint
+from agents.common.checkpoint import CheckpointError, verify_checkpoint
+from agents.registry import load_agent as load_checkpoint
 from harness.protocol import PROGRESS_FILE, HarnessError, Layout
 from harness.runner import run
 from agents.sac import SACAgent
@@ -161,7 +162,7 @@ def test_sar_synergies_are_stored_as_plain_data(tmp_path):
     np.testing.assert_array_equal(again.matrix, synergies.matrix)
     np.testing.assert_allclose(again.transform(activations), synergies.transform(activations), rtol=0, atol=0)
     # the checkpoint form goes through torch's weights-only loader
-    from agents.checkpoint import _decode, _encode
+    from agents.common.checkpoint import _decode, _encode
 
     th.save(_encode({"extra": synergies.to_state()}), tmp_path / "s.pt")
     state = _decode(th.load(tmp_path / "s.pt", weights_only=True))
@@ -215,3 +216,25 @@ def test_a_second_process_on_the_same_run_is_refused(tmp_path):
         holder.wait()
     # the kernel released the lock with the process: the run can go on now
     assert run(spec(tmp_path, resume=True), LinearSource()).ok
+
+
+def test_an_agent_class_loads_only_its_own_checkpoints(tmp_path):
+    """``SACAgent.load_checkpoint`` on a DynSyn checkpoint refuses, naming both; the registry loads any."""
+    from agents.common.checkpoint import WrongAgentError
+    from agents.dynsyn.agent import DynSynAgent
+    from agents.sac import SACAgent
+
+    agent = DynSynAgent(toy_task.ENV_ID, seed=0, n_envs=2, config_overrides=dict(
+        CONFIG, groups=[[0, 1], [2, 3], [4, 5]]))
+    try:
+        agent.learn(200)
+        agent.save_checkpoint(tmp_path / "ckpt")
+    finally:
+        agent.close()
+    with pytest.raises(WrongAgentError, match="holds a 'dynsyn' agent, not 'sac'"):
+        SACAgent.load_checkpoint(tmp_path / "ckpt")
+    restored = load_checkpoint(tmp_path / "ckpt")
+    try:
+        assert type(restored) is DynSynAgent and restored.num_timesteps == 200
+    finally:
+        restored.close()

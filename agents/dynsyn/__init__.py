@@ -1,8 +1,10 @@
-"""DynSyn (paper, Section 4): the DynSyn agent's actor.
+"""DynSyn-SAC (paper Section 4): the learner, in one place.
 
 - :mod:`agents.dynsyn.policy`: the actor with the group-action and weight heads.
+- :mod:`agents.dynsyn.agent`: :class:`DynSynAgent`, its typed config and the weight-bound schedule.
 - ``python -m agents.dynsyn generate|analyze``: the representation's command line, which lives
-  with the representation in the torch-free package :mod:`synergy` (``python -m synergy``).
+  with the representation (Algorithm 1) in the torch-free package :mod:`synergy`
+  (``python -m synergy``).
 
-Nothing is imported here so that each part loads only what it needs.
+Nothing is imported here so that ``python -m agents.dynsyn`` loads no torch.
 """

@@ -14,7 +14,7 @@ Symbols: N_m muscles, N_g groups (a partition of the muscles), h the actor trunk
   See ``docs/decisions.md``.
 * Muscle m in group g: a_m = a_G[g] for the first member, a_G[g] * (1 + clip(kappa tanh(w_hat), -c, c))
   for the others; kappa = ``weight_scale`` = 0.1; then a = clip(a, -1, 1) in the env's muscle order.
-* c is the weight bound, a buffer set by the training schedule (agents.dynsyn_sac); with c = 0
+* c is the weight bound, a buffer set by the training schedule (agents.dynsyn.agent); with c = 0
   every muscle takes exactly its group's action.
 * The log-probability (entropy term of SAC) covers the group distribution only.
 

@@ -20,167 +20,15 @@ from ``synergy_path``. ``num_timesteps`` counts play and training steps, not col
 from __future__ import annotations
 
 import dataclasses
-import json
-import zipfile
-from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnvWrapper
 
-from agents.base import Agent, make_vec_env
-from agents.config import load_config
-
-
-@dataclasses.dataclass
-class Synergies:
-    """A fitted SAR representation: scikit-learn transforms and their composed affine inverse."""
-
-    pca: Any
-    ica: Any
-    scaler: Any
-    matrix: np.ndarray  # (synergy_dim, n_muscles)
-    offset: np.ndarray  # (n_muscles,)
-    params: dict[str, Any] = dataclasses.field(default_factory=dict)
-
-    @property
-    def dim(self) -> int:
-        return int(self.matrix.shape[0])
-
-    @property
-    def n_muscles(self) -> int:
-        return int(self.matrix.shape[1])
-
-    @classmethod
-    def fit(cls, activations: np.ndarray, dim: int, seed: int = 0, **params) -> Synergies:
-        from sklearn.decomposition import PCA, FastICA
-        from sklearn.preprocessing import MinMaxScaler
-
-        activations = np.asarray(activations, dtype=np.float64)
-        if activations.ndim != 2 or activations.shape[0] < dim or activations.shape[1] < dim:
-            raise ValueError(
-                f"SAR needs at least synergy_dim={dim} samples and muscles, got activations of shape {activations.shape}"
-            )
-        pca = PCA(n_components=dim, random_state=seed).fit(activations)
-        components = pca.transform(activations)
-        ica = FastICA(random_state=seed).fit(components)
-        sources = ica.transform(components)
-        scaler = MinMaxScaler(feature_range=(-1, 1)).fit(sources)
-        # scaler^-1: s = (a - min_) / scale_ ; ica^-1: z = s @ mixing.T + mean ; pca^-1: x = z @ components + mean
-        inverse_scale = 1.0 / scaler.scale_
-        ica_map = inverse_scale[:, None] * ica.mixing_.T
-        matrix = ica_map @ pca.components_
-        offset = ((-scaler.min_ * inverse_scale) @ ica.mixing_.T + ica.mean_) @ pca.components_ + pca.mean_
-        return cls(pca, ica, scaler, matrix.astype(np.float32), offset.astype(np.float32),
-                   {"dim": dim, "seed": seed, "samples": int(activations.shape[0]), **params})
-
-    def transform(self, activations: np.ndarray) -> np.ndarray:
-        """Activations -> synergy actions (the forward chain; used to check round trips)."""
-        return self.scaler.transform(self.ica.transform(self.pca.transform(activations)))
-
-    def inverse(self, synergy_action: np.ndarray) -> np.ndarray:
-        return synergy_action @ self.matrix + self.offset
-
-    # Persistence holds arrays and plain values only (never a pickle): the scikit-learn
-    # transforms are rebuilt from their constructor parameters and fitted arrays.
-    _ESTIMATORS = ("pca", "ica", "scaler")
-
-    def to_state(self) -> dict[str, Any]:
-        """Plain data (numpy arrays, numbers, strings) from which :meth:`from_state` rebuilds this."""
-        state: dict[str, Any] = {"matrix": np.asarray(self.matrix), "offset": np.asarray(self.offset),
-                                 "params": _plain_params(self.params, "params")}
-        for name in self._ESTIMATORS:
-            estimator = getattr(self, name)
-            fitted = {key: _fitted_value(value, f"{name}.{key}") for key, value in vars(estimator).items()
-                      if key.endswith("_") and not key.startswith("_")}
-            state[name] = {"params": _plain_params(estimator.get_params(deep=False), f"{name} parameters"),
-                           "fitted": fitted}
-        return state
-
-    @classmethod
-    def from_state(cls, state: dict[str, Any]) -> Synergies:
-        from sklearn.decomposition import PCA, FastICA
-        from sklearn.preprocessing import MinMaxScaler
-
-        classes = {"pca": PCA, "ica": FastICA, "scaler": MinMaxScaler}  # fixed: never named by the file
-        estimators = {}
-        for name in cls._ESTIMATORS:
-            part = state[name]
-            estimator = classes[name](**_plain_params(part["params"], f"{name} parameters"))
-            for key, value in part["fitted"].items():
-                if not (isinstance(key, str) and key.endswith("_")):
-                    raise ValueError(f"synergy state: unexpected {name} attribute {key!r}")
-                setattr(estimator, key, value)
-            estimators[name] = estimator
-        return cls(estimators["pca"], estimators["ica"], estimators["scaler"],
-                   np.asarray(state["matrix"], dtype=np.float32), np.asarray(state["offset"], dtype=np.float32),
-                   dict(state["params"]))
-
-    def save(self, path: str | Path) -> None:
-        """Write an ``.npz`` of arrays plus one JSON text of the plain values (no pickle)."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        arrays: dict[str, np.ndarray] = {}
-        plain = _split_arrays(self.to_state(), "", arrays)
-        arrays["__plain__"] = np.array(json.dumps(plain))
-        with open(path, "wb") as handle:  # a handle: numpy would append .npz to a bare name
-            np.savez(handle, **arrays)
-
-    @classmethod
-    def load(cls, path: str | Path) -> Synergies:
-        try:
-            with np.load(path, allow_pickle=False) as archive:
-                arrays = {key: archive[key] for key in archive.files}
-            plain = json.loads(str(arrays.pop("__plain__")))
-            return cls.from_state(_join_arrays(plain, arrays))
-        except (OSError, ValueError, KeyError, TypeError, zipfile.BadZipFile) as exc:
-            raise ValueError(f"{path} is not a SAR synergy file written by Synergies.save "
-                             f"({type(exc).__name__}: {exc}); regenerate it with agent.synergies.save(path)") from None
-
-
-def _plain_params(params: dict[str, Any], where: str) -> dict[str, Any]:
-    out = {}
-    for key, value in params.items():
-        if isinstance(value, np.generic):
-            value = value.item()
-        if isinstance(value, (tuple, list)) and all(isinstance(v, (bool, int, float, str)) for v in value):
-            value = tuple(value)  # feature_range=(-1, 1)
-        elif not isinstance(value, (bool, int, float, str, type(None))):
-            raise TypeError(f"{where}: {key}={value!r} is not a plain value")
-        out[key] = value
-    return out
-
-
-def _fitted_value(value: Any, where: str) -> Any:
-    if isinstance(value, np.ndarray):
-        if value.dtype.hasobject:
-            raise TypeError(f"{where}: an object array cannot be stored")
-        return value
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, (bool, int, float, str, type(None))):
-        return value
-    raise TypeError(f"{where}: a {type(value).__name__} cannot be stored")
-
-
-def _split_arrays(value: Any, where: str, arrays: dict[str, np.ndarray]) -> Any:
-    """``value`` with each array replaced by ``{"__array__": key}`` and stored in ``arrays``."""
-    if isinstance(value, np.ndarray):
-        key = f"a{len(arrays)}"
-        arrays[key] = value
-        return {"__array__": key}
-    if isinstance(value, dict):
-        return {k: _split_arrays(v, f"{where}.{k}", arrays) for k, v in value.items()}
-    return value
-
-
-def _join_arrays(value: Any, arrays: dict[str, np.ndarray]) -> Any:
-    if isinstance(value, dict):
-        if set(value) == {"__array__"}:
-            return arrays[value["__array__"]]
-        return {k: _join_arrays(v, arrays) for k, v in value.items()}
-    return value
+from agents.common.agent import Agent, make_vec_env
+from agents.common.config import SACConfig
+from agents.sar.synergies import Synergies, plain_params
 
 
 class SynergyVecWrapper(VecEnvWrapper):
@@ -237,10 +85,10 @@ class ActivationInfo(gym.Wrapper):
         return observation, reward, terminated, truncated, info
 
 
-def collect_activations(agent: Agent, model, vec_normalize, config: dict) -> tuple[np.ndarray, dict[str, Any]]:
+def collect_activations(agent: Agent, model, vec_normalize, config: SARConfig) -> tuple[np.ndarray, dict[str, Any]]:
     """Steps 2 of the module docstring; returns (activations (samples, n_muscles), statistics)."""
-    n_envs = min(int(config["n_envs"]), int(config["preview_episodes"]) + int(config["collection_episodes"]))
-    venv = make_vec_env(agent.env_id, n_envs, config["n_workers"], wrappers=(ActivationInfo,))
+    n_envs = min(int(config.n_envs), int(config.preview_episodes) + int(config.collection_episodes))
+    venv = make_vec_env(agent.env_id, n_envs, config.n_workers, wrappers=(ActivationInfo,))
     try:
         venv.seed(agent.seed + 1_000_003)
         observation = venv.reset()
@@ -250,7 +98,7 @@ def collect_activations(agent: Agent, model, vec_normalize, config: dict) -> tup
         kept: list[np.ndarray] = []
         threshold = None
         collected = steps = 0
-        target_preview, target_collect = int(config["preview_episodes"]), int(config["collection_episodes"])
+        target_preview, target_collect = int(config.preview_episodes), int(config.collection_episodes)
         while collected < target_collect:
             action, _ = model.predict(vec_normalize.normalize_obs(observation), deterministic=False)
             observation, rewards, dones, infos = venv.step(action)
@@ -263,7 +111,7 @@ def collect_activations(agent: Agent, model, vec_normalize, config: dict) -> tup
                 if threshold is None:
                     preview_returns.append(float(returns[i]))
                     if len(preview_returns) >= target_preview:
-                        threshold = float(np.percentile(preview_returns, config["return_percentile"]))
+                        threshold = float(np.percentile(preview_returns, config.return_percentile))
                 else:
                     collected += 1
                     if returns[i] > threshold:
@@ -272,7 +120,7 @@ def collect_activations(agent: Agent, model, vec_normalize, config: dict) -> tup
                 episode_activations[i] = []
         if not kept:
             raise RuntimeError(
-                f"SAR: no collection episode beat the {config['return_percentile']}th-percentile return "
+                f"SAR: no collection episode beat the {config.return_percentile}th-percentile return "
                 f"{threshold}; increase collection_episodes"
             )
         stats = {"threshold": threshold, "kept_episodes": len(kept), "collection_steps": steps}
@@ -281,16 +129,43 @@ def collect_activations(agent: Agent, model, vec_normalize, config: dict) -> tup
         venv.close()
 
 
+@dataclasses.dataclass(frozen=True)
+class SARConfig(SACConfig):
+    """SAC's settings plus SAR's own (``agents/configs/sar.yaml``; Table A.3)."""
+
+    play_timesteps: int
+    synergy_dim: int
+    blend_weight: float
+    preview_episodes: int
+    return_percentile: float
+    collection_episodes: int
+    synergy_path: str | None
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.play_timesteps < 0:
+            raise ValueError(f"config key 'play_timesteps' must be >= 0, got {self.play_timesteps!r}")
+        for key in ("synergy_dim", "preview_episodes", "collection_episodes"):
+            if getattr(self, key) < 1:
+                raise ValueError(f"config key {key!r} must be >= 1, got {getattr(self, key)!r}")
+        if not 0.0 <= self.blend_weight <= 1.0:
+            raise ValueError(f"config key 'blend_weight' must lie in [0, 1], got {self.blend_weight!r}")
+        if not 0.0 <= self.return_percentile <= 100.0:
+            raise ValueError(f"config key 'return_percentile' must lie in [0, 100], got {self.return_percentile!r}")
+
+
 class SARAgent(Agent):
     """SAR: SAC play phase, synergies from the best rollouts, SAC on [synergies, muscles]."""
 
     name = "sar"
+    config_files = ("sac", "sar")
+    config_class = SARConfig
 
     @classmethod
     def paper_budget(cls, env_id: str) -> int:
         """Play plus training phase (Table A.3: 1.5e6 + 1.5e6 on the standard tasks)."""
-        config = load_config(cls.name, env_id)
-        return int(config["play_timesteps"]) + int(config["total_timesteps"])
+        config = cls.load_config(env_id)
+        return int(config.play_timesteps) + int(config.total_timesteps)
 
     @classmethod
     def budget_overrides(cls, env_id: str, steps: int, overrides: dict[str, Any]) -> dict[str, Any]:
@@ -301,10 +176,10 @@ class SARAgent(Agent):
         Raises:
             ValueError: a play phase longer than the budget.
         """
-        config = load_config(cls.name, env_id)
+        config = cls.load_config(env_id)
         play = overrides.get("play_timesteps")
         if play is None:
-            m, n = int(config["play_timesteps"]), int(config["total_timesteps"])
+            m, n = int(config.play_timesteps), int(config.total_timesteps)
             play = int(steps) * m // (m + n) if m + n > 0 else 0
         play = int(play)
         if not 0 <= play <= steps:
@@ -313,7 +188,7 @@ class SARAgent(Agent):
         return {"play_timesteps": play, "total_timesteps": int(steps) - play, **overrides}
 
     def _build(self) -> None:
-        self.play_timesteps = int(self.config["play_timesteps"])
+        self.play_timesteps = int(self.config.play_timesteps)
         self.synergies: Synergies | None = None
         self.collection_stats: dict[str, Any] = {}
         self._play_steps_done = 0
@@ -321,7 +196,7 @@ class SARAgent(Agent):
             self.phase = "play"
             self.vec_env, self.model = self._build_model(self.config, total_timesteps=self.play_timesteps)
         else:
-            path = self.config["synergy_path"]
+            path = self.config.synergy_path
             if path is None:
                 raise FileNotFoundError(
                     f"SAR on {self.env_id}: play_timesteps is 0 (Table A.4), so the synergies of the standard "
@@ -333,7 +208,7 @@ class SARAgent(Agent):
     def _start_training_phase(self, synergies: Synergies) -> None:
         self.synergies = synergies
         self.phase = "train"
-        blend = float(self.config["blend_weight"])
+        blend = float(self.config.blend_weight)
         self.vec_env, self.model = self._build_model(
             self.config, action_wrapper=lambda venv: SynergyVecWrapper(venv, synergies, blend)
         )
@@ -341,7 +216,7 @@ class SARAgent(Agent):
 
     def _end_play_phase(self) -> None:
         activations, self.collection_stats = collect_activations(self, self.model, self.vec_env, self.config)
-        synergies = Synergies.fit(activations, int(self.config["synergy_dim"]), seed=self.seed, **self.collection_stats)
+        synergies = Synergies.fit(activations, int(self.config.synergy_dim), seed=self.seed, **self.collection_stats)
         self._play_steps_done = self.model.num_timesteps
         self.vec_env.close()
         self._start_training_phase(synergies)
@@ -377,7 +252,7 @@ class SARAgent(Agent):
         # as their arrays and parameters, rebuilt by Synergies.from_state.
         return {"phase": self.phase, "play_steps_done": self._play_steps_done,
                 "synergies": None if self.synergies is None else self.synergies.to_state(),
-                "collection_stats": _plain_params(self.collection_stats, "collection_stats")}
+                "collection_stats": plain_params(self.collection_stats, "collection_stats")}
 
     @classmethod
     def _for_restore(cls, manifest, extra, **kwargs):

@@ -32,6 +32,7 @@ from __future__ import annotations
 import json
 import os
 import pickle
+import random
 import shutil
 import sys
 from pathlib import Path
@@ -41,9 +42,9 @@ import numpy as np
 import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 
+from musclebench import fileio
 from musclebench.assets import sha256_file
 
-from agents.base import restore_rng_states, rng_states
 
 FORMAT_VERSION = 2  # 2: manifest lists every file's SHA-256; state.pt holds tensors and plain data only
 MANIFEST = "manifest.json"
@@ -57,6 +58,10 @@ class CheckpointError(RuntimeError):
 
 _NDARRAY = "__ndarray__"
 _PLAIN = (bool, int, float, str, type(None))
+
+
+class WrongAgentError(CheckpointError):
+    """The checkpoint is sound but of another agent than the class asked to load it."""
 
 
 def _encode(value: Any, where: str = "state") -> Any:
@@ -116,15 +121,6 @@ def _fsync_tree(directory: Path) -> None:
         os.close(fd)
 
 
-def _write_json_atomic(path: Path, data: dict) -> None:
-    tmp = path.with_name(f".tmp-{path.name}-{os.getpid()}")
-    with open(tmp, "w") as handle:
-        json.dump(data, handle, indent=1, sort_keys=True, default=str)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(tmp, path)
-
-
 def _model_state(model, vec_normalize) -> dict[str, Any]:
     state = {
         "policy": model.policy.state_dict(),
@@ -176,7 +172,8 @@ def save_checkpoint(agent, directory: Path) -> Path:
     step = agent.num_timesteps
     final = directory / f"step_{step:012d}"
     if final.is_dir() and (final / "manifest.json").is_file():
-        _write_json_atomic(directory / "latest.json", {"step_dir": final.name, "num_timesteps": step})
+        fileio.write_json_atomic(directory / "latest.json", {"step_dir": final.name, "num_timesteps": step},
+                                indent=1, sort_keys=True)
         return final
     tmp = directory / f".tmp-{final.name}-{os.getpid()}"
     tmp.mkdir()
@@ -194,7 +191,7 @@ def save_checkpoint(agent, directory: Path) -> Path:
     _fsync_tree(tmp)
     manifest = {
         "format": FORMAT_VERSION, "agent": agent.name, "env_id": agent.env_id, "seed": agent.seed,
-        "config": agent.config, "config_hash": agent.config_hash, "num_timesteps": step,
+        "config": agent.config.as_dict(), "config_hash": agent.config_hash, "num_timesteps": step,
         "models": [name for name, _, _ in models],
         "log_dir": None if agent.log_dir is None else str(agent.log_dir),
         "files": _file_table(tmp),  # written last: a checkpoint without it is incomplete
@@ -203,8 +200,9 @@ def save_checkpoint(agent, directory: Path) -> Path:
         json.dump(manifest, handle, indent=1, sort_keys=True, default=str)
     _fsync_tree(tmp)
     os.replace(tmp, final)
-    _write_json_atomic(directory / "latest.json", {"step_dir": final.name, "num_timesteps": step})
-    keep = max(int(agent.config.get("checkpoint_keep", 2)), 1)
+    fileio.write_json_atomic(directory / "latest.json", {"step_dir": final.name, "num_timesteps": step},
+                                indent=1, sort_keys=True)
+    keep = max(int(agent.config.checkpoint_keep), 1)
     for old in sorted(directory.glob("step_*"))[:-keep]:
         if old.name != final.name:
             shutil.rmtree(old, ignore_errors=True)
@@ -334,23 +332,26 @@ def _read_state(step_dir: Path) -> dict[str, Any]:
     return _decode(state)
 
 
-def load_checkpoint(directory: Path, **agent_kwargs):
-    """Rebuild the agent of a checkpoint and restore its state; training continues with ``learn``.
+def load_checkpoint(directory: Path, agent_class: type, **agent_kwargs):
+    """Rebuild an ``agent_class`` agent from a checkpoint and restore its state; training continues with ``learn``.
 
     ``directory``: a checkpoint root (the newest verified step directory is used, with a message
-    on stderr when that is not the one ``latest.json`` names) or one step directory.
+    on stderr when that is not the one ``latest.json`` names) or one step directory. The
+    checkpoint must be of ``agent_class`` (its manifest names the agent); the class to use for
+    any checkpoint is ``agents.registry.load_agent``'s business, not this module's.
 
     Raises:
-        CheckpointError: no candidate is complete, uncorrupted and plain data.
+        CheckpointError: no candidate is complete, uncorrupted and plain data, or the checkpoint
+            is of another agent.
     """
-    from agents.registry import AGENTS
-
     directory = Path(directory)
     problems: list[str] = []
     for step_dir in checkpoint_candidates(directory):
         try:
-            agent = _load_step(step_dir, AGENTS, agent_kwargs)
+            agent = _load_step(step_dir, agent_class, agent_kwargs)
         except CheckpointError as exc:
+            if isinstance(exc, WrongAgentError):
+                raise
             problems.append(str(exc))
             print(f"warning: checkpoint {step_dir} is not usable: {exc}", file=sys.stderr)
             continue
@@ -361,12 +362,29 @@ def load_checkpoint(directory: Path, **agent_kwargs):
     raise CheckpointError(_none_usable(directory, problems))
 
 
-def _load_step(step_dir: Path, agents: dict[str, Any], agent_kwargs: dict[str, Any]):
+def checkpoint_agent(directory: Path) -> str:
+    """The agent name the newest verified checkpoint under ``directory`` records in its manifest.
+
+    Raises:
+        CheckpointError: no candidate is complete and uncorrupted.
+    """
+    directory = Path(directory)
+    problems: list[str] = []
+    for step_dir in checkpoint_candidates(directory):
+        try:
+            return str(verify_checkpoint(step_dir)["agent"])
+        except CheckpointError as exc:
+            problems.append(str(exc))
+    raise CheckpointError(_none_usable(directory, problems))
+
+
+def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any]):
     manifest = verify_checkpoint(step_dir)
-    if manifest["agent"] not in agents:
-        raise CheckpointError(f"checkpoint {step_dir} is of unknown agent {manifest['agent']!r}; known: {list(agents)}")
+    if manifest["agent"] != agent_class.name:
+        raise WrongAgentError(f"checkpoint {step_dir} holds a {manifest['agent']!r} agent, not {agent_class.name!r}: "
+                              f"load it with agents.registry.load_agent, or the {manifest['agent']!r} agent's "
+                              "load_checkpoint")
     state = _read_state(step_dir)
-    agent_class = agents[manifest["agent"]]
     agent = agent_class._for_restore(manifest, state["extra"], **agent_kwargs)
     try:
         for name, model, vecnorm in agent._models():
@@ -403,3 +421,19 @@ class PeriodicCheckpoint(BaseCallback):
 
     def _on_step(self) -> bool:
         return True
+
+
+def rng_states(model) -> dict[str, Any]:
+    return {
+        "python": random.getstate(),
+        "numpy": np.random.get_state(),
+        "torch": th.get_rng_state(),
+        "action_space": model.action_space.np_random.bit_generator.state,
+    }
+
+
+def restore_rng_states(model, states: dict[str, Any]) -> None:
+    random.setstate(states["python"])
+    np.random.set_state(states["numpy"])
+    th.set_rng_state(states["torch"])
+    model.action_space.np_random.bit_generator.state = states["action_space"]

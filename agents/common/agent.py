@@ -1,106 +1,34 @@
-"""The agent interface the harness calls (see docs/agent_api.md) and the SAC machinery shared by all agents.
+"""The agent interface the harness calls (see docs/agent_api.md), shared by the SB3-based learners.
 
-An :class:`Agent` owns a vectorized env (``agents.vec_env.BatchedSubprocVecEnv``: few processes,
-many envs), SB3's ``VecNormalize`` on observations, and an SB3 ``SAC`` model whose replay memory
-is :class:`agents.replay.CompactReplayBuffer`. Subclasses change only what is theirs: the policy
+An :class:`Agent` owns a vectorized env (``agents.common.vec_env.BatchedSubprocVecEnv``: few
+processes, many envs), SB3's ``VecNormalize`` on observations, and a
+:class:`agents.common.loop.MuscleSAC` model whose replay memory is
+:class:`agents.common.replay.CompactReplayBuffer`. Subclasses change only what is theirs: the policy
 class (DynSyn), an action wrapper (SAR), extra callbacks and extra checkpoint state.
 """
 from __future__ import annotations
 
 import functools
-import random
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
 import torch as th
 
 import musclebench  # noqa: F401  registers the musclebench ids with Gymnasium
-from stable_baselines3 import SAC
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
 
-from agents.config import config_hash, load_config
-from agents.precision import apply_precision, resolve_precision
-from agents.replay import CompactReplayBuffer
-from agents.vec_env import BatchedSubprocVecEnv, OverlapVecEnv, usable_cores
+from agents.common import checkpoint
+from agents.common.config import SACConfig, config_hash, load_config
+from agents.common.loop import MuscleSAC, ScheduleByRun
+from agents.common.precision import apply_precision, resolve_precision
+from agents.common.replay import CompactReplayBuffer
+from agents.common.vec_env import BatchedSubprocVecEnv, OverlapVecEnv, usable_cores
 
 ACTIVATIONS = {"relu": th.nn.ReLU, "tanh": th.nn.Tanh, "elu": th.nn.ELU}
-
-
-class ScheduleByRun:
-    """Learning-rate schedule over the configured run, not over one ``learn()`` call.
-
-    SB3 passes ``progress_remaining``; :class:`MuscleSAC` computes it from the configured
-    horizon so that calling ``learn`` in chunks follows the same schedule as one long call.
-    """
-
-    def __init__(self, initial: float, kind: str):
-        if kind not in ("linear", "constant"):
-            raise ValueError(f"learning_rate_schedule must be 'linear' or 'constant', got {kind!r}")
-        self.initial, self.kind = float(initial), kind
-
-    def __call__(self, progress_remaining: float) -> float:
-        if self.kind == "constant":
-            return self.initial
-        return self.initial * max(progress_remaining, 0.0)
-
-
-class MuscleSAC(SAC):
-    """SB3 SAC with the run's learning-rate horizon and, optionally, updates overlapped with sampling.
-
-    * Progress (for the learning-rate schedule) is measured against ``schedule_horizon``.
-    * ``overlap``: the gradient updates of vectorized step k run while the workers step k + 1.
-      ``learn`` queues them on the :class:`agents.vec_env.OverlapVecEnv` at the top of the env
-      chain instead of running them, and the next ``env.step`` runs them between handing the
-      actions to the workers and collecting the results. Step k + 1's actions therefore come
-      from the policy before step k's updates (a lag of one vectorized step); everything else
-      is as in SB3's loop: the updates of step k sample the replay buffer as it is after step k
-      (k + 1 is stored after ``step_wait``), at step k's learning rate and DynSyn weight bound
-      (both are set after step k and before k + 1 is stored). The queue is flushed at the end
-      of every ``learn`` call and before a checkpoint, so neither ever leaves updates behind.
-      ``overlap = False`` is SB3's order exactly.
-    """
-
-    schedule_horizon: int = 0
-    overlap: bool = False
-
-    def _update_current_progress_remaining(self, num_timesteps: int, total_timesteps: int) -> None:
-        horizon = self.schedule_horizon or total_timesteps
-        self._current_progress_remaining = 1.0 - float(num_timesteps) / float(horizon)
-
-    def flush_updates(self) -> None:
-        """Run the queued gradient updates now (no-op when none are queued)."""
-        if isinstance(self.env, OverlapVecEnv):
-            self.env.flush()
-
-    def learn(self, total_timesteps: int, callback=None, log_interval: int = 4, tb_log_name: str = "run",
-              reset_num_timesteps: bool = True, progress_bar: bool = False):
-        """SB3's off-policy loop (``OffPolicyAlgorithm.learn``) with the updates optionally deferred."""
-        total_timesteps, callback = self._setup_learn(total_timesteps, callback, reset_num_timesteps,
-                                                      tb_log_name, progress_bar)
-        callback.on_training_start(locals(), globals())
-        overlap = self.overlap and isinstance(self.env, OverlapVecEnv)
-        while self.num_timesteps < total_timesteps:
-            rollout = self.collect_rollouts(
-                self.env, train_freq=self.train_freq, action_noise=self.action_noise, callback=callback,
-                learning_starts=self.learning_starts, replay_buffer=self.replay_buffer, log_interval=log_interval,
-            )
-            if not rollout.continue_training:
-                break
-            if self.num_timesteps > 0 and self.num_timesteps > self.learning_starts:
-                gradient_steps = self.gradient_steps if self.gradient_steps >= 0 else rollout.episode_timesteps
-                if gradient_steps > 0:
-                    update = functools.partial(self.train, batch_size=self.batch_size, gradient_steps=gradient_steps)
-                    if overlap:
-                        self.env.defer(update)
-                    else:
-                        update()
-        self.flush_updates()
-        callback.on_training_end()
-        return self
 
 
 def make_env(env_id: str, wrappers: tuple = ()) -> gym.Env:
@@ -148,7 +76,11 @@ class _CallEveryStep(BaseCallback):
 class Agent:
     """An agent of the benchmark (docs/agent_api.md). Construct through :func:`agents.registry.make_agent`."""
 
-    name = "sac"
+    # Each agent says once who it is: its registry name, its config files (later ones win,
+    # agents/configs/*.yaml) and its typed config.
+    name: ClassVar[str] = "sac"
+    config_files: ClassVar[tuple[str, ...]] = ("sac",)
+    config_class: ClassVar[type[SACConfig]] = SACConfig
 
     def __init__(
         self,
@@ -159,20 +91,20 @@ class Agent:
         n_envs: int | None = None,
         log_dir: str | Path | None = None,
         verbose: int = 0,
-        _config: dict | None = None,
+        _config: dict[str, Any] | None = None,
     ):
         self.env_id = env_id
         self.seed = int(seed)
         self.verbose = verbose
         self.log_dir = None if log_dir is None else Path(log_dir)
-        if _config is not None:
-            config = dict(_config)
+        if _config is not None:  # a checkpoint's plain values, checked again
+            config = self.config_class.from_mapping(_config, agent=self.name)
         else:
-            config = load_config(self.name, env_id, config_overrides)
+            config = self.load_config(env_id, config_overrides)
             if n_envs is not None:
-                config["n_envs"] = int(n_envs)
-        if config["n_envs"] < 1:
-            raise ValueError(f"n_envs must be >= 1, got {config['n_envs']}")
+                if int(n_envs) < 1:
+                    raise ValueError(f"n_envs must be >= 1, got {n_envs}")
+                config = config.replace(n_envs=int(n_envs))
         self.config = config
         self.config_hash = config_hash(config)
         spec = gym.spec(env_id) if ":" not in env_id else None
@@ -187,11 +119,18 @@ class Agent:
         self._last_checkpoint_step = 0
         self._build()
 
+    # ------------------------------------------------------------------ configuration
+    @classmethod
+    def load_config(cls, env_id: str, overrides: dict[str, Any] | None = None) -> SACConfig:
+        """This agent's checked config on ``env_id``: its ``config_files`` resolved (Tables A.3/A.4),
+        then ``overrides`` (``KeyError`` for an unknown key, ``TypeError``/``ValueError`` for a bad value)."""
+        return load_config(cls.config_files, cls.config_class, cls.name, env_id, overrides)
+
     # ------------------------------------------------------------------ budgets (docs/agent_api.md)
     @classmethod
     def paper_budget(cls, env_id: str) -> int:
         """Training steps per seed of the paper's protocol (``total_timesteps``, Tables A.3/A.4)."""
-        return int(load_config(cls.name, env_id)["total_timesteps"])
+        return int(cls.load_config(env_id).total_timesteps)
 
     @classmethod
     def budget_overrides(cls, env_id: str, steps: int, overrides: dict[str, Any]) -> dict[str, Any]:
@@ -203,7 +142,7 @@ class Agent:
     def check_overrides(cls, env_id: str, overrides: dict[str, Any]) -> str | None:
         """The problem with ``overrides`` (an unknown key), or None."""
         try:
-            load_config(cls.name, env_id, overrides)
+            cls.load_config(env_id, overrides)
         except KeyError as exc:
             return str(exc.args[0])
         return None
@@ -223,70 +162,70 @@ class Agent:
     def _extra_callbacks(self) -> list[BaseCallback]:
         return []
 
-    def sampler_workers(self, config: dict | None = None) -> int:
+    def sampler_workers(self, config: SACConfig | None = None) -> int:
         """Worker processes of the sampler: ``n_workers``, or by default one per usable core, less
         the learner's core when updates overlap sampling (``overlap``), so that the two never
         share a core."""
         config = self.config if config is None else config
-        if config["n_workers"] is not None:
-            return int(config["n_workers"])
+        if config.n_workers is not None:
+            return int(config.n_workers)
         cores = usable_cores()
-        return max(1, cores - 1) if config["overlap"] else cores
+        return max(1, cores - 1) if config.overlap else cores
 
-    def _build_model(self, config: dict, action_wrapper=None, total_timesteps: int | None = None):
-        if config.get("torch_threads"):
-            th.set_num_threads(int(config["torch_threads"]))
-        precision = resolve_precision(str(config["precision"]))
-        venv = make_vec_env(self.env_id, config["n_envs"], self.sampler_workers(config))
+    def _build_model(self, config: SACConfig, action_wrapper=None, total_timesteps: int | None = None):
+        if config.torch_threads:
+            th.set_num_threads(int(config.torch_threads))
+        precision = resolve_precision(str(config.precision))
+        venv = make_vec_env(self.env_id, config.n_envs, self.sampler_workers(config))
         if action_wrapper is not None:
             venv = action_wrapper(venv)
         venv = VecNormalize(
             venv,
-            norm_obs=bool(config["normalize_observation"]),
-            norm_reward=bool(config["normalize_reward"]),
-            clip_obs=float(config["clip_observation"]),
-            gamma=float(config["gamma"]),
+            norm_obs=bool(config.normalize_observation),
+            norm_reward=bool(config.normalize_reward),
+            clip_obs=float(config.clip_observation),
+            gamma=float(config.gamma),
         )
         policy, policy_kwargs = self._policy(venv)
-        activation = str(config["activation"]).lower()
+        activation = str(config.activation).lower()
         if activation not in ACTIVATIONS:
-            raise ValueError(f"activation must be one of {sorted(ACTIVATIONS)}, got {config['activation']!r}")
+            raise ValueError(f"activation must be one of {sorted(ACTIVATIONS)}, got {config.activation!r}")
         policy_kwargs = {
-            "net_arch": {"pi": list(config["net_arch"]), "qf": list(config["net_arch"])},
+            "net_arch": {"pi": list(config.net_arch), "qf": list(config.net_arch)},
             "activation_fn": ACTIVATIONS[activation],
             **policy_kwargs,
         }
-        ent_coef = config["ent_coef"]
+        ent_coef = config.ent_coef
         # The run's length: the learning-rate schedule spans it, and the replay buffer is capped
         # at the transitions it can collect. A longer buffer is never filled, and allocating it
         # (3e6 x 403 floats) costs seconds and gigabytes in short runs; no sample changes.
-        horizon = int(total_timesteps if total_timesteps is not None else config["total_timesteps"])
+        horizon = int(total_timesteps if total_timesteps is not None else config.total_timesteps)
         model = MuscleSAC(
             policy,
             OverlapVecEnv(venv),
-            learning_rate=ScheduleByRun(config["learning_rate"], config["learning_rate_schedule"]),
-            buffer_size=max(1, min(int(config["buffer_size"]), horizon + int(config["n_envs"]))),
-            learning_starts=int(config["learning_starts"]),
-            batch_size=int(config["batch_size"]),
-            tau=float(config["tau"]),
-            gamma=float(config["gamma"]),
-            train_freq=int(config["train_freq"]),
-            gradient_steps=int(config["gradient_steps"]),
-            target_update_interval=int(config["target_update_interval"]),
+            learning_rate=ScheduleByRun(config.learning_rate, config.learning_rate_schedule),
+            buffer_size=max(1, min(int(config.buffer_size), horizon + int(config.n_envs))),
+            learning_starts=int(config.learning_starts),
+            batch_size=int(config.batch_size),
+            tau=float(config.tau),
+            gamma=float(config.gamma),
+            train_freq=int(config.train_freq),
+            gradient_steps=int(config.gradient_steps),
+            target_update_interval=int(config.target_update_interval),
             ent_coef=ent_coef if isinstance(ent_coef, str) else float(ent_coef),
-            target_entropy=config["target_entropy"] if isinstance(config["target_entropy"], str)
-            else float(config["target_entropy"]),
+            target_entropy=config.target_entropy if isinstance(config.target_entropy, str)
+            else float(config.target_entropy),
             replay_buffer_class=CompactReplayBuffer,
             replay_buffer_kwargs={"min_episode_steps": int(self.max_episode_steps or 1)},
             optimize_memory_usage=True,
             policy_kwargs=policy_kwargs,
             tensorboard_log=None if self.log_dir is None else str(self.log_dir / "tensorboard"),
             seed=self.seed,
-            device=config["device"],
+            device=config.device,
             verbose=self.verbose,
         )
         model.schedule_horizon = horizon
-        model.overlap = bool(config["overlap"])
+        model.overlap = bool(config.overlap)
         apply_precision(model.policy, precision)
         self.precision = precision
         return venv, model
@@ -319,10 +258,8 @@ class Agent:
 
     def _learn_model(self, model, steps: int, callbacks: list[BaseCallback], progress_bar: bool) -> None:
         periodic: list[BaseCallback] = []
-        if self.checkpoint_dir is not None and int(self.config["checkpoint_interval"]) > 0:
-            from agents.checkpoint import PeriodicCheckpoint
-
-            periodic.append(PeriodicCheckpoint(self, self.checkpoint_dir, int(self.config["checkpoint_interval"])))
+        if self.checkpoint_dir is not None and int(self.config.checkpoint_interval) > 0:
+            periodic.append(checkpoint.PeriodicCheckpoint(self, self.checkpoint_dir, int(self.config.checkpoint_interval)))
         callbacks = [*self._extra_callbacks(), *periodic, *callbacks]
         model.learn(
             total_timesteps=int(steps),
@@ -355,22 +292,18 @@ class Agent:
             model.flush_updates()
 
     def save_checkpoint(self, directory: str | Path) -> Path:
-        from agents.checkpoint import save_checkpoint
-
-        return save_checkpoint(self, Path(directory))
+        return checkpoint.save_checkpoint(self, Path(directory))
 
     @staticmethod
     def prune_checkpoints(directory: str | Path, keep: int = 1) -> list[Path]:
         """Keep only the ``keep`` newest checkpoints in ``directory`` (the harness does it when a seed finishes)."""
-        from agents.checkpoint import prune_checkpoints
-
-        return prune_checkpoints(Path(directory), keep)
+        return checkpoint.prune_checkpoints(Path(directory), keep)
 
     @classmethod
     def load_checkpoint(cls, directory: str | Path) -> Agent:
-        from agents.checkpoint import load_checkpoint
-
-        return load_checkpoint(Path(directory))
+        """The agent of a checkpoint of this class (``CheckpointError`` for another agent's:
+        ``agents.registry.load_agent`` loads any)."""
+        return checkpoint.load_checkpoint(Path(directory), cls)
 
     @classmethod
     def _for_restore(cls, manifest: dict[str, Any], extra: dict[str, Any], **kwargs) -> Agent:
@@ -388,19 +321,3 @@ class Agent:
     def _models(self) -> list[tuple[str, Any, VecNormalize]]:
         """The (name, SB3 model, VecNormalize) triples a checkpoint stores."""
         return [("main", self.model, self.vec_env)]
-
-
-def rng_states(model) -> dict[str, Any]:
-    return {
-        "python": random.getstate(),
-        "numpy": np.random.get_state(),
-        "torch": th.get_rng_state(),
-        "action_space": model.action_space.np_random.bit_generator.state,
-    }
-
-
-def restore_rng_states(model, states: dict[str, Any]) -> None:
-    random.setstate(states["python"])
-    np.random.set_state(states["numpy"])
-    th.set_rng_state(states["torch"])
-    model.action_space.np_random.bit_generator.state = states["action_space"]

@@ -12,13 +12,16 @@ kappa, which is what upstream evaluates with).
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
-from agents.base import Agent, _CallEveryStep
-from agents.dynsyn.policy import DynSynPolicy, validate_groups
 from synergy import Grouping, load_default
+
+from agents.common.agent import Agent, _CallEveryStep
+from agents.common.config import SACConfig
+from agents.dynsyn.policy import WEIGHT_NETWORKS, DynSynPolicy, validate_groups
 
 
 def weight_bound(step: int, start: float, rate: float, scale: float) -> float:
@@ -26,14 +29,37 @@ def weight_bound(step: int, start: float, rate: float, scale: float) -> float:
     return min(max(rate * (step - start), 0.0), scale)
 
 
-def resolve_groups(config: dict[str, Any], env_id: str) -> list[list[int]]:
+@dataclasses.dataclass(frozen=True)
+class DynSynConfig(SACConfig):
+    """SAC's settings plus DynSyn's own (``agents/configs/dynsyn.yaml``; Sec. 4, Tables A.3/A.4)."""
+
+    weight_start: float
+    weight_rate: float
+    weight_scale: float
+    weight_log_std: float
+    weight_network: str
+    groups: str | list[list[int]] | None
+
+    # Checkpoints written before ``weight_network`` existed meant the upstream head.
+    FILL_MISSING: ClassVar[dict[str, Any]] = {"weight_network": "shared"}
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.weight_network not in WEIGHT_NETWORKS:
+            raise ValueError(f"config key 'weight_network' must be one of {', '.join(WEIGHT_NETWORKS)}; "
+                             f"got {self.weight_network!r}")
+        for key in ("weight_start", "weight_rate", "weight_scale"):
+            if getattr(self, key) < 0:
+                raise ValueError(f"config key {key!r} must be >= 0, got {getattr(self, key)!r}")
+
+
+def resolve_groups(groups: str | os.PathLike | list | None, env_id: str) -> list[list[int]]:
     """The config's ``groups``, else the shipped representation of the env's model.
 
     ``groups`` is a list of lists of muscle indices, or the path of a representation JSON
     written by ``python -m agents.dynsyn generate`` (e.g. one made with ``--similarity pearson``),
     which must belong to the env's model.
     """
-    groups = config.get("groups")
     if isinstance(groups, (str, os.PathLike)):
         return _groups_from_file(Path(groups), env_id)
     if groups is not None:
@@ -60,24 +86,25 @@ class DynSynAgent(Agent):
     """DynSyn-SAC (paper Sec. 4, Tables A.3/A.4); the config's ``groups`` or the shipped grouping."""
 
     name = "dynsyn"
+    config_files = ("sac", "dynsyn")
+    config_class = DynSynConfig
 
     def _policy(self, venv):
         n_muscles = int(venv.action_space.shape[0])
-        groups = validate_groups(resolve_groups(self.config, self.env_id), n_muscles)
+        groups = validate_groups(resolve_groups(self.config.groups, self.env_id), n_muscles)
         self.groups = groups
         return DynSynPolicy, {
             "groups": groups,
-            "weight_scale": float(self.config["weight_scale"]),
-            "weight_log_std": float(self.config["weight_log_std"]),
-            # Older configs (checkpoints written before the key existed) mean the upstream head.
-            "weight_network": str(self.config.get("weight_network", "shared")),
+            "weight_scale": float(self.config.weight_scale),
+            "weight_log_std": float(self.config.weight_log_std),
+            "weight_network": self.config.weight_network,
         }
 
     def current_weight_bound(self, step: int | None = None) -> float:
         config = self.config
         return weight_bound(
             self.num_timesteps if step is None else step,
-            float(config["weight_start"]), float(config["weight_rate"]), float(config["weight_scale"]),
+            float(config.weight_start), float(config.weight_rate), float(config.weight_scale),
         )
 
     def _set_bound(self, step: int) -> None:
