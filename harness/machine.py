@@ -6,6 +6,7 @@ source's optional ``runtime_facts()`` (``harness/sources.py``).
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 import platform
 import socket
@@ -34,6 +35,8 @@ def training_mode(agent: Any) -> dict[str, Any]:
     if getattr(agent, "precision", None) is not None:
         mode["precision"] = str(agent.precision)
     config = getattr(agent, "config", None)
+    if dataclasses.is_dataclass(config) and not isinstance(config, type):
+        config = dataclasses.asdict(config)
     if isinstance(config, dict) and "overlap" in config:
         mode["overlap"] = bool(config["overlap"])
     if callable(getattr(agent, "sampler_workers", None)):

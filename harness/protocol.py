@@ -9,6 +9,7 @@ written (``progress.json``), so that ``--resume`` continues from the last evalua
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import json
 import math
 import time
@@ -57,7 +58,7 @@ def folder_lock(folder: Path, what: str) -> Iterator[None]:
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
-    fileio.write_text_atomic(path, json.dumps(data, indent=1, sort_keys=True) + "\n")
+    fileio.write_json_atomic(path, data, indent=1, sort_keys=True)
 
 
 # ---------------------------------------------------------------------------- evaluation
@@ -146,13 +147,16 @@ def _progress_function(bar):
 
 
 class _EvalLog:
-    """Evaluation scalars next to the agent's own TensorBoard logs (quietly absent without it)."""
+    """Evaluation scalars next to the agent's own TensorBoard logs (quietly absent without it).
+
+    Written with TensorBoard's own writer, not a learning framework's.
+    """
 
     def __init__(self, log_dir: Path):
         try:
-            from torch.utils.tensorboard import SummaryWriter
+            from tensorboard.summary import Writer
 
-            self.writer = SummaryWriter(str(log_dir / "eval"))  # beside the agent's own logs
+            self.writer = Writer(str(log_dir / "eval"))  # beside the agent's own logs
         except Exception:  # noqa: BLE001 - TensorBoard is a convenience, never a reason to fail
             self.writer = None
 
@@ -295,8 +299,16 @@ def _make_bar(spec: RunSpec, env_id: str, seed: int, position: int, initial: int
                 desc=f"{spec.agent} {Layout.env_name(env_id)} seed {seed}", unit="step", dynamic_ncols=True)
 
 
+def plain_config(config: Any) -> Any:
+    """An agent's config as plain values: a dict as it is, a dataclass (a typed config) as its fields."""
+    if dataclasses.is_dataclass(config) and not isinstance(config, type):
+        return dataclasses.asdict(config)
+    return config
+
+
 def _jsonable(value: Any) -> Any:
     """The agent's config as plain JSON (tuples to lists, numpy scalars to numbers)."""
+    value = plain_config(value)
     return json.loads(json.dumps(value, default=lambda o: o.item() if hasattr(o, "item") else str(o)))
 
 

@@ -23,9 +23,9 @@ from musclebench.leaderboard import (
     load_yaml,
     plot_learning_curves,
     validate_entry,
-    write_text_atomic,
     write_yaml_atomic,
 )
+from musclebench.fileio import write_text_atomic
 
 from harness.protocol import DEFAULTS, Layout, RunSpec, seed_final_return
 
@@ -80,7 +80,8 @@ def model_provenance(env_id: str) -> dict[str, Any]:
     if entry.model in assets.MYO_SIM_MODELS:
         import myo_sim
 
-        xml = assets.load_myo_sim_spec(entry.model).to_xml()
+        with assets.quiet_spec_attach():
+            xml = assets.load_myo_sim_spec(entry.model).to_xml()
         info[entry.model] = {
             "source": "myo-sim",
             "myo_sim_version": getattr(myo_sim, "__version__", "unknown"),

@@ -131,7 +131,6 @@ def prepare(spec: RunSpec, source: Any) -> RunSpec:
 
 def run(spec: RunSpec, source: Any | None = None) -> RunReport:
     """Check, run and write. Returns what was written and which seeds failed."""
-    from harness.results import write_outputs
     from harness.sources import RegistrySource
 
     source = source or RegistrySource()
@@ -197,13 +196,9 @@ def _run_local(spec, tasks, source):
 
 
 def _ray_task(spec: RunSpec, env_id: str, seed: int, source: Any) -> dict[str, Any]:
-    # Each task gets one CPU; torch would otherwise start a thread per core in every task.
-    try:
-        import torch
-
-        torch.set_num_threads(1)
-    except ImportError:
-        pass
+    # Each task gets one CPU. Ray sets OMP_NUM_THREADS to the task's CPUs, and the reference
+    # agents set their learner's threads from their config (torch_threads); the harness itself
+    # knows no learning framework.
     return _run_one(spec, env_id, seed, source, 0)
 
 

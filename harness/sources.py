@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Protocol
 
-from harness.protocol import HarnessError
+from harness.spec import HarnessError
 
 
 class AgentSource(Protocol):

@@ -22,7 +22,7 @@ import yaml
 import musclebench  # noqa: F401  registers the ids
 from musclebench import leaderboard
 
-from agents import evaluate
+from harness import cli as evaluate
 from harness import HarnessError, RunSpec, run
 from harness.protocol import PROGRESS_FILE, Layout
 
@@ -269,13 +269,13 @@ def test_task_metrics_are_those_of_the_recorded_episodes(reference_run):
     ],
 )
 def test_the_budget_is_the_whole_run_and_sar_plays_its_share(agent, env, steps, overrides, expected):
-    from agents.config import load_config
+    from agents.registry import load_config
     from harness.protocol import budget_overrides
 
     result = budget_overrides(agent, env, steps, overrides)
     assert result == {**expected, **overrides}
     config = load_config(agent, env, result)
-    assert config.get("play_timesteps", 0) + config["total_timesteps"] == steps
+    assert getattr(config, "play_timesteps", 0) + config.total_timesteps == steps
 
 
 def test_a_play_phase_longer_than_the_budget_is_refused_before_anything_runs(tmp_path, capsys):
@@ -462,7 +462,7 @@ def test_real_agent_end_to_end(agent, tmp_path):
     assert [p["step"] for p in entry["curve"]] == [0, 40, 80]
     assert entry["agent_config"]["n_envs"] == 2
     # the training mode in use and the CPU capability behind precision=auto are recorded
-    from agents.precision import cpu_info, resolve_precision
+    from agents.common.precision import cpu_info, resolve_precision
 
     assert entry["protocol"]["precision"] == resolve_precision(entry["agent_config"]["precision"])
     assert entry["protocol"]["overlap"] is entry["agent_config"]["overlap"]

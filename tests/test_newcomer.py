@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from agents import evaluate
+from harness import cli as evaluate
 from harness import results
 from musclebench import assets
 

@@ -78,7 +78,7 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
         "deterministic policy over the evaluation episodes at the end of training, then mean ± SD",
         "(ddof=0) across training seeds. Entries are grouped by their training budget (steps per",
         "seed) and ranked only within it. Task metrics are measured on the same evaluation episodes",
-        "(definitions in `agents/harness/metrics.py`). A SAR entry names its play phase (Table A.3);",
+        "(definitions in `harness/metrics.py`). A SAR entry names its play phase (Table A.3);",
         "its curve starts at the end of it, as in the paper's figures.",
         "",
     ]

@@ -1,0 +1,150 @@
+"""The house is built as docs/design.md draws it: no import cycle, and each floor imports only the floors below.
+
+The imports are read from the source (``ast``), so imports inside functions count too: two modules
+that import each other are a cycle however late one of them does it.
+"""
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+PACKAGES = ("musclebench", "synergy", "agents", "harness")
+
+# What each floor may import of the project and of the learning frameworks (docs/design.md).
+FORBIDDEN = {
+    "musclebench": ("synergy", "agents", "harness", "torch", "stable_baselines3"),
+    "synergy": ("agents", "harness", "torch", "stable_baselines3"),
+    "agents": ("harness",),
+    "harness": ("torch", "stable_baselines3"),
+}
+# ``python -m agents.evaluate`` is the harness's command under the name users know: that module
+# is the harness's entry point, holds no code, and nothing imports it.
+ENTRY_POINTS = {"agents.evaluate": ("harness",)}
+
+
+def module_name(path: Path) -> str:
+    parts = list(path.relative_to(REPO).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join(parts)
+
+
+def project_modules() -> dict[str, Path]:
+    modules = {}
+    for package in PACKAGES:
+        for path in sorted((REPO / package).rglob("*.py")):
+            modules[module_name(path)] = path
+    return modules
+
+
+MODULES = project_modules()
+
+
+def imported_names(path: Path, name: str) -> set[str]:
+    """Every module name ``path`` imports, anywhere in the file (relative imports resolved)."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - node.level + 1]
+                module = ".".join(base + ([node.module] if node.module else []))
+            else:
+                module = node.module or ""
+            found.add(module)
+            for alias in node.names:  # ``from pkg import submodule``
+                found.add(f"{module}.{alias.name}")
+    return found
+
+
+def project_edges() -> dict[str, set[str]]:
+    edges: dict[str, set[str]] = {}
+    for name, path in MODULES.items():
+        targets = set()
+        for imported in imported_names(path, name):
+            if imported in MODULES and imported != name:
+                targets.add(imported)
+        edges[name] = targets
+    return edges
+
+
+def cycles(edges: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components with more than one module (Tarjan)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    found: list[list[str]] = []
+    counter = [0]
+
+    def visit(node: str) -> None:
+        index[node] = low[node] = counter[0]
+        counter[0] += 1
+        stack.append(node)
+        on_stack.add(node)
+        for target in sorted(edges.get(node, ())):
+            if target not in index:
+                visit(target)
+                low[node] = min(low[node], low[target])
+            elif target in on_stack:
+                low[node] = min(low[node], index[target])
+        if low[node] == index[node]:
+            component = []
+            while True:
+                member = stack.pop()
+                on_stack.discard(member)
+                component.append(member)
+                if member == node:
+                    break
+            if len(component) > 1:
+                found.append(sorted(component))
+
+    for node in sorted(edges):
+        if node not in index:
+            visit(node)
+    return found
+
+
+def test_the_walk_sees_the_whole_project():
+    assert {"musclebench.envs.base", "synergy.grouping", "agents.common.agent", "harness.protocol"} <= set(MODULES)
+    edges = project_edges()
+    assert "agents.common.agent" in edges["agents.sac"]  # a plain import is seen
+    assert "agents.common.checkpoint" in edges["agents.common.agent"]
+
+
+def test_the_cycle_finder_finds_a_planted_cycle():
+    assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert cycles({"a": {"b"}, "b": set()}) == []
+
+
+def test_no_import_cycle_anywhere():
+    found = cycles(project_edges())
+    assert not found, "import cycles: " + "; ".join(" <-> ".join(component) for component in found)
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_each_floor_imports_only_the_floors_below(package):
+    forbidden = FORBIDDEN[package]
+    offending = []
+    for name, path in MODULES.items():
+        if name.split(".")[0] != package:
+            continue
+        allowed = ENTRY_POINTS.get(name, ())
+        for imported in sorted(imported_names(path, name)):
+            top = imported.split(".")[0]
+            if top in forbidden and top not in allowed:
+                offending.append(f"{name} imports {imported}")
+    assert not offending, f"{package} reaches above its floor: " + "; ".join(offending)
+
+
+def test_nothing_imports_the_entry_point():
+    edges = project_edges()
+    importers = sorted(name for name, targets in edges.items() if set(ENTRY_POINTS) & targets)
+    assert not importers, f"the entry points are imported by {importers}"
