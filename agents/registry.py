@@ -7,6 +7,7 @@ Each agent class declares its name, config files and typed config once (``Agent.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from agents.common.agent import Agent
 from agents.common.config import SACConfig
@@ -57,17 +58,10 @@ def runtime_facts() -> dict:
     }
 
 
-def make_agent(
-    name: str,
-    env_id: str,
-    *,
-    seed: int = 0,
-    config_overrides: dict | None = None,
-    n_envs: int | None = None,
-    log_dir: str | Path | None = None,
-    verbose: int = 0,
-) -> Agent:
-    """Build agent ``name`` ("sac", "dynsyn", "sar") for ``env_id`` with its Table A.3/A.4 config."""
-    return agent_class(name)(
-        env_id, seed=seed, config_overrides=config_overrides, n_envs=n_envs, log_dir=log_dir, verbose=verbose
-    )
+def make_agent(name: str, env_id: str, **options: Any) -> Agent:
+    """Build agent ``name`` ("sac", "dynsyn", "sar") for ``env_id`` with its Table A.3/A.4 config.
+
+    ``options`` are those of :class:`agents.common.agent.Agent`: ``seed``, ``config_overrides``,
+    ``n_envs``, ``log_dir``, ``verbose``.
+    """
+    return agent_class(name)(env_id, **options)
