@@ -1,6 +1,7 @@
 """Command line of the DynSyn representation: ``python -m synergy``, the same as ``python -m agents.dynsyn``.
 
     PROG generate --env musclebench/LegsWalk-v0 [--groups K] [--steps N] [--seed S] --out FILE.json
+    PROG sweep --env musclebench/LegsWalk-v0 --groups 10 20 30 [--steps N] --out-dir DIR
     PROG analyze --env musclebench/MyoLegsWalk-v0 --out DIR [--steps N] [--seeds 10] [--workers 2]
 """
 from __future__ import annotations
@@ -35,6 +36,33 @@ def _generate(args: argparse.Namespace) -> int:
         f"{grouping.env}: {grouping.n_muscles} muscles in {grouping.n_groups} groups (loss {grouping.loss:.6g}), "
         f"{grouping.params['steps']} frames, {time.perf_counter() - start:.1f} s -> {path}"
     )
+    return 0
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from tqdm import tqdm
+
+    from synergy.generate import generate_sweep
+    from synergy.parameters import STEPS, MODEL_DEFAULTS
+    from synergy.store import sweep_filename
+
+    defaults = MODEL_DEFAULTS.get(_model_key(args.env))
+    steps = args.steps if args.steps is not None else (defaults.steps if defaults is not None else STEPS)
+    start = time.perf_counter()
+    with tqdm(total=steps, unit="frame", desc=f"rollout {args.env}", disable=args.quiet, mininterval=1.0) as bar:
+        groupings = generate_sweep(
+            args.env, args.groups, steps=args.steps, seed=args.seed, restarts=args.restarts, progress=bar.update,
+        )
+    seconds = time.perf_counter() - start
+    out = Path(args.out_dir)
+    for grouping in groupings:
+        path = grouping.save(out / sweep_filename(grouping.model, grouping.n_groups))
+        print(f"{grouping.env}: {grouping.n_muscles} muscles in {grouping.n_groups} groups "
+              f"(loss {grouping.loss:.6g}) -> {path}")
+    print(f"{len(groupings)} groupings from one rollout of {steps} frames in {seconds:.1f} s "
+          "(rollout, similarity and every clustering)")
     return 0
 
 
@@ -75,6 +103,17 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
     gen.add_argument("--out", required=True, help="output JSON file")
     gen.add_argument("--quiet", action="store_true", help="no progress bar")
     gen.set_defaults(func=_generate)
+
+    swp = sub.add_parser("sweep", help="one rollout clustered for several numbers of groups (Figure 7a), "
+                                       "one <model>_k<K>.json each")
+    swp.add_argument("--env", required=True, help="environment id, e.g. musclebench/LegsWalk-v0")
+    swp.add_argument("--groups", type=int, nargs="+", required=True, help="numbers of groups K")
+    swp.add_argument("--steps", type=int, default=None, help="rollout frames N_s (default 500000)")
+    swp.add_argument("--seed", type=int, default=0, help="seed of the rollout and of the k-medoids restarts (default 0)")
+    swp.add_argument("--restarts", type=int, default=20, help="k-medoids restarts (lowest loss kept)")
+    swp.add_argument("--out-dir", required=True, help="output folder (synergy/groupings to ship them)")
+    swp.add_argument("--quiet", action="store_true", help="no progress bar")
+    swp.set_defaults(func=_sweep)
 
     ana = sub.add_parser("analyze", help="stability, convergence, cluster-count and t-SNE figures")
     ana.add_argument("--env", required=True, help="environment id, e.g. musclebench/MyoLegsWalk-v0")

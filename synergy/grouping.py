@@ -273,3 +273,52 @@ def display_order(names: tuple[str, ...]) -> np.ndarray:
     right = [index[names[i][:-1] + "r"] for i in left if names[i][:-1] + "r" in index]
     rest = [i for i in range(len(names)) if i not in set(left) | set(right)]
     return np.array(left + right + rest, dtype=np.intp)
+
+
+# ------------------------------------------------------------------ the random grouping (ablation)
+RANDOM_METHOD = (
+    "numpy PCG64(seed): permutation of the muscles; the first n_groups of it found one group each, "
+    "every other muscle joins a group drawn uniformly"
+)
+
+
+def random_groups(n_muscles: int, n_groups: int, seed: int) -> list[list[int]]:
+    """A random partition of ``range(n_muscles)`` into exactly ``n_groups`` non-empty groups (canonical).
+
+    The paper's ablation (Section 5, Figure 7b) compares the DynSyn grouping with a random one of
+    the same number of groups. A pure function of its arguments (:data:`RANDOM_METHOD`): a
+    permutation of the muscles, whose first ``n_groups`` muscles each found a group (so none is
+    empty) while every other muscle joins a group drawn uniformly at random.
+    """
+    for name, value in (("n_muscles", n_muscles), ("n_groups", n_groups), ("seed", seed)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise TypeError(f"random grouping: {name} must be an integer, got {value!r}")
+    if n_muscles < 1:
+        raise ValueError(f"random grouping: n_muscles must be at least 1, got {n_muscles}")
+    if not 1 <= n_groups <= n_muscles:
+        raise ValueError(f"random grouping: n_groups must be between 1 and n_muscles ({n_muscles}), got {n_groups}")
+    if seed < 0:
+        raise ValueError(f"random grouping: seed must be >= 0, got {seed}")
+    rng = np.random.Generator(np.random.PCG64(int(seed)))
+    order = rng.permutation(int(n_muscles))
+    labels = np.empty(int(n_muscles), dtype=np.int64)
+    labels[order[:n_groups]] = np.arange(n_groups)
+    labels[order[n_groups:]] = rng.integers(0, n_groups, size=int(n_muscles) - int(n_groups))
+    groups = [np.flatnonzero(labels == g).tolist() for g in range(n_groups)]
+    return partition(groups, int(n_muscles))
+
+
+def random_grouping(n_muscles: int, n_groups: int, seed: int, *, muscles: Sequence[str] | None = None,
+                    env: str = "random", model: str = "custom") -> Grouping:
+    """:func:`random_groups` as a :class:`Grouping`; ``params`` records how it was drawn.
+
+    A random group has no medoid: each group's first (lowest-index) muscle stands in for one,
+    and ``loss`` is NaN (no clustering happened).
+    """
+    groups = random_groups(n_muscles, n_groups, seed)
+    names = tuple(muscles) if muscles is not None else tuple(f"muscle_{i}" for i in range(n_muscles))
+    if len(names) != n_muscles:
+        raise ValueError(f"random grouping: {len(names)} muscle names for {n_muscles} muscles")
+    params = {"kind": "random", "seed": int(seed), "groups": int(n_groups), "method": RANDOM_METHOD}
+    return Grouping(env=env, model=model, muscles=names, groups=groups, medoids=[g[0] for g in groups],
+                    loss=float("nan"), params=params)
