@@ -81,6 +81,8 @@ class Agent:
     name: ClassVar[str] = "sac"
     config_files: ClassVar[tuple[str, ...]] = ("sac",)
     config_class: ClassVar[type[SACConfig]] = SACConfig
+    # The SB3 algorithm class (a subclass of MuscleSAC may hook into the loop: DEP-RL).
+    model_class: ClassVar[type[MuscleSAC]] = MuscleSAC
 
     def __init__(
         self,
@@ -140,11 +142,19 @@ class Agent:
 
     @classmethod
     def check_overrides(cls, env_id: str, overrides: dict[str, Any]) -> str | None:
-        """The problem with ``overrides`` (an unknown key), or None."""
+        """The problem with ``overrides`` (an unknown key, a bad value), or None."""
         try:
             cls.load_config(env_id, overrides)
         except KeyError as exc:
             return str(exc.args[0])
+        except (TypeError, ValueError) as exc:  # a value of the wrong type or out of range
+            return " ".join(str(exc).split())
+        return None
+
+    @classmethod
+    def variant(cls, env_id: str, overrides: dict[str, Any] | None = None) -> str | None:
+        """The variant label of a run with ``overrides`` (docs/agent_api.md): None, the agent itself.
+        An agent whose configs hold ablations names them (DynSyn: ``dynsyn[groups=random]``)."""
         return None
 
     # ------------------------------------------------------------------ construction
@@ -161,6 +171,10 @@ class Agent:
 
     def _extra_callbacks(self) -> list[BaseCallback]:
         return []
+
+    def _replay_buffer(self, config: SACConfig) -> tuple[type[CompactReplayBuffer], dict[str, Any]]:
+        """(replay buffer class, extra kwargs) of the model: the compact buffer here."""
+        return CompactReplayBuffer, {}
 
     def sampler_workers(self, config: SACConfig | None = None) -> int:
         """Worker processes of the sampler: ``n_workers``, or by default one per usable core, less
@@ -200,7 +214,8 @@ class Agent:
         # at the transitions it can collect. A longer buffer is never filled, and allocating it
         # (3e6 x 403 floats) costs seconds and gigabytes in short runs; no sample changes.
         horizon = int(total_timesteps if total_timesteps is not None else config.total_timesteps)
-        model = MuscleSAC(
+        replay_class, replay_kwargs = self._replay_buffer(config)
+        model = self.model_class(
             policy,
             OverlapVecEnv(venv),
             learning_rate=ScheduleByRun(config.learning_rate, config.learning_rate_schedule),
@@ -215,8 +230,8 @@ class Agent:
             ent_coef=ent_coef if isinstance(ent_coef, str) else float(ent_coef),
             target_entropy=config.target_entropy if isinstance(config.target_entropy, str)
             else float(config.target_entropy),
-            replay_buffer_class=CompactReplayBuffer,
-            replay_buffer_kwargs={"min_episode_steps": int(self.max_episode_steps or 1)},
+            replay_buffer_class=replay_class,
+            replay_buffer_kwargs={"min_episode_steps": int(self.max_episode_steps or 1), **replay_kwargs},
             optimize_memory_usage=True,
             policy_kwargs=policy_kwargs,
             tensorboard_log=None if self.log_dir is None else str(self.log_dir / "tensorboard"),

@@ -9,7 +9,13 @@ default:
   # shared: the weight head is a linear layer on the actor's trunk, as the upstream code whose
   # results the paper reports; separate: its own MLP, as Figure 4 draws it (docs/decisions.md).
   weight_network: shared
-  groups: null                   # list of lists of muscle indices, or a generated JSON's path; null = shipped file
+  # The representation (docs/agents.md, "Ablations (paper Figure 7)"). groups: list of lists of
+  # muscle indices, a generated JSON's path, "random" (a seeded random partition, Figure 7b), or
+  # null = the shipped file.
+  groups: null
+  n_groups: null                 # K groups: Algorithm 1 for K (Figure 7a), or random into K; null = the shipped count (N_g, Table A.3)
+  groups_seed: null              # seed of groups: random; null = the run's training seed (one partition per seed)
+  generation_steps: null         # N_s of a generated grouping (n_groups); null = the model's, 5e5 frames (Sec. 5.1)
 envs:
   FullBodyGait:
     weight_start: 30000000
