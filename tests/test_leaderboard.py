@@ -298,8 +298,8 @@ def test_render_shows_task_metrics_and_the_play_phase(tmp_path):
 
 
 def test_the_paper_agents_keep_their_colours_and_any_other_agent_gets_a_stable_one():
-    assert {name: leaderboard.agent_color(name) for name in ("dynsyn", "sac", "sar")} == {
-        "dynsyn": "#d62728", "sac": "#1f77b4", "sar": "#2ca02c"}
+    assert {name: leaderboard.agent_color(name) for name in ("dynsyn", "sac", "sar", "deprl")} == {
+        "dynsyn": "#d62728", "sac": "#1f77b4", "sar": "#2ca02c", "deprl": "#ff7f0e"}
     names = ["ppo", "td3", "my-agent", "x"]
     colours = {name: leaderboard.agent_color(name) for name in names}
     assert all(c in leaderboard.AGENT_PALETTE for c in colours.values())
@@ -333,3 +333,73 @@ def test_the_command_line_runs_as_a_module(tmp_path):
     run = subprocess.run([sys.executable, "-m", "musclebench.leaderboard", "validate", str(path)],
                          capture_output=True, text=True, timeout=120)
     assert (run.returncode, run.stdout) == (0, "1 file(s) valid\n")
+
+
+# ------------------------------------------------------------------------------- variants
+
+
+def test_a_variant_entry_validates_and_an_entry_without_one_still_does(tmp_path):
+    for variant in ("dynsyn[groups=random]", "dynsyn[n_groups=20]", "dynsyn[groups=random,groups_seed=0]",
+                    "dynsyn[groups=file:legs_pearson.json]", "dynsyn[groups=list:0123456789]"):
+        path = write(tmp_path / "v.yaml", make_entry(agent="dynsyn", variant=variant))
+        assert leaderboard.validate_paths([path]) == [], variant
+    assert leaderboard.validate_paths([write(tmp_path / "plain.yaml", make_entry(agent="dynsyn"))]) == []
+    assert leaderboard.entry_label(make_entry(agent="dynsyn", variant="dynsyn[n_groups=20]")) == "dynsyn[n_groups=20]"
+    assert leaderboard.entry_label(make_entry(agent="dynsyn")) == "dynsyn"
+
+
+@pytest.mark.parametrize("variant, message", [
+    ("dynsyn[" + "n_groups=20," * 40 + "x=1]", "characters long (at most 160)"),
+    ("x" * 5000, "characters long (at most 1,000)"),
+    ("dynsyn[groups=random]\n| 1 | fake |", "control character"),
+    ("sac[groups=random]", "must be dynsyn[key=value,...]"),
+    ("dynsyn", "must be dynsyn[key=value,...]"),
+    ("dynsyn[]", "must be dynsyn[key=value,...]"),
+    ("dynsyn[groups=<script>alert(1)</script>]", "must be dynsyn[key=value,...]"),
+    ("dynsyn[groups=a b]", "must be dynsyn[key=value,...]"),
+    ("dynsyn[groups=random]]", "must be dynsyn[key=value,...]"),
+    ("dynsyn[a=`rm -rf`]", "must be dynsyn[key=value,...]"),
+])
+def test_a_hostile_or_oversized_variant_is_refused_in_one_line(tmp_path, capsys, variant, message):
+    path = write(tmp_path / "bad.yaml", make_entry(agent="dynsyn", variant=variant))
+    problems = leaderboard.validate_paths([path])
+    assert len(problems) == 1 and problems[0].field == "variant" and message in problems[0].message
+    assert leaderboard.main(["validate", str(path)]) == 1
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and "field 'variant'" in err[0] and str(path) in err[0]  # one line, then the count
+    with pytest.raises(leaderboard.ValidationError):
+        leaderboard.submit(path, tmp_path / "boards")
+    assert not (tmp_path / "boards").exists() or not list((tmp_path / "boards").glob("*.yaml"))
+
+
+def test_a_variant_is_not_a_duplicate_of_its_agent_and_has_its_own_row(tmp_path):
+    plain = make_entry(agent="dynsyn")
+    variant = make_entry(agent="dynsyn", variant="dynsyn[groups=random]")  # even with the same config hash
+    assert leaderboard.entry_identity(plain) != leaderboard.entry_identity(variant)
+    boards, docs = tmp_path / "boards", tmp_path / "docs"
+    boards.mkdir()
+    board(boards / "MyoLegsWalk.yaml", plain, variant)
+    assert leaderboard.validate_paths([boards / "MyoLegsWalk.yaml"]) == []
+    text = leaderboard.render(boards, docs).read_text()
+    rows = [line for line in text.splitlines() if line.startswith(("| 1 |", "| 2 |"))]
+    assert sorted(row.split(" | ")[1] for row in rows) == ["dynsyn", "dynsyn\\[groups=random\\]"]
+    # the same variant twice is a duplicate
+    twice = board(tmp_path / "twice.yaml", variant, copy.deepcopy(variant))
+    assert "duplicate of" in problems_of(twice)
+
+
+def test_variants_take_their_agents_colour_and_another_line_style(tmp_path, monkeypatch):
+    import matplotlib.axes
+
+    drawn = []
+    original = matplotlib.axes.Axes.plot
+    monkeypatch.setattr(matplotlib.axes.Axes, "plot",
+                        lambda self, *a, **k: drawn.append((k["label"], k["color"], k["linestyle"]))
+                        or original(self, *a, **k))
+    entries = [make_entry(agent="dynsyn", variant="dynsyn[groups=random]"),  # first, but not the plain agent
+               make_entry(agent="dynsyn"), make_entry(agent="dynsyn", variant="dynsyn[n_groups=20]"),
+               make_entry(agent="deprl")]
+    leaderboard.plot_learning_curves([leaderboard.entry_series(e) for e in entries], tmp_path / "f.png", title="t")
+    red, orange = leaderboard.agent_color("dynsyn"), leaderboard.agent_color("deprl")
+    assert drawn == [("dynsyn[groups=random]", red, "--"), ("dynsyn", red, "-"), ("dynsyn[n_groups=20]", red, ":"),
+                     ("deprl", orange, "-")]

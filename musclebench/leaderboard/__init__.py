@@ -47,6 +47,7 @@ from musclebench.leaderboard.figures import (
     AGENT_PALETTE,
     agent_color,
     entry_series,
+    line_styles,
     plot_learning_curves,
 )
 from musclebench.leaderboard.paths import REPO_ROOT, board_filename, board_path, default_boards_dir, default_docs_dir
@@ -57,6 +58,7 @@ from musclebench.leaderboard.schema import (
     MAX_NOTES_CHARS,
     MAX_STEPS,
     MAX_STRING_CHARS,
+    MAX_VARIANT_CHARS,
     MIN_BOARD_STEPS,
     READABLE_SCHEMA_VERSIONS,
     SCHEMA_VERSION,
@@ -65,6 +67,7 @@ from musclebench.leaderboard.schema import (
     ValidationError,
     describe_entry,
     entry_identity,
+    entry_label,
 )
 from musclebench.leaderboard.validate import validate_entry, validate_paths
 from musclebench.leaderboard.yamlio import (
@@ -94,6 +97,7 @@ __all__ = [
     "MAX_SCALAR_CHARS",
     "MAX_STEPS",
     "MAX_STRING_CHARS",
+    "MAX_VARIANT_CHARS",
     "METRIC_LABELS",
     "MIN_BOARD_STEPS",
     "READABLE_SCHEMA_VERSIONS",
@@ -112,7 +116,9 @@ __all__ = [
     "describe_entry",
     "dump_yaml",
     "entry_identity",
+    "entry_label",
     "entry_series",
+    "line_styles",
     "init_boards",
     "load_yaml",
     "main",

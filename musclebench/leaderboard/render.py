@@ -12,7 +12,7 @@ from musclebench import registry
 from musclebench.fileio import write_text_atomic
 from musclebench.leaderboard.figures import entry_series, plot_learning_curves
 from musclebench.leaderboard.paths import default_boards_dir, default_docs_dir
-from musclebench.leaderboard.schema import ValidationError, _single_line
+from musclebench.leaderboard.schema import ValidationError, _single_line, entry_label
 from musclebench.leaderboard.validate import validate_paths
 from musclebench.leaderboard.yamlio import load_yaml
 
@@ -79,7 +79,9 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
         "(ddof=0) across training seeds. Entries are grouped by their training budget (steps per",
         "seed) and ranked only within it. Task metrics are measured on the same evaluation episodes",
         "(definitions in `harness/metrics.py`). A SAR entry names its play phase (Table A.3);",
-        "its curve starts at the end of it, as in the paper's figures.",
+        "its curve starts at the end of it, as in the paper's figures. An ablation of an agent is",
+        "named by the config keys it changes, e.g. `dynsyn[groups=random]` (paper Figure 7;",
+        "[agents.md](agents.md)): a row of its own, drawn in its agent's colour with another line style.",
         "",
     ]
     for env_id, entries in boards.items():
@@ -98,7 +100,7 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
             for rank, e in enumerate(ranked, 1):
                 protocol = e["protocol"]
                 commit = str(e["git_commit"])[:10] + ("+dirty" if e.get("git_dirty") else "")
-                agent = _md(e["agent"])
+                agent = _md(entry_label(e))
                 if protocol.get("play_steps"):
                     agent += f" (play {int(protocol['play_steps']):,})"
                 lines.append(
@@ -114,7 +116,7 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
         ranked = [e for _, group in budget_groups(entries) for e in group]
         figure = figures / f"{entry.name}.png"
         plot_learning_curves(
-            [entry_series(e, f"{e['agent']} ({e['steps']:,} steps, {len(e['seeds'])} seeds)") for e in ranked],
+            [entry_series(e, f"{entry_label(e)} ({e['steps']:,} steps, {len(e['seeds'])} seeds)") for e in ranked],
             figure, title=entry.paper_name)
         relative = os.path.relpath(figure, docs_dir).replace(os.sep, "/")
         lines += [f"![{entry.paper_name} learning curves]({relative})", ""]

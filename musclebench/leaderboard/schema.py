@@ -10,6 +10,11 @@ field                   meaning
 schema_version          int: :data:`SCHEMA_VERSION` (2) is written; 1 is still read (no per-seed
                         curve, no task metrics: the boards written before version 2)
 agent                   agent name (``sac``, ``dynsyn``, ``sar``...)
+variant                 optional; the agent's configuration when it is an ablation of the agent,
+                        named by the config keys it changes: ``<agent>[key=value,...]``, e.g.
+                        ``dynsyn[groups=random]``, ``dynsyn[n_groups=20]`` (the harness writes it
+                        from the agent's ``variant``; at most :data:`MAX_VARIANT_CHARS` characters
+                        from a safe set). Entries without it are the agent itself
 agent_config_hash       first 12 hex chars of sha256 of the agent's canonical JSON config
 agent_config            optional; the resolved config itself
 env                     a registry id, ``musclebench/<Name>-v0``
@@ -41,7 +46,9 @@ notes                   optional free text (e.g. "harness smoke budget, not a pa
 ======================  ==========================================================================
 
 Two entries are the same result (a duplicate) when their :func:`entry_identity` agrees:
-``(agent, agent_config_hash, env, steps, sorted seeds, git_commit)``.
+``(agent, variant, agent_config_hash, env, steps, sorted seeds, git_commit)``. Boards and figures
+name an entry by :func:`entry_label` (its variant, else its agent), so a variant is never shown
+as its plain agent.
 """
 from __future__ import annotations
 
@@ -69,6 +76,7 @@ class Field:
 FIELDS: tuple[Field, ...] = (
     Field("schema_version", (int,)),
     Field("agent", (str,)),
+    Field("variant", (str,), required=False),
     Field("agent_config_hash", (str,)),
     Field("agent_config", (dict,), required=False),
     Field("env", (str,)),
@@ -96,6 +104,7 @@ _PROTOCOL_INTS = ("eval_every", "eval_episodes")
 # Limits of an entry's values (the limits of the file it is read from are in yamlio).
 MAX_NOTES_CHARS = 2_000
 MAX_STRING_CHARS = 1_000  # any other string of an entry
+MAX_VARIANT_CHARS = 160  # ``agent[key=value,...]``: a legend entry and a table cell, not free text
 MAX_ABS_NUMBER = 1e15  # any number of an entry
 MAX_STEPS = 10**12
 # The shipped boards (leaderboards/) hold results, not smoke runs of the pipeline: every entry
@@ -159,12 +168,19 @@ def entry_identity(entry: Mapping[str, Any]) -> tuple:
         isinstance(s, int) for s in seeds) else repr(seeds)
     return (
         entry.get("agent"),
+        entry.get("variant"),
         entry.get("agent_config_hash"),
         _canonical_env(entry.get("env")),
         entry.get("steps"),
         seeds,
         entry.get("git_commit"),
     )
+
+
+def entry_label(entry: Mapping[str, Any]) -> str:
+    """How boards and figures name an entry: its ``variant`` (``dynsyn[groups=random]``), else its agent."""
+    variant = entry.get("variant")
+    return str(variant) if variant else str(entry.get("agent"))
 
 
 def _canonical_env(env: Any) -> Any:

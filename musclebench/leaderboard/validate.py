@@ -25,6 +25,7 @@ from musclebench.leaderboard.schema import (
     MAX_NOTES_CHARS,
     MAX_STEPS,
     MAX_STRING_CHARS,
+    MAX_VARIANT_CHARS,
     READABLE_SCHEMA_VERSIONS,
     SCHEMA_VERSION,
     Problem,
@@ -46,6 +47,23 @@ _SAFE_PATTERNS: dict[str, tuple[re.Pattern[str], str]] = {
     "musclebench_version": (re.compile(r"[0-9A-Za-z][0-9A-Za-z.+!_-]{0,63}"),
                             "a version such as 0.1.0 (1-64 of 0-9 A-Z a-z . + ! _ -)"),
 }
+
+
+# ``<agent>[key=value,...]``: config keys and values from a conservative set (no spaces, quotes,
+# brackets inside, Markdown or HTML), the agent part the entry's own agent.
+_VARIANT_BODY = re.compile(r"[A-Za-z0-9_.:+=-]+(,[A-Za-z0-9_.:+=-]+)*")
+
+
+def _variant_problem(variant: str, agent: str) -> str | None:
+    """Why ``variant`` is not a variant label of ``agent``, or None."""
+    if len(variant) > MAX_VARIANT_CHARS:
+        return f"is {len(variant):,} characters long (at most {MAX_VARIANT_CHARS})"
+    prefix = f"{agent}["
+    if not (variant.startswith(prefix) and variant.endswith("]")
+            and _VARIANT_BODY.fullmatch(variant[len(prefix):-1])):
+        return (f"must be {agent}[key=value,...] (the entry's agent, then config keys and values from "
+                f"A-Z a-z 0-9 _ . : + = - separated by commas), got {_short(variant)}")
+    return None
 
 
 def _text_problem(text: str, limit: int) -> str | None:
@@ -133,6 +151,8 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
     for name, (pattern, rule) in _SAFE_PATTERNS.items():
         if not pattern.fullmatch(entry[name]):
             problems.append(problem(name, f"must be {rule}, got {_short(entry[name])}"))
+    if "variant" in entry and (message := _variant_problem(entry["variant"], entry["agent"])):
+        problems.append(problem("variant", message))
 
     version = entry["schema_version"]
     if version not in READABLE_SCHEMA_VERSIONS:
@@ -361,7 +381,7 @@ def _check_entries(data: Any, path: str, seen: dict[tuple, str]) -> list[Problem
         identity = entry_identity(entry)
         where = describe_entry(entry, index if numbered else None)
         if identity in seen:
-            problems.append(Problem(path, where, None, f"duplicate of {seen[identity]} (same agent, "
+            problems.append(Problem(path, where, None, f"duplicate of {seen[identity]} (same agent, variant, "
                                     "agent_config_hash, env, steps, seeds and git_commit)"))
         else:
             seen[identity] = f"{path}: {where}"
