@@ -19,6 +19,7 @@ from musclebench.leaderboard import (
     SCHEMA_VERSION,
     ValidationError,
     asset_tree_digest,
+    entry_label,
     entry_series,
     load_yaml,
     plot_learning_curves,
@@ -96,7 +97,19 @@ def model_provenance(env_id: str) -> dict[str, Any]:
     return info
 
 
-def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -> dict[str, Any]:
+def variant_label(spec: RunSpec, env_id: str, source: Any = None) -> str | None:
+    """The variant the run's ``--set`` overrides make of its agent (e.g. ``dynsyn[groups=random]``),
+    as the agent source says (``variant`` of ``docs/agent_api.md``); None for the agent itself or
+    a source that does not say. ``source`` None: the reference agents."""
+    if source is None:
+        from harness.sources import RegistrySource
+
+        source = RegistrySource()
+    variant = getattr(source, "variant", None)
+    return variant(spec.agent, env_id, dict(spec.config_overrides)) if callable(variant) else None
+
+
+def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], source: Any = None) -> dict[str, Any]:
     """The leaderboard entry of one (agent, env) from its seeds' records, in seed order."""
     finals = [seed_final_return(r) for r in records]
     n_points = min(len(r["curve"]) for r in records)
@@ -128,6 +141,7 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]]) -
     entry = {
         "schema_version": SCHEMA_VERSION,
         "agent": spec.agent,
+        **({"variant": variant} if (variant := variant_label(spec, env_id, source)) else {}),
         "agent_config_hash": records[0]["agent_config_hash"],
         "agent_config": records[0]["agent_config"],
         "env": registry.get(env_id).id,
@@ -196,7 +210,7 @@ def _training_mode(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
 
 def write_outputs(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], source: Any = None) -> dict[str, Any]:
     layout = Layout(spec.out)
-    entry = build_entry(spec, env_id, records)
+    entry = build_entry(spec, env_id, records, source)
     write_yaml_atomic(layout.result(spec.agent, env_id), entry)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
@@ -255,5 +269,5 @@ def plot_out_folder(out: Path, env_id: str, source: Any = None) -> Path:
     for path in sorted((Path(out) / "results").glob(f"*__{name}.yaml")):
         entry = load_yaml(path)
         entries.append(entry)
-        series.append(entry_series(entry, f"{entry['agent']} ({len(entry['seeds'])} seeds)"))
+        series.append(entry_series(entry, f"{entry_label(entry)} ({len(entry['seeds'])} seeds)"))
     return plot_learning_curves(series, layout.figure(env_id), title=figure_title(env_id, entries, source))

@@ -30,6 +30,7 @@ class AgentSource(Protocol):
     # paper_budget(name, env_id) -> int | None
     # check_overrides(name, env_id, overrides) -> str | None     (the problem with a --set key)
     # runtime_facts() -> dict                                      (recorded under ``hardware``)
+    # variant(name, env_id, overrides) -> str | None               (the entry's ``variant`` label)
 
 
 class RegistrySource:
@@ -67,6 +68,12 @@ class RegistrySource:
         if name not in self.names():
             return None
         return self._registry().agent_class(name).check_overrides(env_id, overrides)
+
+    def variant(self, name, env_id, overrides):
+        if name not in self.names():
+            return None
+        variant = getattr(self._registry().agent_class(name), "variant", None)
+        return variant(env_id, overrides) if callable(variant) else None
 
     def runtime_facts(self):
         return self._registry().runtime_facts()
