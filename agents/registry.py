@@ -11,11 +11,12 @@ from typing import Any
 
 from agents.common.agent import Agent
 from agents.common.config import SACConfig
+from agents.deprl import DepRLAgent
 from agents.dynsyn.agent import DynSynAgent
 from agents.sac import SACAgent
 from agents.sar import SARAgent
 
-AGENT_CLASSES: tuple[type[Agent], ...] = (SACAgent, DynSynAgent, SARAgent)
+AGENT_CLASSES: tuple[type[Agent], ...] = (SACAgent, DynSynAgent, SARAgent, DepRLAgent)
 AGENTS: dict[str, type[Agent]] = {cls.name: cls for cls in AGENT_CLASSES}
 
 

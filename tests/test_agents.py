@@ -421,7 +421,7 @@ def test_agents_run_on_myolegs_walk(name, shared_assets):
 def test_make_agent_rejects_unknown_names():
     from agents.registry import AGENTS, make_agent
 
-    assert set(AGENTS) == {"sac", "dynsyn", "sar"}
+    assert set(AGENTS) == {"sac", "dynsyn", "sar", "deprl"}
     with pytest.raises(KeyError, match="known agents"):
         make_agent("ppo", TOY)
 
