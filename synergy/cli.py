@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from typing import Any
 
 from synergy.similarity import SIMILARITIES
 
@@ -16,25 +17,37 @@ SIMILARITY_CHOICES = tuple(SIMILARITIES)
 PROG = "python -m synergy"
 
 
-def _generate(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
-    from synergy.generate import generate
-    from synergy.parameters import STEPS, MODEL_DEFAULTS
+def _rollout_frames(args: argparse.Namespace) -> int:
+    """The frames the rollout will take: ``--steps`` or the model's default (for the progress bar)."""
+    from synergy.parameters import MODEL_DEFAULTS, STEPS
 
     defaults = MODEL_DEFAULTS.get(_model_key(args.env))
-    steps = args.steps if args.steps is not None else (defaults.steps if defaults is not None else STEPS)
+    return args.steps if args.steps is not None else (defaults.steps if defaults is not None else STEPS)
+
+
+def _with_rollout_bar(args: argparse.Namespace, run) -> tuple[Any, float]:
+    """``run(progress)`` under a progress bar of the rollout's frames; (its result, seconds)."""
+    from tqdm import tqdm
+
     start = time.perf_counter()
-    with tqdm(total=steps, unit="frame", desc=f"rollout {args.env}", disable=args.quiet, mininterval=1.0) as bar:
-        grouping = generate(
-            args.env, groups=args.groups, steps=args.steps, seed=args.seed, amplitude=args.amplitude,
-            period=args.period, restarts=args.restarts, action=args.action, similarity=args.similarity,
-            progress=bar.update,
-        )
+    with tqdm(total=_rollout_frames(args), unit="frame", desc=f"rollout {args.env}", disable=args.quiet,
+              mininterval=1.0) as bar:
+        result = run(bar.update)
+    return result, time.perf_counter() - start
+
+
+def _generate(args: argparse.Namespace) -> int:
+    from synergy.generate import generate
+
+    grouping, seconds = _with_rollout_bar(args, lambda progress: generate(
+        args.env, groups=args.groups, steps=args.steps, seed=args.seed, amplitude=args.amplitude,
+        period=args.period, restarts=args.restarts, action=args.action, similarity=args.similarity,
+        progress=progress,
+    ))
     path = grouping.save(args.out)
     print(
         f"{grouping.env}: {grouping.n_muscles} muscles in {grouping.n_groups} groups (loss {grouping.loss:.6g}), "
-        f"{grouping.params['steps']} frames, {time.perf_counter() - start:.1f} s -> {path}"
+        f"{grouping.params['steps']} frames, {seconds:.1f} s -> {path}"
     )
     return 0
 
@@ -42,26 +55,18 @@ def _generate(args: argparse.Namespace) -> int:
 def _sweep(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from tqdm import tqdm
-
     from synergy.generate import generate_sweep
-    from synergy.parameters import STEPS, MODEL_DEFAULTS
     from synergy.store import sweep_filename
 
-    defaults = MODEL_DEFAULTS.get(_model_key(args.env))
-    steps = args.steps if args.steps is not None else (defaults.steps if defaults is not None else STEPS)
-    start = time.perf_counter()
-    with tqdm(total=steps, unit="frame", desc=f"rollout {args.env}", disable=args.quiet, mininterval=1.0) as bar:
-        groupings = generate_sweep(
-            args.env, args.groups, steps=args.steps, seed=args.seed, restarts=args.restarts, progress=bar.update,
-        )
-    seconds = time.perf_counter() - start
+    groupings, seconds = _with_rollout_bar(args, lambda progress: generate_sweep(
+        args.env, args.groups, steps=args.steps, seed=args.seed, restarts=args.restarts, progress=progress,
+    ))
     out = Path(args.out_dir)
     for grouping in groupings:
         path = grouping.save(out / sweep_filename(grouping.model, grouping.n_groups))
         print(f"{grouping.env}: {grouping.n_muscles} muscles in {grouping.n_groups} groups "
               f"(loss {grouping.loss:.6g}) -> {path}")
-    print(f"{len(groupings)} groupings from one rollout of {steps} frames in {seconds:.1f} s "
+    print(f"{len(groupings)} groupings from one rollout of {_rollout_frames(args)} frames in {seconds:.1f} s "
           "(rollout, similarity and every clustering)")
     return 0
 

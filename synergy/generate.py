@@ -40,30 +40,16 @@ def _versions() -> dict[str, str]:
     return out
 
 
-def generate(
-    env_id: str,
-    *,
-    groups: int | None = None,
-    steps: int | None = None,
-    seed: int = 0,
-    amplitude: float | None = None,
-    period: int | None = None,
-    restarts: int = RESTARTS,
-    action: float = 0.0,
-    similarity: str = "cosine",
-    model_provider: Callable[[int], Simulation] | None = None,
-    progress: Callable[[int], Any] | None = None,
-) -> Grouping:
+def generate(env_id: str, *, groups: int | None = None, **options: Any) -> Grouping:
     """Algorithm 1 on the model of ``env_id`` (its standard task); a pure function of the seed.
 
-    Parameters left ``None`` take the model's defaults from ``synergy.parameters.MODEL_DEFAULTS``.
+    ``options`` are those of :func:`generate_sweep` (``steps``, ``seed``, ``amplitude``,
+    ``period``, ``restarts``, ``action``, ``similarity``, ``model_provider``, ``progress``);
+    parameters left ``None`` take the model's defaults from ``synergy.parameters.MODEL_DEFAULTS``.
     ``similarity="pearson"`` centres the lengths per segment (see ``similarity_matrix``).
     ``model_provider(seed) -> Simulation`` replaces the env's model (tests, custom models).
     """
-    (grouping,) = generate_sweep(
-        env_id, [groups], steps=steps, seed=seed, amplitude=amplitude, period=period, restarts=restarts,
-        action=action, similarity=similarity, model_provider=model_provider, progress=progress,
-    )
+    (grouping,) = generate_sweep(env_id, [groups], **options)
     return grouping
 
 
