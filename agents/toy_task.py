@@ -69,6 +69,24 @@ class PointMassMuscles(gym.Env):
         return self._state.astype(np.float32), -distance, fell, False, {}
 
 
+def mean_return(agent, episodes: int = 10, env_id: str = ENV_ID) -> float:
+    """Mean return of ``agent.predict`` (deterministic) over ``episodes`` episodes on seeds 1000.."""
+    env = gym.make(env_id)
+    returns = []
+    try:
+        for episode in range(episodes):
+            observation, _ = env.reset(seed=1000 + episode)
+            total, done = 0.0, False
+            while not done:
+                observation, reward, terminated, truncated, _ = env.step(agent.predict(observation))
+                total += reward
+                done = terminated or truncated
+            returns.append(total)
+    finally:
+        env.close()
+    return float(np.mean(returns))
+
+
 if "PointMassMuscles-v0" not in gym.registry:
     gym.register("PointMassMuscles-v0", entry_point=PointMassMuscles, max_episode_steps=MAX_EPISODE_STEPS)
 if "PointMassMusclesFall-v0" not in gym.registry:

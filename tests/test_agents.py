@@ -31,18 +31,7 @@ TOY_CONFIG = dict(net_arch=[64, 64], gradient_steps=1, n_workers=0, buffer_size=
                   learning_rate_schedule="constant", torch_threads=1)
 
 
-def evaluate(agent, episodes: int = 10) -> float:
-    env = gym.make(TOY)
-    returns = []
-    for episode in range(episodes):
-        observation, _ = env.reset(seed=1000 + episode)
-        total, done = 0.0, False
-        while not done:
-            observation, reward, terminated, truncated, _ = env.step(agent.predict(observation))
-            total += reward
-            done = terminated or truncated
-        returns.append(total)
-    return float(np.mean(returns))
+evaluate = toy_task.mean_return
 
 
 # ---------------------------------------------------------------------------------------- configs

@@ -416,18 +416,7 @@ def test_config_overrides_and_errors():
         DepRLAgent(TOY, config_overrides={**TOY_CONFIG, "dep_sensors": [4, 5]}, n_envs=2)
 
 
-def evaluate(agent, episodes: int = 10) -> float:
-    env = gym.make(TOY)
-    returns = []
-    for episode in range(episodes):
-        observation, _ = env.reset(seed=1000 + episode)
-        total, done = 0.0, False
-        while not done:
-            observation, reward, terminated, truncated, _ = env.step(agent.predict(observation))
-            total += reward
-            done = terminated or truncated
-        returns.append(total)
-    return float(np.mean(returns))
+evaluate = toy_task.mean_return
 
 
 def test_deprl_learns_toy_task():
