@@ -99,3 +99,59 @@ def test_the_same_agent_twice_is_refused(outs, capsys):
     leaderboard.write_yaml_atomic(second / "results" / "sac__MyoHandReorient100.yaml", entries["sac"])
     assert report.main([str(first), str(second), "--markdown", str((tmp / "r").with_suffix(".md")), "--figures", str(tmp)]) == 2
     assert "two results of sac" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ docs/results.md and its sources
+REFERENCE = REPO_ROOT / "docs" / "results" / "reference"
+
+
+def test_the_reference_tables_regenerate_from_the_harness_files(tmp_path):
+    """docs/results/tables.{md,json} are what results_report writes from the kept result files."""
+    markdown, figures = tmp_path / "tables.md", tmp_path / "figures"
+    assert report.main([str(REFERENCE), "--markdown", str(markdown), "--figures", str(figures)]) == 0
+    committed = json.loads((REPO_ROOT / "docs" / "results" / "tables.json").read_text())
+    regenerated = json.loads((tmp_path / "tables.json").read_text())
+    for env_id, rows in committed.items():
+        assert [{k: v for k, v in r.items() if k != "source"} for r in rows] == \
+               [{k: v for k, v in r.items() if k != "source"} for r in regenerated[env_id]]
+    for path in sorted((REFERENCE / "results").glob("*.yaml")):  # each kept entry is a valid board entry
+        assert leaderboard.validate_paths([path]) == []
+
+
+def _quotable(committed: dict) -> set[str]:
+    """Every number the page may quote, as the page writes it: the tables' values and the
+    (mean, SD) of every point of the kept curve CSVs."""
+    values = set()
+    for rows in committed.values():
+        for r in rows:
+            values.add(f"{r['final_mean']:.2f} ± {r['final_std']:.2f}")
+            values.add(f"{r['auc']:.2f}")
+            for metric in (r.get("task_metrics") or {}).values():
+                values.add(f"{metric['mean']:.2f} ± {metric['std']:.2f}")
+            if r.get("steps_to_sac_final") is not None:
+                values.add(f"{r['steps_to_sac_final']:,}")
+            values.add(f"{r['steps']:,}")
+    for csv_path in sorted((REFERENCE / "curves").glob("*.csv")):
+        for line in csv_path.read_text().splitlines()[1:]:
+            step, mean, std = line.split(",")[:3]
+            values.add(f"{float(mean):.2f} ± {float(std):.2f}")
+    return values
+
+
+def test_every_number_on_the_results_page_is_quoted_from_the_harness_files():
+    import re
+
+    committed = json.loads((REPO_ROOT / "docs" / "results" / "tables.json").read_text())
+    page = (REPO_ROOT / "docs" / "results.md").read_text()
+    tables = (REPO_ROOT / "docs" / "results" / "tables.md").read_text()
+    for line in page.splitlines():  # the page's table rows are the generated ones, verbatim
+        if line.startswith("| ") and line.split("|")[1].strip() in {r["agent"] for rows in committed.values() for r in rows}:
+            assert line in tables.splitlines(), f"docs/results.md row not in tables.md: {line}"
+    quotable = _quotable(committed)
+    pairs = re.findall(r"\d[\d,]*\.\d+ ± \d+\.\d+", page)
+    assert pairs, "the page quotes no result"
+    for pair in pairs:
+        assert pair in quotable, f"docs/results.md quotes {pair!r}, which no harness file says"
+    prose = "\n".join(line for line in page.splitlines() if not line.startswith("|"))
+    for number in re.findall(r"(?<![\w.])\d{1,3}(?:,\d{3})+(?![\w])", prose):  # step counts in the prose
+        assert number in quotable, f"docs/results.md quotes {number!r} steps, which no harness file says"
