@@ -108,12 +108,14 @@ def source_commit(root: Path = ROOT, *, allow_dirty: bool = False) -> str:
 
 
 def imported_roots(root: Path, python: str) -> dict[str, str]:
-    """Where a child process started like the runs imports ``agents`` and ``musclebench`` from."""
-    code = "import json, agents, musclebench; print(json.dumps({m.__name__: m.__file__ for m in (agents, musclebench)}))"
+    """Where a child process started like the runs imports the project's packages and its shipped data from."""
+    code = ("import json, agents, harness, musclebench, synergy; from musclebench.assets.resolve import shipped_data_dir; "
+            "roots = {m.__name__: m.__file__ for m in (agents, harness, musclebench, synergy)}; "
+            "roots['shipped data'] = str(shipped_data_dir()); print(json.dumps(roots))")
     out = subprocess.run([python, "-c", code], cwd=root, env=child_env(root), capture_output=True, text=True,
                          timeout=300)
     if out.returncode != 0:
-        raise RequestError(f"{python} cannot import agents and musclebench in {root}: "
+        raise RequestError(f"{python} cannot import the project's packages in {root}: "
                            f"{out.stderr.strip().splitlines()[-1] if out.stderr.strip() else out.returncode}")
     return json.loads(out.stdout.strip().splitlines()[-1])
 

@@ -17,10 +17,24 @@ from musclebench.assets.errors import AssetNotFoundError, AssetParseError, Unkno
 from musclebench.assets.verify import _STATUS, _check_override, _verify_menagerie
 
 
+def shipped_data_dir() -> Any:
+    """Where the project's shipped data (``upstream.json``) is read from.
+
+    The ``assets/`` folder of the source tree ``musclebench`` itself was imported from, when it
+    is imported from a checkout; otherwise the installed package ``musclebench_assets``. An
+    editable install maps ``musclebench_assets`` to the checkout it was made from, so without
+    the first rule a ``git worktree`` of another commit (``benchmarks/reference_set.py``) would
+    run its own code on that other checkout's data.
+    """
+    source_tree = Path(__file__).resolve().parents[2] / "assets"
+    if (source_tree / "__init__.py").is_file() and (source_tree / "upstream.json").is_file():
+        return source_tree
+    return importlib.resources.files("musclebench_assets")
+
+
 @functools.cache
 def _bundled_manifest() -> dict[str, Any]:
-    text = (importlib.resources.files("musclebench_assets") / "upstream.json").read_text()
-    return json.loads(text)
+    return json.loads((shipped_data_dir() / "upstream.json").read_text())
 
 
 def load_manifest() -> dict[str, Any]:
