@@ -44,7 +44,7 @@ if str(ROOT) not in sys.path[:1]:
 
 SEEDS = (0, 1, 2)
 STATE_FILE = "reference_set.json"
-CODE_PATHS = ("musclebench", "agents", "assets", "pyproject.toml", "setup.py")
+CODE_PATHS = ("musclebench", "synergy", "agents", "harness", "assets", "pyproject.toml", "setup.py")
 
 
 @dataclasses.dataclass(frozen=True)
