@@ -49,28 +49,20 @@ def make_vec_env(env_id: str, n_envs: int, n_workers: int | None, wrappers: tupl
     return BatchedSubprocVecEnv(env_fns, n_workers=n_workers)
 
 
-class _OnStep(BaseCallback):
-    """A plain function as an SB3 callback: ``False`` from it stops training."""
+class CallEveryStep(BaseCallback):
+    """A plain function as an SB3 callback, called after every vectorized step (and, with
+    ``at_start``, once when training starts); ``False`` from it stops training."""
 
-    def __init__(self, function):
+    def __init__(self, function, *, at_start: bool = False):
         super().__init__()
-        self._function = function
+        self._function, self._at_start = function, at_start
+
+    def _on_training_start(self) -> None:
+        if self._at_start:
+            self._function()
 
     def _on_step(self) -> bool:
         return self._function() is not False
-
-
-class _CallEveryStep(BaseCallback):
-    def __init__(self, function):
-        super().__init__()
-        self._function = function
-
-    def _on_training_start(self) -> None:
-        self._function(self.model.num_timesteps)
-
-    def _on_step(self) -> bool:
-        self._function(self.model.num_timesteps)
-        return True
 
 
 class Agent:
@@ -266,7 +258,7 @@ class Agent:
     def _callbacks(self, on_step, callback) -> list[BaseCallback]:
         callbacks: list[BaseCallback] = []
         if on_step is not None:
-            callbacks.append(_OnStep(lambda: on_step(self.num_timesteps)))
+            callbacks.append(CallEveryStep(lambda: on_step(self.num_timesteps)))
         if callback is not None:
             callbacks.extend(callback if isinstance(callback, list) else [callback])
         return callbacks

@@ -79,19 +79,24 @@ class CompactReplayBuffer(ReplayBuffer):
                 self.final_slot[pos, env_index] = cursor
                 self.final_cursor[env_index] = (cursor + 1) % self.final_capacity
 
-    def _get_samples(self, batch_inds: np.ndarray, env=None) -> ReplayBufferSamples:
-        env_indices = np.random.randint(0, high=self.n_envs, size=(len(batch_inds),))
-        next_obs = self.observations[(batch_inds + 1) % self.buffer_size, env_indices]
-        truncated = np.flatnonzero(self.timeouts[batch_inds, env_indices])
+    def _restore_final_observations(self, next_obs: np.ndarray, rows: np.ndarray, env_indices: np.ndarray) -> None:
+        """``next_obs[i]`` = the true final observation where transition (rows[i], env_indices[i])
+        was truncated (the side store), in place."""
+        truncated = np.flatnonzero(self.timeouts[rows, env_indices])
         if truncated.size:
-            rows, envs = batch_inds[truncated], env_indices[truncated]
+            rows, envs = rows[truncated], env_indices[truncated]
             slots = self.final_slot[rows, envs]
             if np.any(slots < 0) or np.any(self.final_owner[envs, slots] != rows):
                 raise RuntimeError(
-                    "CompactReplayBuffer: a truncated transition lost its final observation; "
+                    f"{type(self).__name__}: a truncated transition lost its final observation; "
                     "min_episode_steps is larger than the env's shortest truncated episode"
                 )
             next_obs[truncated] = self.final_observations[envs, slots]
+
+    def _get_samples(self, batch_inds: np.ndarray, env=None) -> ReplayBufferSamples:
+        env_indices = np.random.randint(0, high=self.n_envs, size=(len(batch_inds),))
+        next_obs = self.observations[(batch_inds + 1) % self.buffer_size, env_indices]
+        self._restore_final_observations(next_obs, batch_inds, env_indices)
         data = (
             self._normalize_obs(self.observations[batch_inds, env_indices], env),
             self.actions[batch_inds, env_indices],

@@ -50,13 +50,7 @@ class NStepCompactReplayBuffer(CompactReplayBuffer):
         discounts = (self.gamma ** (last + 1)).reshape(-1, 1).astype(np.float32)
         final = rows[np.arange(len(batch_inds)), last]
         next_obs = self.observations[(final + 1) % size, env_indices]
-        truncated = np.flatnonzero(self.timeouts[final, env_indices] > 0)
-        if truncated.size:
-            finals, envs = final[truncated], env_indices[truncated]
-            slots = self.final_slot[finals, envs]
-            if np.any(slots < 0) or np.any(self.final_owner[envs, slots] != finals):
-                raise RuntimeError("NStepCompactReplayBuffer: a truncated transition lost its final observation")
-            next_obs[truncated] = self.final_observations[envs, slots]
+        self._restore_final_observations(next_obs, final, env_indices)
         data = (
             self._normalize_obs(self.observations[batch_inds, env_indices], env),
             self.actions[batch_inds, env_indices],

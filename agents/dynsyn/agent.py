@@ -29,7 +29,7 @@ from typing import Any, ClassVar
 from synergy import Grouping, load_default
 from synergy.grouping import random_groups
 
-from agents.common.agent import Agent, _CallEveryStep
+from agents.common.agent import Agent, CallEveryStep
 from agents.common.config import SACConfig
 from agents.dynsyn.policy import WEIGHT_NETWORKS, DynSynPolicy, validate_groups
 
@@ -243,4 +243,4 @@ class DynSynAgent(Agent):
         self.model.policy.actor.set_weight_bound(self.current_weight_bound(step))
 
     def _extra_callbacks(self):
-        return [_CallEveryStep(self._set_bound)]
+        return [CallEveryStep(lambda: self._set_bound(self.model.num_timesteps), at_start=True)]
