@@ -1,11 +1,14 @@
 """Leaderboards under hostile and concurrent input (issue 13, "Trust"; docs/trust.md).
 
 Every hostile file is refused by ``validate`` and by ``submit`` with one line naming the file
-(and the entry and field where the parser got that far), in well under a second, and leaves
-the board as it was.
+(and the entry and field where the parser got that far), after bounded work, and leaves the
+board as it was. The work is counted here (YAML nodes composed, bytes read, nothing
+constructed), not timed: how long a refusal takes is measured against an ordinary board by
+``benchmarks/bench_hostile_yaml.py``.
 """
 from __future__ import annotations
 
+import io
 import multiprocessing
 import time
 from pathlib import Path
@@ -16,8 +19,44 @@ import yaml
 import leaderboard_helpers
 from leaderboard_helpers import ENV
 from musclebench import leaderboard, registry
+from musclebench.leaderboard import yamlio
 
-TIME_LIMIT_S = 1.0
+# nodes a refused file may cost: the limit, one past it, and the open nodes above it (at most
+# the depth limit)
+NODE_BOUND = yamlio.MAX_NODES + 1 + yamlio.MAX_DEPTH + 1
+
+
+class Work:
+    """What reading the boards cost: nodes composed, bytes read, documents constructed."""
+
+    def __init__(self) -> None:
+        self.nodes = self.bytes = self.documents = 0
+
+
+@pytest.fixture
+def work(monkeypatch) -> Work:
+    counts = Work()
+    compose = yamlio._BoundedLoader.compose_node
+    construct = yamlio._BoundedLoader.construct_document
+
+    def counting_compose(self, parent, index):
+        counts.nodes += 1
+        return compose(self, parent, index)
+
+    def counting_construct(self, node):
+        counts.documents += 1
+        return construct(self, node)
+
+    class CountingFile(io.FileIO):
+        def read(self, size=-1):
+            data = super().read(size)
+            counts.bytes += len(data)
+            return data
+
+    monkeypatch.setattr(yamlio._BoundedLoader, "compose_node", counting_compose)
+    monkeypatch.setattr(yamlio._BoundedLoader, "construct_document", counting_construct)
+    monkeypatch.setattr(yamlio, "open", lambda path, mode="rb": CountingFile(path, "r"), raising=False)
+    return counts
 
 
 def make_entry(**changes):
@@ -87,16 +126,22 @@ HOSTILE = {
                           None, None, "!!python/object"),
 }
 
+# refused by the bounded composer, before the constructor sees the document
+REFUSED_WHILE_COMPOSING = ("billion laughs", "invalid date", "deep nesting", "5000-digit integer",
+                           "huge integers in final_returns", "400-digit steps")
+
 
 @pytest.mark.parametrize("case", list(HOSTILE))
-def test_hostile_board_is_refused_in_one_line_under_a_second(tmp_path, case, capsys):
+def test_hostile_board_is_refused_in_one_line_after_bounded_work(tmp_path, case, capsys, work):
     make_text, entry, field, words = HOSTILE[case]
     path = tmp_path / "MyoLegsWalk.yaml"
     path.write_text(make_text())
-    started = time.perf_counter()
     problems = leaderboard.validate_paths([path])
-    elapsed = time.perf_counter() - started
-    assert elapsed < TIME_LIMIT_S, f"{case}: {elapsed:.2f} s"
+    if case == "billion laughs":  # 10 levels of 9 aliases would expand to 9**10 nodes
+        assert work.nodes < 1_000, work.nodes
+    assert work.nodes <= NODE_BOUND and work.bytes == path.stat().st_size, vars(work)
+    if case in REFUSED_WHILE_COMPOSING:  # nothing is built from the file
+        assert work.documents == 0, vars(work)
     assert len(problems) == 1, [str(p) for p in problems]
     line = str(problems[0])
     assert "\n" not in line and len(line) < 600
@@ -111,21 +156,20 @@ def test_hostile_board_is_refused_in_one_line_under_a_second(tmp_path, case, cap
 
 
 @pytest.mark.parametrize("case", list(HOSTILE))
-def test_hostile_result_is_refused_by_submit_and_the_board_is_unchanged(tmp_path, case):
+def test_hostile_result_is_refused_by_submit_and_the_board_is_unchanged(tmp_path, case, work):
     boards = tmp_path / "leaderboards"
     leaderboard.init_boards(boards)
     before = {p.name: p.read_bytes() for p in boards.glob("*.yaml")}
     result = tmp_path / "result.yaml"
     result.write_text(HOSTILE[case][0]())
-    started = time.perf_counter()
     with pytest.raises(leaderboard.ValidationError) as info:
         leaderboard.submit(result, boards)
-    assert time.perf_counter() - started < TIME_LIMIT_S
+    assert work.nodes <= NODE_BOUND * (1 + len(before)), vars(work)  # each file within its limit
     assert len(info.value.problems) == 1 and "\n" not in str(info.value)
     assert {p.name: p.read_bytes() for p in boards.glob("*.yaml")} == before
 
 
-def test_a_50_megabyte_file_is_refused_by_its_size_without_reading_it_all(tmp_path):
+def test_a_50_megabyte_file_is_refused_by_its_size_without_reading_it_all(tmp_path, work):
     path = tmp_path / "big.yaml"
     text = dump(make_entry(notes="x"))
     with open(path, "w") as fh:
@@ -134,20 +178,19 @@ def test_a_50_megabyte_file_is_refused_by_its_size_without_reading_it_all(tmp_pa
         for _ in range(50):
             fh.write(chunk)
         fh.write("'\n")
-    started = time.perf_counter()
     problems = leaderboard.validate_paths([path])
-    assert time.perf_counter() - started < TIME_LIMIT_S
+    assert work.bytes == leaderboard.MAX_FILE_BYTES + 1 and work.nodes == 0, vars(work)
     assert [str(p) for p in problems] == [f"{path}: larger than {leaderboard.MAX_FILE_BYTES:,} bytes, "
                                           "the limit of a leaderboard file"]
 
 
-def test_worst_case_parse_stays_under_a_second(tmp_path):
-    """A file at the size limit made of the smallest YAML nodes stops at the node limit."""
+def test_worst_case_parse_stops_at_the_node_limit(tmp_path, work):
+    """A file at the size limit made of the smallest YAML nodes (half a million of them) is
+    composed up to the node limit and no further, and nothing is built from it."""
     path = tmp_path / "many.yaml"
     path.write_text("[" + "0," * (leaderboard.MAX_FILE_BYTES // 2 - 2) + "0]")
-    started = time.perf_counter()
     problems = leaderboard.validate_paths([path])
-    assert time.perf_counter() - started < TIME_LIMIT_S
+    assert yamlio.MAX_NODES < work.nodes <= NODE_BOUND and work.documents == 0, vars(work)
     assert len(problems) == 1 and "YAML nodes" in str(problems[0])
 
 
