@@ -155,3 +155,19 @@ def test_every_number_on_the_results_page_is_quoted_from_the_harness_files():
     prose = "\n".join(line for line in page.splitlines() if not line.startswith("|"))
     for number in re.findall(r"(?<![\w.])\d{1,3}(?:,\d{3})+(?![\w])", prose):  # step counts in the prose
         assert number in quotable, f"docs/results.md quotes {number!r} steps, which no harness file says"
+
+
+# ------------------------------------------------------------------ benchmarks/record_best_seed.py
+def test_the_video_is_of_the_seed_with_the_highest_final_return():
+    record = _module("record_best_seed")
+    assert record.best_seed({"seeds": [0, 1, 2], "final_returns": [719.6, 752.96, 665.99]}) == (1, 752.96)
+    assert record.best_seed({"seeds": [4, 7], "final_returns": [3.0, 3.0]}) == (4, 3.0)  # ties: the first
+
+
+def test_record_best_seed_refuses_an_unfinished_run_in_one_line(tmp_path, capsys):
+    record = _module("record_best_seed")
+    assert record.main([str(tmp_path), "dynsyn", ENV]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "no result" in err and "dynsyn__MyoHandReorient100.yaml" in err
+    assert record.main([str(tmp_path), "sac", "musclebench/Nope-v0"]) == 2
+    assert "unknown musclebench environment" in capsys.readouterr().err
