@@ -1,0 +1,197 @@
+"""Re-run seed 0 of a result entry to its first evaluation points and compare the scores.
+
+    python benchmarks/check_rerun.py RESULT_YAML --code WORKTREE [--points 2] [--keep DIR] [--report FILE]
+
+Issue 12's check of a reference result: the same commit, config, seed and kind of machine give
+the same curve (docs/harness.md, "Determinism"). The entry names its commit (``git_commit``);
+WORKTREE must be a clean checkout at exactly that commit (``git worktree add --detach DIR
+COMMIT``), and the run imports its code from there, as ``benchmarks/reference_set.py`` runs it.
+
+The re-run is ``python -m agents.evaluate`` for seed 0 only, up to the step of the entry's
+``--points``-th evaluation point (step 0, the untrained policy, counts as one), with the entry's
+evaluation protocol and ``n_envs``, and with ``--set`` pinning to the entry's values the budget
+keys of the agent's config (those its ``budget_overrides`` sets: ``total_timesteps``, SAR's
+``play_timesteps``), so that the learning-rate schedule, the replay size and SAR's play phase are
+those of the full run, and every key the entry's run had changed from the default. The re-run's
+``agent_config_hash`` must equal the entry's. Each point's score of seed 0 must equal the entry's exactly (the YAML
+keeps every float's repr). Prints a table; exit status 0 when every point matches, 1 when one
+differs, 2 for a request that cannot run. ``--report`` also writes the comparison as Markdown
+(docs/results/reference/rerun/ for the reference set), with the command and the machine.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path[:1]:
+    sys.path.insert(0, str(ROOT))
+
+from musclebench.leaderboard import ValidationError, load_yaml, validate_entry  # noqa: E402
+
+
+class RequestError(Exception):
+    pass
+
+
+def _git(root: Path, *args: str) -> str:
+    return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True, check=True,
+                          timeout=60).stdout.strip()
+
+
+def load_entry(path: Path) -> dict:
+    try:
+        entry = load_yaml(path)
+    except ValidationError as exc:
+        raise RequestError(str(exc)) from None
+    problems = validate_entry(entry, path=str(path))
+    if problems:
+        raise RequestError(str(problems[0]))
+    if entry.get("schema_version", 1) < 2:
+        raise RequestError(f"{path}: a schema-1 entry has no per-seed scores to compare")
+    if 0 not in entry["seeds"]:
+        raise RequestError(f"{path}: seed 0 is not among the entry's seeds {entry['seeds']}")
+    return entry
+
+
+def check_code(code: Path, commit: str) -> None:
+    try:
+        head = _git(code, "rev-parse", "HEAD")
+        dirty = _git(code, "status", "--porcelain", "--untracked-files=no")
+    except (OSError, subprocess.SubprocessError) as exc:
+        raise RequestError(f"--code {code} is not a git checkout ({exc})") from None
+    if head != commit:
+        raise RequestError(f"--code {code} is at {head[:12]}, the entry was run at {commit[:12]}: "
+                           f"git worktree add --detach DIR {commit[:12]}, then --code DIR")
+    if dirty:
+        raise RequestError(f"--code {code} has uncommitted changes ({dirty.splitlines()[0]} ...)")
+
+
+def pinned_config(entry: dict, code: Path) -> dict[str, object]:
+    """The ``--set`` overrides that rebuild the entry's config with WORKTREE's code: the budget
+    keys (those the agent's budget rule sets) and every key whose value differs from the
+    config's default for the env, each at the entry's value."""
+    # the harness's budget rule and the config loader, where that commit keeps them (harness/
+    # and agents.registry since the re-cut of issue 15, agents/harness/ and agents/config.py before)
+    program = ("import json, sys\n"
+               "name, env, steps = sys.argv[1], sys.argv[2], int(sys.argv[3])\n"
+               "try:\n"
+               "    from harness.sources import RegistrySource\n"
+               "    from agents.registry import load_config\n"
+               "    keys, default = RegistrySource().budget_overrides(name, env, steps, {}), "
+               "load_config(name, env).as_dict()\n"
+               "except ImportError:\n"
+               "    from agents.harness.protocol import budget_overrides\n"
+               "    from agents.config import load_config\n"
+               "    keys, default = budget_overrides(name, env, steps, {}), dict(load_config(name, env))\n"
+               "print(json.dumps({'keys': sorted(keys), 'default': default}, default=str))")
+    out = subprocess.run([sys.executable, "-c", program, entry["agent"], entry["env"], str(entry["steps"])],
+                         cwd=code, env=_child_env(code), capture_output=True, text=True, timeout=600)
+    if out.returncode != 0:
+        raise RequestError(f"cannot read the config of {entry['agent']} in {code}: "
+                           f"{(out.stderr.strip().splitlines() or ['exit ' + str(out.returncode)])[-1]}")
+    answer = json.loads(out.stdout.strip().splitlines()[-1])
+    config = entry["agent_config"]
+    missing = [k for k in answer["keys"] if k not in config]
+    if missing:
+        raise RequestError(f"the entry's agent_config lacks the budget keys {missing}")
+    pinned = {k: config[k] for k in answer["keys"]}
+    pinned.update({k: v for k, v in config.items() if k not in pinned and answer["default"].get(k) != v})
+    return pinned
+
+
+def _child_env(code: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(code), *filter(None, [env.get("PYTHONPATH")])])
+    return env
+
+
+def rerun_command(entry: dict, points: int, out: Path, pinned: dict[str, object]) -> tuple[list[str], list[int]]:
+    curve = entry["curve"]
+    if not 1 <= points <= len(curve):
+        raise RequestError(f"--points must be 1..{len(curve)} (the entry's evaluation points), got {points}")
+    steps = [int(p["step"]) for p in curve[:points]]
+    protocol = entry["protocol"]
+    argv = [sys.executable, "-m", "agents.evaluate", entry["agent"], "--env", entry["env"],
+            "--steps", str(max(steps[-1], 1)), "--seed-list", "0",
+            "--eval-every", str(protocol["eval_every"]), "--eval-episodes", str(protocol["eval_episodes"]),
+            "--n-envs", str(protocol["n_envs"]), "--out", str(out), "--no-progress"]
+    for key, value in pinned.items():
+        argv += ["--set", f"{key}={json.dumps(value)}"]  # JSON is YAML: the harness reads it back exactly
+    return argv, steps
+
+
+def compare(original: dict, rerun: dict, steps: list[int]) -> list[tuple[int, float, float | None]]:
+    """(step, the entry's seed-0 score, the re-run's) for each compared point."""
+    column = original["seeds"].index(0)
+    theirs = {int(p["step"]): p["per_seed"][column] for p in original["curve"]}
+    ours = {int(p["step"]): p["per_seed"][rerun["seeds"].index(0)] for p in rerun["curve"]}
+    return [(step, theirs[step], ours.get(step)) for step in steps]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("result", type=Path, help="a result entry (OUT/results/<agent>__<Env>.yaml)")
+    parser.add_argument("--code", type=Path, required=True, help="a clean checkout at the entry's git_commit")
+    parser.add_argument("--points", type=int, default=2,
+                        help="evaluation points to compare, the step-0 point included (default 2)")
+    parser.add_argument("--keep", type=Path, help="out folder of the re-run (default: a temporary one, deleted)")
+    parser.add_argument("--report", type=Path, help="also write the comparison to this Markdown file")
+    args = parser.parse_args(argv)
+    try:
+        entry = load_entry(args.result)
+        check_code(args.code.resolve(), entry["git_commit"])
+        pinned = pinned_config(entry, args.code.resolve())
+        with tempfile.TemporaryDirectory(prefix="check-rerun-") as scratch:
+            out = args.keep or Path(scratch)
+            command, steps = rerun_command(entry, args.points, out, pinned)
+            print(f"re-running seed 0 of {entry['agent']} on {entry['env']} to step {steps[-1]:,} at "
+                  f"{entry['git_commit'][:12]} (pinned: {pinned})", flush=True)
+            done = subprocess.run(command, cwd=args.code.resolve(), env=_child_env(args.code.resolve()))
+            if done.returncode != 0:
+                raise RequestError(f"the re-run failed (exit {done.returncode}): {' '.join(command)}")
+            rerun = load_yaml(next(Path(out, "results").glob("*__*.yaml")))
+    except RequestError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if rerun.get("git_commit") != entry["git_commit"] or rerun.get("agent_config_hash") != entry["agent_config_hash"]:
+        print(f"error: the re-run is of commit {rerun.get('git_commit')} and config {rerun.get('agent_config_hash')}, "
+              f"not the entry's {entry['git_commit']} and {entry['agent_config_hash']}", file=sys.stderr)
+        return 2
+    rows = compare(entry, rerun, steps)
+    print(f"{'step':>10} {'entry, seed 0':>22} {'re-run, seed 0':>22}  same")
+    for step, theirs, ours in rows:
+        print(f"{step:>10,} {theirs:>22.10f} {('missing' if ours is None else f'{ours:.10f}'):>22}  "
+              f"{'yes' if ours == theirs else 'NO'}")
+    same = all(ours == theirs for _, theirs, ours in rows)
+    verdict = "every compared point is identical" if same else "the re-run differs from the entry"
+    print(verdict)
+    if args.report is not None:
+        write_report(args.report, args.result, entry, rerun, rows, verdict)
+        print(f"wrote {args.report}")
+    return 0 if same else 1
+
+
+def write_report(path: Path, result: Path, entry: dict, rerun: dict, rows, verdict: str) -> None:
+    from musclebench.fileio import write_text_atomic
+
+    cpu = (rerun.get("hardware") or {}).get("cpu", "unknown CPU")
+    lines = [f"# Re-run of seed 0: {entry['agent']} on {entry['env']}", "",
+             f"`python benchmarks/check_rerun.py {result.name} --code <worktree at {entry['git_commit'][:12]}>` "
+             f"re-ran seed 0 to step {rows[-1][0]:,} on {cpu} ({rerun.get('date', 'date unknown')}; the entry ran on "
+             f"{(entry.get('hardware') or {}).get('cpu', 'unknown CPU')}, {entry.get('date', 'date unknown')}).", "",
+             "| step | entry, seed 0 | re-run, seed 0 | same |", "|---|---|---|---|"]
+    lines += [f"| {step:,} | {theirs!r} | {'missing' if ours is None else repr(ours)} | {'yes' if ours == theirs else 'no'} |"
+              for step, theirs, ours in rows]
+    lines += ["", f"{verdict}.", ""]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(path, "\n".join(lines))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,92 @@
+"""benchmarks/check_rerun.py: seed 0 of an entry re-run to its first evaluation points (issue 12)."""
+from __future__ import annotations
+
+import copy
+import importlib.util
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from musclebench import leaderboard
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+ENV = "musclebench/MyoHandReorient100-v0"
+
+
+def _module(name):
+    spec = importlib.util.spec_from_file_location(name, REPO_ROOT / "benchmarks" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+check = _module("check_rerun")
+
+
+def _entry(per_seed_by_step, seeds=(0, 1, 2)):
+    curve = [{"step": step, "mean": sum(v) / len(v), "std": 0.0, "per_seed": list(v)} for step, v in per_seed_by_step]
+    return {"seeds": list(seeds), "curve": curve, "agent": "sac", "env": ENV,
+            "protocol": {"eval_every": 100, "eval_episodes": 2, "n_envs": 2}}
+
+
+def test_the_command_pins_the_budget_keys_and_stops_at_the_last_compared_point(tmp_path):
+    entry = _entry([(0, [1.0, 2.0, 3.0]), (100, [4.0, 5.0, 6.0]), (200, [7.0, 8.0, 9.0])])
+    argv, steps = check.rerun_command(entry, 2, tmp_path, {"total_timesteps": 1_000_000, "play_timesteps": 500_000})
+    assert steps == [0, 100]
+    options = dict(zip(argv[4::2], argv[5::2]))
+    assert argv[1:4] == ["-m", "agents.evaluate", "sac"] and options["--steps"] == "100"
+    assert options["--seed-list"] == "0" and options["--n-envs"] == "2" and options["--eval-every"] == "100"
+    assert [argv[i + 1] for i, a in enumerate(argv) if a == "--set"] == ["total_timesteps=1000000",
+                                                                        "play_timesteps=500000"]
+    with pytest.raises(check.RequestError, match="--points must be 1..3"):
+        check.rerun_command(entry, 4, tmp_path, {})
+
+
+def test_compare_reads_seed_0_wherever_it_is_in_the_entry():
+    entry = _entry([(0, [1.0, 2.0]), (100, [3.0, 4.0])], seeds=(5, 0))
+    rerun = _entry([(0, [2.0]), (100, [4.5])], seeds=(0,))
+    assert check.compare(entry, rerun, [0, 100]) == [(0, 2.0, 2.0), (100, 4.0, 4.5)]
+
+
+def test_a_checkout_at_another_commit_is_refused_with_the_fix():
+    with pytest.raises(check.RequestError) as info:
+        check.check_code(REPO_ROOT, "0" * 40)
+    message = str(info.value)
+    assert "\n" not in message and "git worktree add --detach DIR 000000000000" in message
+
+
+@pytest.mark.slow
+def test_a_real_entry_is_reproduced_and_an_altered_one_is_not(tmp_path):
+    """A tiny SAC run from a worktree of HEAD, then the check against it: identical; then against
+    a copy with seed 0's second score changed: exit 1."""
+    try:
+        head = subprocess.run(["git", "-C", str(REPO_ROOT), "rev-parse", "HEAD"], capture_output=True, text=True,
+                              check=True, timeout=60).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        pytest.skip("not a git checkout")
+    tree, out = tmp_path / "tree", tmp_path / "out"
+    subprocess.run(["git", "-C", str(REPO_ROOT), "worktree", "add", "--detach", "-q", str(tree), head], check=True,
+                   capture_output=True, timeout=120)
+    try:
+        subprocess.run([sys.executable, "-m", "agents.evaluate", "sac", "--env", ENV, "--steps", "300",
+                        "--seed-list", "0,1", "--eval-every", "150", "--eval-episodes", "1", "--n-envs", "2",
+                        "--out", str(out), "--no-progress", "--set", "gradient_steps=1", "--set", "batch_size=32"],
+                       cwd=tree, env=check._child_env(tree), check=True, capture_output=True, timeout=900)
+        result = out / "results" / "sac__MyoHandReorient100.yaml"
+        report = tmp_path / "rerun.md"
+        assert check.main([str(result), "--code", str(tree), "--points", "2", "--report", str(report)]) == 0
+        text = report.read_text()
+        assert "| 150 |" in text and "| no |" not in text and "every compared point is identical." in text
+        altered = copy.deepcopy(leaderboard.load_yaml(result))
+        point = altered["curve"][1]  # step 150, not the final point
+        point["per_seed"][0] += 1.0
+        point["mean"], point["std"] = float(np.mean(point["per_seed"])), float(np.std(point["per_seed"]))
+        forged = tmp_path / "forged.yaml"
+        leaderboard.write_yaml_atomic(forged, altered)
+        assert check.main([str(forged), "--code", str(tree), "--points", "2"]) == 1
+    finally:
+        subprocess.run(["git", "-C", str(REPO_ROOT), "worktree", "remove", "--force", str(tree)], capture_output=True,
+                       timeout=120)
