@@ -76,7 +76,7 @@ def test_a_real_entry_is_reproduced_and_an_altered_one_is_not(tmp_path):
                         "--out", str(out), "--no-progress", "--set", "gradient_steps=1", "--set", "batch_size=32"],
                        cwd=tree, env=check._child_env(tree), check=True, capture_output=True, timeout=900)
         result = out / "results" / "sac__MyoHandReorient100.yaml"
-        report = tmp_path / "rerun.md"
+        report = tmp_path / "report.txt"
         assert check.main([str(result), "--code", str(tree), "--points", "2", "--report", str(report)]) == 0
         text = report.read_text()
         assert "| 150 |" in text and "| no |" not in text and "every compared point is identical." in text
