@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import copy
-import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -10,20 +9,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import benchmark_scripts
 from musclebench import leaderboard
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 ENV = "musclebench/MyoHandReorient100-v0"
 
 
-def _module(name):
-    spec = importlib.util.spec_from_file_location(name, REPO_ROOT / "benchmarks" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-check = _module("check_rerun")
+check = benchmark_scripts.load("check_rerun")
 
 
 def _entry(per_seed_by_step, seeds=(0, 1, 2)):

@@ -1,7 +1,6 @@
 """benchmarks/reference_set.py: the set, its commands, resume states, the fixed commit."""
 from __future__ import annotations
 
-import importlib.util
 import json
 import shutil
 import subprocess
@@ -10,13 +9,11 @@ from pathlib import Path
 
 import pytest
 
+import benchmark_scripts
 from musclebench import leaderboard
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
-spec = importlib.util.spec_from_file_location("reference_set", REPO_ROOT / "benchmarks" / "reference_set.py")
-ref = importlib.util.module_from_spec(spec)
-sys.modules.setdefault("reference_set", ref)  # its dataclasses look their module up
-spec.loader.exec_module(ref)
+ref = benchmark_scripts.load("reference_set")
 
 
 def test_the_set_is_the_issues_table():

@@ -1,27 +1,20 @@
 """benchmarks/results_report.py on tiny fake harness out folders."""
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+import benchmark_scripts
 from musclebench import leaderboard
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 ENV = "musclebench/MyoHandReorient100-v0"
 
 
-def _module(name):
-    spec = importlib.util.spec_from_file_location(name, REPO_ROOT / "benchmarks" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-report = _module("results_report")
+report = benchmark_scripts.load("results_report")
 
 
 def fake_entry(agent, per_seed_curve, steps_of, play_steps=0, success=(0.2, 0.4, 0.6)):
@@ -159,13 +152,13 @@ def test_every_number_on_the_results_page_is_quoted_from_the_harness_files():
 
 # ------------------------------------------------------------------ benchmarks/record_best_seed.py
 def test_the_video_is_of_the_seed_with_the_highest_final_return():
-    record = _module("record_best_seed")
+    record = benchmark_scripts.load("record_best_seed")
     assert record.best_seed({"seeds": [0, 1, 2], "final_returns": [719.6, 752.96, 665.99]}) == (1, 752.96)
     assert record.best_seed({"seeds": [4, 7], "final_returns": [3.0, 3.0]}) == (4, 3.0)  # ties: the first
 
 
 def test_record_best_seed_refuses_an_unfinished_run_in_one_line(tmp_path, capsys):
-    record = _module("record_best_seed")
+    record = benchmark_scripts.load("record_best_seed")
     assert record.main([str(tmp_path), "dynsyn", ENV]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "no result" in err and "dynsyn__MyoHandReorient100.yaml" in err
