@@ -13,7 +13,8 @@ evaluation protocol and ``n_envs``, and with ``--set`` pinning to the entry's va
 keys of the agent's config (those its ``budget_overrides`` sets: ``total_timesteps``, SAR's
 ``play_timesteps``), so that the learning-rate schedule, the replay size and SAR's play phase are
 those of the full run, and every key the entry's run had changed from the default. The re-run's
-``agent_config_hash`` must equal the entry's. Each point's score of seed 0 must equal the entry's exactly (the YAML
+``agent_config_hash`` must equal the entry's. A budget cannot be shorter than a pinned play
+phase, so SAR's re-run goes to the end of its play phase and compares every point up to there. Each point's score of seed 0 must equal the entry's exactly (the YAML
 keeps every float's repr). Prints a table; exit status 0 when every point matches, 1 when one
 differs, 2 for a request that cannot run. ``--report`` also writes the comparison as Markdown
 (docs/results/reference/rerun/ for the reference set), with the command and the machine.
@@ -115,10 +116,13 @@ def rerun_command(entry: dict, points: int, out: Path, pinned: dict[str, object]
     curve = entry["curve"]
     if not 1 <= points <= len(curve):
         raise RequestError(f"--points must be 1..{len(curve)} (the entry's evaluation points), got {points}")
-    steps = [int(p["step"]) for p in curve[:points]]
+    # A budget shorter than a pinned play phase does not exist (SAR's budget rule refuses it):
+    # the re-run then goes to the end of the play phase and compares every point up to there.
+    budget = max(int(curve[points - 1]["step"]), int(pinned.get("play_timesteps", 0)), 1)
+    steps = [int(p["step"]) for p in curve if int(p["step"]) <= budget]
     protocol = entry["protocol"]
     argv = [sys.executable, "-m", "agents.evaluate", entry["agent"], "--env", entry["env"],
-            "--steps", str(max(steps[-1], 1)), "--seed-list", "0",
+            "--steps", str(budget), "--seed-list", "0",
             "--eval-every", str(protocol["eval_every"]), "--eval-episodes", str(protocol["eval_episodes"]),
             "--n-envs", str(protocol["n_envs"]), "--out", str(out), "--no-progress"]
     for key, value in pinned.items():

@@ -27,15 +27,18 @@ def _entry(per_seed_by_step, seeds=(0, 1, 2)):
 
 def test_the_command_pins_the_budget_keys_and_stops_at_the_last_compared_point(tmp_path):
     entry = _entry([(0, [1.0, 2.0, 3.0]), (100, [4.0, 5.0, 6.0]), (200, [7.0, 8.0, 9.0])])
-    argv, steps = check.rerun_command(entry, 2, tmp_path, {"total_timesteps": 1_000_000, "play_timesteps": 500_000})
+    argv, steps = check.rerun_command(entry, 2, tmp_path, {"total_timesteps": 1_000_000, "net_arch": [64, 64]})
     assert steps == [0, 100]
     options = dict(zip(argv[4::2], argv[5::2]))
     assert argv[1:4] == ["-m", "agents.evaluate", "sac"] and options["--steps"] == "100"
     assert options["--seed-list"] == "0" and options["--n-envs"] == "2" and options["--eval-every"] == "100"
     assert [argv[i + 1] for i, a in enumerate(argv) if a == "--set"] == ["total_timesteps=1000000",
-                                                                        "play_timesteps=500000"]
+                                                                        "net_arch=[64, 64]"]
     with pytest.raises(check.RequestError, match="--points must be 1..3"):
         check.rerun_command(entry, 4, tmp_path, {})
+    # SAR: no budget is shorter than its play phase, so the re-run goes to its end, every point compared
+    argv, steps = check.rerun_command(entry, 1, tmp_path, {"play_timesteps": 150, "total_timesteps": 150})
+    assert dict(zip(argv[4::2], argv[5::2]))["--steps"] == "150" and steps == [0, 100]
 
 
 def test_compare_reads_seed_0_wherever_it_is_in_the_entry():
