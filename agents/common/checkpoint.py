@@ -6,9 +6,19 @@ Layout of a checkpoint directory ``D``::
     D/step_000123456/state.pt      policy (actor, critics, target critics), optimizers, entropy
                                    coefficient, step/update counters, VecNormalize statistics,
                                    RNG states (python, numpy, torch, action-space sampler), extras
-    D/step_000123456/replay_<m>/   the filled part of each replay buffer (.npy)
+    D/step_000123456/replay_<m>/   the filled part of each replay buffer: every array as chunk
+                                   files <array>.<k>.npy of a fixed number of rows, and
+                                   replay.json (shapes, chunking, position, snapshot id)
     D/step_000123456/manifest.json agent name, env id, seed, resolved config, step counter, and
                                    the size and SHA-256 of every other file; written last
+
+A chunk none of whose rows were written since the buffer saved the previous complete checkpoint
+of ``D`` (the one ``latest.json`` names) is hardlinked from it (``os.link``) instead of written,
+and its manifest entry carries the previous manifest's size and SHA-256 once the link is checked
+to be the same inode. When linking fails (no previous checkpoint, another filesystem, a previous
+manifest that does not list the chunk at the size on disk) the chunk is written: every step
+directory is complete on its own, and deleting one never breaks another (docs/agents.md,
+"Checkpoints"). Checkpoints of format 2 (one whole ``.npy`` per array) still load.
 
 A checkpoint is written into a hidden temporary directory, every file flushed and fsynced, then
 renamed into place (``os.replace``: atomic on POSIX); ``latest.json`` is replaced the same way
@@ -42,11 +52,15 @@ import numpy as np
 import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 
+from agents.common.replay import ReplayFormatError
 from musclebench import fileio
 from musclebench.assets import sha256_file
 
 
-FORMAT_VERSION = 2  # 2: manifest lists every file's SHA-256; state.pt holds tensors and plain data only
+# 2: manifest lists every file's SHA-256; state.pt holds tensors and plain data only.
+# 3: replay arrays as chunk files, unchanged chunks hardlinked from the previous checkpoint.
+FORMAT_VERSION = 3
+READABLE_FORMATS = (2, 3)
 MANIFEST = "manifest.json"
 
 
@@ -102,11 +116,77 @@ def _decode(value: Any) -> Any:
     return value
 
 
-def _file_table(step_dir: Path) -> dict[str, dict[str, Any]]:
-    return {
-        path.relative_to(step_dir).as_posix(): {"size": path.stat().st_size, "sha256": sha256_file(path)}
-        for path in sorted(step_dir.rglob("*")) if path.is_file() and path.name != MANIFEST
-    }
+def _file_table(step_dir: Path, linked: dict[str, tuple[Path, dict[str, Any]]] | None = None) -> dict[str, dict[str, Any]]:
+    """Size and SHA-256 of every file under ``step_dir``. A file of ``linked`` (its name: the
+    file it was hardlinked from and that file's manifest entry) takes the entry without being
+    read when it is the same inode at the entry's size; any other file is hashed."""
+    linked = linked or {}
+    table = {}
+    for path in sorted(step_dir.rglob("*")):
+        if not path.is_file() or path.name == MANIFEST:
+            continue
+        name = path.relative_to(step_dir).as_posix()
+        stat = path.stat()
+        if name in linked:
+            source, entry = linked[name]
+            try:
+                before = source.stat()
+            except OSError:
+                before = None
+            if before is not None and (before.st_ino, before.st_dev) == (stat.st_ino, stat.st_dev) \
+                    and stat.st_size == entry["size"]:
+                table[name] = {"size": entry["size"], "sha256": entry["sha256"]}
+                continue
+        table[name] = {"size": stat.st_size, "sha256": sha256_file(path)}
+    return table
+
+
+class _ChunkLinker:
+    """Hardlinks chunk files of the previous complete checkpoint into a new one.
+
+    The previous checkpoint is the one ``latest.json`` names, if its manifest reads as this
+    format's. A chunk is linked only when that manifest lists it at the size it has on disk; its
+    SHA-256 is carried, not recomputed (reading it again is what the links save).
+    """
+
+    def __init__(self, directory: Path, tmp: Path):
+        self.tmp, self.previous, self.files = tmp, None, {}
+        self.linked: dict[str, tuple[Path, dict[str, Any]]] = {}
+        try:
+            named = json.loads((directory / "latest.json").read_text())["step_dir"]
+            if not (isinstance(named, str) and named.startswith("step_") and "/" not in named):
+                return
+            manifest = json.loads((directory / named / MANIFEST).read_text())
+        except (OSError, ValueError, KeyError, TypeError):
+            return  # no previous checkpoint to link from: every chunk is written
+        if isinstance(manifest, dict) and manifest.get("format") == FORMAT_VERSION \
+                and isinstance(manifest.get("files"), dict):
+            self.previous, self.files = directory / named, manifest["files"]
+
+    def replay_dir(self, name: str) -> Path | None:
+        return None if self.previous is None else self.previous / name
+
+    def __call__(self, source: Path, dest: Path) -> bool:
+        """Link ``dest`` to ``source``; False (and nothing at ``dest``) when that cannot be trusted."""
+        name = source.relative_to(self.previous).as_posix()
+        entry = self.files.get(name)
+        if not (isinstance(entry, dict) and isinstance(entry.get("size"), int)
+                and isinstance(entry.get("sha256"), str) and len(entry["sha256"]) == 64):
+            return False
+        try:
+            before = source.stat()
+            if before.st_size != entry["size"]:
+                return False
+            os.link(source, dest)
+            after = dest.stat()
+        except OSError:
+            dest.unlink(missing_ok=True)
+            return False
+        if (after.st_ino, after.st_dev) != (before.st_ino, before.st_dev):
+            dest.unlink()
+            return False
+        self.linked[dest.relative_to(self.tmp).as_posix()] = (source, entry)
+        return True
 
 
 def _fsync_tree(directory: Path) -> None:
@@ -166,10 +246,42 @@ def _restore_model_state(model, vec_normalize, state: dict[str, Any]) -> None:
 def save_checkpoint(agent, directory: Path) -> Path:
     """Write a complete checkpoint of ``agent`` under ``directory``; returns the step directory."""
     agent.flush_updates()  # updates queued by ``overlap`` belong to the state being saved
+    models = agent._models()
+
+    def write(tmp: Path, linker: _ChunkLinker) -> None:
+        state = {
+            "format": FORMAT_VERSION,
+            "models": {name: _model_state(model, vecnorm) for name, model, vecnorm in models},
+            "rng": rng_states(models[0][1]),
+            "extra": agent._extra_state(),
+        }
+        with open(tmp / "state.pt", "wb") as handle:
+            th.save(_encode(state), handle)
+        for name, model, _ in models:
+            model.replay_buffer.save(tmp / f"replay_{name}", previous=linker.replay_dir(f"replay_{name}"),
+                                     link=linker)
+
+    fields = {
+        "agent": agent.name, "env_id": agent.env_id, "seed": agent.seed,
+        "config": agent.config.as_dict(), "config_hash": agent.config_hash,
+        "models": [name for name, _, _ in models],
+        "log_dir": None if agent.log_dir is None else str(agent.log_dir),
+    }
+    return write_step_directory(Path(directory), agent.num_timesteps, write, fields,
+                                keep=max(int(agent.config.checkpoint_keep), 1))
+
+
+def write_step_directory(directory: Path, step: int, write, fields: dict[str, Any], keep: int) -> Path:
+    """The steps of every checkpoint: ``write(tmp, linker)`` fills a temporary directory (replay
+    buffers pass ``linker`` to :meth:`CompactReplayBuffer.save`), which is fsynced, given its
+    manifest (``fields`` and the table of files; linked chunks carry their previous entries),
+    renamed to ``step_<step>``; ``latest.json`` moves to it and all but the newest ``keep``
+    step directories are deleted. A step directory that already exists complete is kept as it
+    is. Used by :func:`save_checkpoint` and benchmarks/bench_checkpoint.py.
+    """
     directory.mkdir(parents=True, exist_ok=True)
     for stale in directory.glob(".tmp-*"):
         shutil.rmtree(stale, ignore_errors=True) if stale.is_dir() else stale.unlink(missing_ok=True)
-    step = agent.num_timesteps
     final = directory / f"step_{step:012d}"
     if final.is_dir() and (final / "manifest.json").is_file():
         fileio.write_json_atomic(directory / "latest.json", {"step_dir": final.name, "num_timesteps": step},
@@ -177,24 +289,12 @@ def save_checkpoint(agent, directory: Path) -> Path:
         return final
     tmp = directory / f".tmp-{final.name}-{os.getpid()}"
     tmp.mkdir()
-    models = agent._models()
-    state = {
-        "format": FORMAT_VERSION,
-        "models": {name: _model_state(model, vecnorm) for name, model, vecnorm in models},
-        "rng": rng_states(models[0][1]),
-        "extra": agent._extra_state(),
-    }
-    with open(tmp / "state.pt", "wb") as handle:
-        th.save(_encode(state), handle)
-    for name, model, _ in models:
-        model.replay_buffer.save(tmp / f"replay_{name}")
+    linker = _ChunkLinker(directory, tmp)
+    write(tmp, linker)
     _fsync_tree(tmp)
     manifest = {
-        "format": FORMAT_VERSION, "agent": agent.name, "env_id": agent.env_id, "seed": agent.seed,
-        "config": agent.config.as_dict(), "config_hash": agent.config_hash, "num_timesteps": step,
-        "models": [name for name, _, _ in models],
-        "log_dir": None if agent.log_dir is None else str(agent.log_dir),
-        "files": _file_table(tmp),  # written last: a checkpoint without it is incomplete
+        "format": FORMAT_VERSION, **fields, "num_timesteps": step,
+        "files": _file_table(tmp, linker.linked),  # written last: a checkpoint without it is incomplete
     }
     with open(tmp / MANIFEST, "w") as handle:
         json.dump(manifest, handle, indent=1, sort_keys=True, default=str)
@@ -202,7 +302,6 @@ def save_checkpoint(agent, directory: Path) -> Path:
     os.replace(tmp, final)
     fileio.write_json_atomic(directory / "latest.json", {"step_dir": final.name, "num_timesteps": step},
                                 indent=1, sort_keys=True)
-    keep = max(int(agent.config.checkpoint_keep), 1)
     for old in sorted(directory.glob("step_*"))[:-keep]:
         if old.name != final.name:
             shutil.rmtree(old, ignore_errors=True)
@@ -286,10 +385,11 @@ def verify_checkpoint(step_dir: Path) -> dict[str, Any]:
         raise CheckpointError(f"{step_dir} is incomplete: it has no {MANIFEST} (written last)") from None
     except (OSError, ValueError) as exc:
         raise CheckpointError(f"{manifest_path} is unreadable: {exc}") from None
-    if not isinstance(manifest, dict) or manifest.get("format") != FORMAT_VERSION:
+    if not isinstance(manifest, dict) or manifest.get("format") not in READABLE_FORMATS:
         found = manifest.get("format") if isinstance(manifest, dict) else None
-        raise CheckpointError(f"{step_dir} has checkpoint format {found!r}, not {FORMAT_VERSION} (a checkpoint "
-                              "from before verified checkpoints cannot be loaded safely; start the run again)")
+        raise CheckpointError(f"{step_dir} has checkpoint format {found!r}, not one of {READABLE_FORMATS} (a "
+                              "checkpoint from before verified checkpoints cannot be loaded safely; start the run "
+                              "again)")
     files = manifest.get("files")
     if not isinstance(files, dict) or "state.pt" not in files:
         raise CheckpointError(f"{manifest_path} lists no files")
@@ -305,7 +405,10 @@ def verify_checkpoint(step_dir: Path) -> dict[str, Any]:
                                   "or changed)")
         digest = sha256_file(path)
         if digest != expected.get("sha256"):
-            raise CheckpointError(f"{path} is corrupt: sha256 {digest}, the manifest says {expected.get('sha256')}")
+            shared = (" (a chunk hardlinked from or into another checkpoint: that one holds the same damage)"
+                      if path.stat().st_nlink > 1 else "")
+            raise CheckpointError(f"{path} is corrupt: sha256 {digest}, the manifest says "
+                                  f"{expected.get('sha256')}{shared}")
     unlisted = sorted(set(_listed_files(step_dir)) - set(files))
     if unlisted:
         raise CheckpointError(f"{step_dir} holds files its manifest does not list: {', '.join(unlisted[:5])}")
@@ -327,8 +430,8 @@ def _read_state(step_dir: Path) -> dict[str, Any]:
                               f"anything ({detail[:200]})") from None
     except (RuntimeError, EOFError, OSError, ValueError) as exc:
         raise CheckpointError(f"{path} cannot be read: {type(exc).__name__}: {str(exc)[:200]}") from None
-    if not isinstance(state, dict) or state.get("format") != FORMAT_VERSION:
-        raise CheckpointError(f"{path} is not a format-{FORMAT_VERSION} checkpoint state")
+    if not isinstance(state, dict) or state.get("format") not in READABLE_FORMATS:
+        raise CheckpointError(f"{path} is not a checkpoint state of format {' or '.join(map(str, READABLE_FORMATS))}")
     return _decode(state)
 
 
@@ -385,14 +488,21 @@ def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any]):
                               f"load it with agents.registry.load_agent, or the {manifest['agent']!r} agent's "
                               "load_checkpoint")
     state = _read_state(step_dir)
+    if state["format"] != manifest["format"]:
+        raise CheckpointError(f"{step_dir / 'state.pt'} has format {state['format']}, its manifest says "
+                              f"{manifest['format']}")
+    layout = "whole" if manifest["format"] == 2 else "chunks"
     agent = agent_class._for_restore(manifest, state["extra"], **agent_kwargs)
     try:
         for name, model, vecnorm in agent._models():
             _restore_model_state(model, vecnorm, state["models"][name])
-            model.replay_buffer.load(step_dir / f"replay_{name}")
+            model.replay_buffer.load(step_dir / f"replay_{name}", layout=layout)
             vecnorm.seed(agent.seed + agent.num_timesteps)
         restore_rng_states(agent._models()[0][1], state["rng"])
         agent._restore_extra_state(state["extra"])
+    except ReplayFormatError as exc:
+        agent.close()
+        raise CheckpointError(str(exc)) from None
     except (KeyError, ValueError, RuntimeError, TypeError) as exc:
         agent.close()
         raise CheckpointError(f"{step_dir} does not fit the {manifest['agent']} agent it names: "
