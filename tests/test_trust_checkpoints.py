@@ -91,7 +91,11 @@ def test_corrupt_latest_checkpoint_falls_back_to_the_previous_one(two_checkpoint
     if damage == "flipped state.pt":
         flip_bytes(latest / "state.pt")
     elif damage == "truncated replay":
-        replay = latest / "replay_main" / "observations.npy"
+        # a chunk the second save wrote (rows 50-100 went into it), not one it hardlinked from the
+        # first: a shared chunk is damaged in both (tests/test_checkpoint_chunks.py)
+        replay = latest / "replay_main" / "observations.00000.npy"
+        saved = two_checkpoints[0] / "step_000000000200" / "replay_main" / replay.name
+        assert not os.path.samefile(saved, two_checkpoints[0] / "step_000000000100" / "replay_main" / replay.name)
         replay.write_bytes(replay.read_bytes()[:-100])
     elif damage == "no manifest":
         (latest / "manifest.json").unlink()
