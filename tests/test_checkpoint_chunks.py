@@ -193,7 +193,7 @@ def one_line(exc: BaseException) -> str:
 
 
 @pytest.mark.parametrize("damage", ["missing chunk", "wrong shape", "wrong dtype", "chunk count", "extra chunk",
-                                    "layout garbage", "pickled chunk"])
+                                    "layout garbage", "pickled chunk", "position"])
 def test_a_bad_chunked_replay_is_one_line_naming_the_file(tmp_path, damage):
     buffer = make_buffer()
     fill(buffer, 0, 11, np.random.default_rng(5))  # rows 0-11: chunks 0-2
@@ -217,6 +217,10 @@ def test_a_bad_chunked_replay_is_one_line_naming_the_file(tmp_path, damage):
     elif damage == "extra chunk":
         shutil.copy(target, directory / "actions.00003.npy")
         expected = [str(directory), "4 chunk files of actions", "chunk count mismatch"]
+    elif damage == "position":
+        layout["pos"] = 3
+        (directory / "replay.json").write_text(json.dumps(layout))
+        expected = [str(directory / "replay.json"), "observations stores 12 rows, but position 3"]
     elif damage == "layout garbage":
         (directory / "replay.json").write_text("{not json")
         expected = [str(directory / "replay.json"), "unreadable"]

@@ -281,9 +281,10 @@ class CompactReplayBuffer(ReplayBuffer):
         for name, group in self._GROUPS.items():
             self._load_array(directory, path, name, group, arrays[name])
         expected = min((self.buffer_size if full else pos) + 1, self.buffer_size)
-        if arrays["observations"]["shape"][0] != expected:
-            raise ReplayFormatError(f"{path} stores {arrays['observations']['shape'][0]} rows, but position {pos} "
-                                    f"(full {full}) means {expected}")
+        for name in (name for name, group in self._GROUPS.items() if group == "rows"):
+            if arrays[name]["shape"][0] != expected:
+                raise ReplayFormatError(f"{path}: {name} stores {arrays[name]['shape'][0]} rows, but position {pos} "
+                                        f"(full {full}) means {expected}")
         self.pos, self.full = pos, full
         return layout["snapshot"]
 
