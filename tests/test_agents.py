@@ -295,6 +295,20 @@ def test_sar_synergies_round_trip():
         SynergyVecWrapper(venv, synergies, 0.66)
 
 
+def test_sar_synergies_do_not_depend_on_the_blas_thread_count():
+    """docs/decisions.md, "SAR's fit on one BLAS thread": on this data FastICA's result moved by
+    up to 0.28 between one and two BLAS threads before the fit was pinned."""
+    from threadpoolctl import threadpool_limits
+
+    activations = np.random.default_rng(0).random((5000, 39)) ** 3
+    fitted = []
+    for threads in (1, 2):
+        with threadpool_limits(limits=threads):
+            fitted.append(Synergies.fit(activations, dim=20, seed=0))
+    assert np.array_equal(fitted[0].matrix, fitted[1].matrix)
+    assert np.array_equal(fitted[0].offset, fitted[1].offset)
+
+
 # ---------------------------------------------------------------------------------------- checkpoints
 def test_checkpoint_round_trip_continues_run(tmp_path):
     config = {**TOY_CONFIG, "groups": toy_task.GROUPS, "weight_start": 0, "weight_rate": 1e-4}

@@ -1,7 +1,10 @@
 """Issue 15's re-cut changed no behaviour: every env and every agent against fingerprints recorded before it.
 
 ``tests/data/behaviour_before_recut.json`` was written by ``tests/behaviour_record.py`` at the
-commit before the re-cut. On the machine kind of the recording (same SIMD flags, numpy and
+commit before the re-cut, except SAR's agent record: it was taken again when SAR's synergy fit
+was pinned to one BLAS thread (docs/decisions.md, "SAR's fit on one BLAS thread"), the one
+intended change of behaviour since; before it, SAR's record held only with the BLAS threads of
+the recording (the 2-core default), not under ``OMP_NUM_THREADS=1``. On the machine kind of the recording (same SIMD flags, numpy and
 MuJoCo) every observation and weight must match bit for bit; elsewhere, within a tolerance that
 only rounding explains.
 """

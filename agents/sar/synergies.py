@@ -36,17 +36,23 @@ class Synergies:
     def fit(cls, activations: np.ndarray, dim: int, seed: int = 0, **params) -> Synergies:
         from sklearn.decomposition import PCA, FastICA
         from sklearn.preprocessing import MinMaxScaler
+        from threadpoolctl import threadpool_limits
 
         activations = np.asarray(activations, dtype=np.float64)
         if activations.ndim != 2 or activations.shape[0] < dim or activations.shape[1] < dim:
             raise ValueError(
                 f"SAR needs at least synergy_dim={dim} samples and muscles, got activations of shape {activations.shape}"
             )
-        pca = PCA(n_components=dim, random_state=seed).fit(activations)
-        components = pca.transform(activations)
-        ica = FastICA(random_state=seed).fit(components)
-        sources = ica.transform(components)
-        scaler = MinMaxScaler(feature_range=(-1, 1)).fit(sources)
+        # One BLAS thread: the fit is then a function of the data and the seed alone. With the
+        # library's default (one thread per core) FastICA's iterates, and so the synergies and the
+        # whole run after them, differed in the last bits between OMP_NUM_THREADS=1 and a 2-core
+        # default (docs/decisions.md, "SAR's fit on one BLAS thread").
+        with threadpool_limits(limits=1):
+            pca = PCA(n_components=dim, random_state=seed).fit(activations)
+            components = pca.transform(activations)
+            ica = FastICA(random_state=seed).fit(components)
+            sources = ica.transform(components)
+            scaler = MinMaxScaler(feature_range=(-1, 1)).fit(sources)
         # scaler^-1: s = (a - min_) / scale_ ; ica^-1: z = s @ mixing.T + mean ; pca^-1: x = z @ components + mean
         inverse_scale = 1.0 / scaler.scale_
         ica_map = inverse_scale[:, None] * ica.mixing_.T
