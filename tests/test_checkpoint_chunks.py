@@ -261,6 +261,19 @@ def replay_files(step_dir: Path) -> dict[str, Path]:
     return {p.name: p for p in (step_dir / "replay_main").iterdir()}
 
 
+def two_checkpoints(root: Path) -> tuple[Path, Path]:
+    """Step directories of a fresh agent after 100 and after 200 steps, saved into ``root``."""
+    agent = make_agent()
+    try:
+        agent.learn(100)
+        first = agent.save_checkpoint(root)
+        agent.learn(100)
+        second = agent.save_checkpoint(root)
+    finally:
+        agent.close()
+    return first, second
+
+
 def written_in_between(before: dict[str, np.ndarray], buffer) -> set[int]:
     """Side-store chunk numbers the truncations since ``before`` wrote."""
     chunks = set()
@@ -338,14 +351,7 @@ def test_checkpoints_write_only_the_dirty_chunks_and_load_after_prune(tmp_path, 
 
 def test_a_fallback_resume_does_not_link_into_the_checkpoint_it_did_not_load(tmp_path, small_chunks):
     root = tmp_path / "ckpt"
-    agent = make_agent()
-    try:
-        agent.learn(100)
-        first = agent.save_checkpoint(root)
-        agent.learn(100)
-        agent.save_checkpoint(root)
-    finally:
-        agent.close()
+    first, _ = two_checkpoints(root)
     restored = SACAgent.load_checkpoint(first)  # latest.json still names step 200
     try:
         restored.learn(100)
@@ -389,14 +395,7 @@ def test_unlinkable_chunks_are_written(tmp_path, small_chunks, monkeypatch):
 
 def test_a_corrupt_shared_chunk_is_refused_by_both_checkpoints(tmp_path, small_chunks):
     root = tmp_path / "ckpt"
-    agent = make_agent()
-    try:
-        agent.learn(100)
-        first = agent.save_checkpoint(root)
-        agent.learn(100)
-        second = agent.save_checkpoint(root)
-    finally:
-        agent.close()
+    first, second = two_checkpoints(root)
     shared = second / "replay_main" / "observations.00001.npy"
     assert shares_inode(shared, first / "replay_main" / shared.name)
     data = bytearray(shared.read_bytes())
