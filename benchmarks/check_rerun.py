@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import tempfile
@@ -33,16 +32,15 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path[:1]:
     sys.path.insert(0, str(ROOT))
 
+if str(ROOT / "benchmarks") not in sys.path:
+    sys.path.insert(1, str(ROOT / "benchmarks"))
+
 from musclebench.leaderboard import ValidationError, load_yaml, validate_entry  # noqa: E402
+from reference_set import child_env, git  # noqa: E402  (the reference set's git call and child environment)
 
 
 class RequestError(Exception):
     pass
-
-
-def _git(root: Path, *args: str) -> str:
-    return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True, check=True,
-                          timeout=60).stdout.strip()
 
 
 def load_entry(path: Path) -> dict:
@@ -62,8 +60,8 @@ def load_entry(path: Path) -> dict:
 
 def check_code(code: Path, commit: str) -> None:
     try:
-        head = _git(code, "rev-parse", "HEAD")
-        dirty = _git(code, "status", "--porcelain", "--untracked-files=no")
+        head = git(code, "rev-parse", "HEAD")
+        dirty = git(code, "status", "--porcelain", "--untracked-files=no")
     except (OSError, subprocess.SubprocessError) as exc:
         raise RequestError(f"--code {code} is not a git checkout ({exc})") from None
     if head != commit:
@@ -92,7 +90,7 @@ def pinned_config(entry: dict, code: Path) -> dict[str, object]:
                "    keys, default = budget_overrides(name, env, steps, {}), dict(load_config(name, env))\n"
                "print(json.dumps({'keys': sorted(keys), 'default': default}, default=str))")
     out = subprocess.run([sys.executable, "-c", program, entry["agent"], entry["env"], str(entry["steps"])],
-                         cwd=code, env=_child_env(code), capture_output=True, text=True, timeout=600)
+                         cwd=code, env=child_env(code), capture_output=True, text=True, timeout=600)
     if out.returncode != 0:
         raise RequestError(f"cannot read the config of {entry['agent']} in {code}: "
                            f"{(out.stderr.strip().splitlines() or ['exit ' + str(out.returncode)])[-1]}")
@@ -104,12 +102,6 @@ def pinned_config(entry: dict, code: Path) -> dict[str, object]:
     pinned = {k: config[k] for k in answer["keys"]}
     pinned.update({k: v for k, v in config.items() if k not in pinned and answer["default"].get(k) != v})
     return pinned
-
-
-def _child_env(code: Path) -> dict[str, str]:
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(code), *filter(None, [env.get("PYTHONPATH")])])
-    return env
 
 
 def rerun_command(entry: dict, points: int, out: Path, pinned: dict[str, object]) -> tuple[list[str], list[int]]:
@@ -156,7 +148,7 @@ def main(argv: list[str] | None = None) -> int:
             command, steps = rerun_command(entry, args.points, out, pinned)
             print(f"re-running seed 0 of {entry['agent']} on {entry['env']} to step {steps[-1]:,} at "
                   f"{entry['git_commit'][:12]} (pinned: {pinned})", flush=True)
-            done = subprocess.run(command, cwd=args.code.resolve(), env=_child_env(args.code.resolve()))
+            done = subprocess.run(command, cwd=args.code.resolve(), env=child_env(args.code.resolve()))
             if done.returncode != 0:
                 raise RequestError(f"the re-run failed (exit {done.returncode}): {' '.join(command)}")
             rerun = load_yaml(next(Path(out, "results").glob("*__*.yaml")))

@@ -70,7 +70,7 @@ def test_a_real_entry_is_reproduced_and_an_altered_one_is_not(tmp_path):
         subprocess.run([sys.executable, "-m", "agents.evaluate", "sac", "--env", ENV, "--steps", "300",
                         "--seed-list", "0,1", "--eval-every", "150", "--eval-episodes", "1", "--n-envs", "2",
                         "--out", str(out), "--no-progress", "--set", "gradient_steps=1", "--set", "batch_size=32"],
-                       cwd=tree, env=check._child_env(tree), check=True, capture_output=True, timeout=900)
+                       cwd=tree, env=check.child_env(tree), check=True, capture_output=True, timeout=900)
         result = out / "results" / "sac__MyoHandReorient100.yaml"
         report = tmp_path / "report.txt"
         assert check.main([str(result), "--code", str(tree), "--points", "2", "--report", str(report)]) == 0
