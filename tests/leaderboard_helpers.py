@@ -1,8 +1,13 @@
-"""Result entries for the leaderboard tests (test_leaderboard.py, test_trust_leaderboard.py)."""
+"""Result entries for the leaderboard tests (test_leaderboard.py, test_trust_leaderboard.py) and
+the reference-result scripts (test_results_report.py, test_publish_result.py)."""
 from __future__ import annotations
 
 import copy
 from typing import Any
+
+import numpy as np
+
+from musclebench.leaderboard import validate_entry
 
 ENV = "musclebench/MyoLegsWalk-v0"
 
@@ -47,4 +52,27 @@ def make_entry(*, minimal: bool = False, **changes: Any) -> dict[str, Any]:
     base = _MINIMAL if minimal else _FULL
     entry = {key: copy.deepcopy(base[key]) for key in _ORDER if key in base}
     entry.update(changes)
+    return entry
+
+
+def reference_entry(agent, per_seed_curve, steps_of, play_steps=0, success=(0.2, 0.4, 0.6),
+                    env="musclebench/MyoHandReorient100-v0"):
+    """A valid schema-2 entry from each point's per-seed scores."""
+    curve = [{"step": s, "mean": float(np.mean(v)), "std": float(np.std(v)), "per_seed": list(v)}
+             for s, v in zip(steps_of, per_seed_curve)]
+    finals = list(per_seed_curve[-1])
+    protocol = {"eval_every": steps_of[1] - steps_of[0], "eval_episodes": 2, "eval_seeds": [10000, 10001],
+                "n_envs": 80, "deterministic": True, "backend": "local"}
+    if play_steps:
+        protocol["play_steps"] = play_steps
+    entry = {
+        "schema_version": 2, "agent": agent, "agent_config_hash": "0123456789ab", "env": env,
+        "musclebench_version": "0.1.0", "git_commit": "a" * 40, "steps": steps_of[-1], "seeds": [0, 1, 2],
+        "final_returns": finals, "mean": float(np.mean(finals)), "std": float(np.std(finals)), "curve": curve,
+        "task_metrics": {"success_rate": {"mean": float(np.mean(success)), "std": float(np.std(success)),
+                                          "per_seed": list(success)}},
+        "protocol": protocol, "steps_per_second": 1000.0, "wall_seconds": 10.0, "hardware": {"cpu": "x"},
+        "date": "2026-01-02T03:04:05+00:00", "assets": {"model": "myohand"},
+    }
+    assert validate_entry(entry) == []
     return entry

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import benchmark_scripts
+from leaderboard_helpers import reference_entry as fake_entry
 from musclebench import leaderboard
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
@@ -15,28 +16,6 @@ ENV = "musclebench/MyoHandReorient100-v0"
 
 
 report = benchmark_scripts.load("results_report")
-
-
-def fake_entry(agent, per_seed_curve, steps_of, play_steps=0, success=(0.2, 0.4, 0.6)):
-    """A valid schema-2 entry from each point's per-seed scores."""
-    curve = [{"step": s, "mean": float(np.mean(v)), "std": float(np.std(v)), "per_seed": list(v)}
-             for s, v in zip(steps_of, per_seed_curve)]
-    finals = list(per_seed_curve[-1])
-    protocol = {"eval_every": steps_of[1] - steps_of[0], "eval_episodes": 2, "eval_seeds": [10000, 10001],
-                "n_envs": 80, "deterministic": True, "backend": "local"}
-    if play_steps:
-        protocol["play_steps"] = play_steps
-    entry = {
-        "schema_version": 2, "agent": agent, "agent_config_hash": "0123456789ab", "env": ENV,
-        "musclebench_version": "0.1.0", "git_commit": "a" * 40, "steps": steps_of[-1], "seeds": [0, 1, 2],
-        "final_returns": finals, "mean": float(np.mean(finals)), "std": float(np.std(finals)), "curve": curve,
-        "task_metrics": {"success_rate": {"mean": float(np.mean(success)), "std": float(np.std(success)),
-                                          "per_seed": list(success)}},
-        "protocol": protocol, "steps_per_second": 1000.0, "wall_seconds": 10.0, "hardware": {"cpu": "x"},
-        "date": "2026-01-02T03:04:05+00:00", "assets": {"model": "myohand"},
-    }
-    assert leaderboard.validate_entry(entry) == []
-    return entry
 
 
 STEPS = [0, 100, 200, 300, 400]

@@ -1,0 +1,175 @@
+"""Bring one finished reference result into the repository: the command to run when a run ends.
+
+    python benchmarks/publish_result.py OUT AGENT ENV_ID [--root REPO] [--no-video]
+
+OUT is the harness ``--out`` folder of the run (``benchmarks/reference_set.py --out OUT``).
+In this order, each step checked before the next, and every step safe to repeat (a second call
+after a failure halfway, or after success, finishes the work and changes nothing twice):
+
+1. reads and validates ``OUT/results/<agent>__<Env>.yaml`` and its curve
+   ``OUT/curves/<agent>__<Env>.csv``;
+2. refuses when the repository already keeps a *different* file under either name in
+   ``docs/results/reference/`` (a kept result is replaced by hand, never silently), or when the
+   env's board holds a different entry with the same identity;
+3. submits the entry to ``leaderboards/<Env>.yaml`` (``musclebench.leaderboard.submit``; skipped
+   when the board already holds this very entry);
+4. copies the result and the curve byte for byte into ``docs/results/reference/results/`` and
+   ``docs/results/reference/curves/``;
+5. renders ``docs/leaderboards.md`` and its figures (``musclebench.leaderboard.render``);
+6. writes ``docs/results/tables.md``, ``tables.json`` and ``docs/figures/results/<Env>.png`` anew
+   from every kept result (``benchmarks/results_report.py``);
+7. records the best seed's final policy into ``docs/figures/results/`` through
+   ``benchmarks/record_best_seed.py`` (skipped with ``--no-video``; it needs OUT's checkpoints).
+
+What stays with a person is printed at the end: the re-run check of seed 0
+(``benchmarks/check_rerun.py``, which needs a worktree at the entry's commit and runs minutes to
+a quarter of an hour), the env's paragraph in ``docs/results.md`` (every number quoted from
+``tables.json``), and the ``git add`` of the new files. Exit status 0 on success, 2 for a request
+that cannot be carried out (nothing after the failing step is done), 1 when the video failed.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path[:1]:
+    sys.path.insert(0, str(ROOT))
+if str(ROOT / "benchmarks") not in sys.path:
+    sys.path.insert(1, str(ROOT / "benchmarks"))
+
+from harness.spec import Layout  # noqa: E402
+from musclebench import leaderboard, registry  # noqa: E402
+
+KEPT = Path("docs/results/reference")  # the kept result files, relative to the repository root
+
+
+class PublishError(Exception):
+    """A request that cannot be carried out; the message is one line."""
+
+
+def read_result(out: Path, agent: str, env: str) -> tuple[str, Path, Path, dict]:
+    """(canonical env id, result file, curve file, validated entry) of a finished run in OUT."""
+    try:
+        env_id = registry.get(env).id
+    except (KeyError, ValueError) as exc:
+        raise PublishError(str(exc).strip("'\"")) from None
+    layout = Layout(out)
+    result, curve = layout.result(agent, env_id), layout.curve_csv(agent, env_id)
+    if not result.is_file():
+        raise PublishError(f"no result {result}: the run has not finished, or {out} is not its --out folder")
+    if not curve.is_file():
+        raise PublishError(f"no curve {curve} beside the result: {out} is incomplete")
+    try:
+        entry = leaderboard.load_yaml(result)
+        problems = leaderboard.validate_entry(entry)
+    except leaderboard.ValidationError as exc:
+        raise PublishError(str(exc).splitlines()[0]) from None
+    if problems:
+        raise PublishError(f"{result}: {problems[0]}")
+    if entry.get("agent") != agent or registry.get(entry["env"]).id != env_id:
+        raise PublishError(f"{result} holds {entry.get('agent')} on {entry.get('env')}, not {agent} on {env_id}")
+    return env_id, result, curve, entry
+
+
+def check_kept(sources: list[Path], targets: list[Path]) -> list[tuple[Path, Path]]:
+    """The (source, target) copies still to make; refuses a target that differs from its source."""
+    todo = []
+    for source, target in zip(sources, targets):
+        if target.is_file():
+            if target.read_bytes() != source.read_bytes():
+                raise PublishError(f"{target} already holds a different result; move it away by hand "
+                                   f"if {source} is to replace it")
+        else:
+            todo.append((source, target))
+    return todo
+
+
+def board_state(entry: dict, env_id: str, boards: Path) -> bool:
+    """True when the env's board already holds this very entry; refuses one of the same identity
+    that differs (another run under the same agent, config, budget, seeds and commit)."""
+    path = leaderboard.board_path(env_id, boards)
+    if not path.is_file():
+        return False
+    try:
+        board = leaderboard.load_yaml(path)
+    except leaderboard.ValidationError as exc:
+        raise PublishError(str(exc).splitlines()[0]) from None
+    mine = leaderboard.entry_identity(entry)
+    for index, other in enumerate((board or {}).get("entries") or [], 1):
+        if leaderboard.entry_identity(other) == mine:
+            if dict(other, env=env_id) == dict(entry, env=env_id):
+                return True
+            raise PublishError(f"{path} entry {index} has this entry's identity but other scores; "
+                               f"settle it by hand before publishing")
+    return False
+
+
+def publish(out: Path, agent: str, env: str, root: Path, video: bool = True) -> int:
+    env_id, result, curve, entry = read_result(out, agent, env)
+    kept = root / KEPT
+    boards, docs = root / "leaderboards", root / "docs"
+    copies = check_kept([result, curve], [kept / "results" / result.name, kept / "curves" / curve.name])
+    if board_state(entry, env_id, boards):
+        print(f"board: {leaderboard.board_path(env_id, boards)} already holds this entry")
+    else:
+        try:
+            board = leaderboard.submit(result, boards)
+        except leaderboard.ValidationError as exc:
+            raise PublishError(str(exc).splitlines()[0]) from None
+        print(f"board: submitted to {board}")
+    for source, target in copies:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(source, target)
+        print(f"kept: {target}")
+    try:
+        print(f"rendered {leaderboard.render(boards, docs)}")
+    except leaderboard.ValidationError as exc:
+        raise PublishError(str(exc).splitlines()[0]) from None
+    import results_report
+
+    status = results_report.main([str(kept), "--markdown", str(docs / "results" / "tables.md"),
+                                  "--figures", str(docs / "figures" / "results")])
+    if status != 0:
+        raise PublishError(f"results_report failed (exit {status}) on {kept}")
+    if video:
+        import record_best_seed
+
+        status = record_best_seed.main([str(out), agent, env_id, "--to", str(docs / "figures" / "results")])
+        if status != 0:
+            print(f"error: the video of {agent} on {env_id} was not recorded (exit {status}); "
+                  f"everything else is published", file=sys.stderr)
+            return 1
+    commit = str(entry["git_commit"])
+    name = result.stem
+    print("left to do by hand:")
+    print(f"  the re-run check, from a clean worktree at {commit[:12]} (git worktree add --detach WT {commit[:12]}):")
+    print(f"    python benchmarks/check_rerun.py {kept / 'results' / result.name} --code WT "
+          f"--report {kept / 'rerun' / (name + '.md')}")
+    print(f"  the {registry.get(env_id).paper_name} paragraph of docs/results.md, quoting docs/results/tables.json")
+    print(f"  git add {kept / 'results' / result.name} {kept / 'curves' / curve.name} "
+          f"docs/figures/results leaderboards docs/leaderboards.md docs/results")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python benchmarks/publish_result.py", description=__doc__.splitlines()[0])
+    parser.add_argument("out", type=Path, help="the harness --out folder of the run")
+    parser.add_argument("agent", help="registry name of the agent (sac, dynsyn, sar, deprl)")
+    parser.add_argument("env", help="env id, e.g. musclebench/MyoLegsWalk-v0")
+    parser.add_argument("--root", type=Path, default=ROOT, help="the repository to publish into (default: this one)")
+    parser.add_argument("--no-video", action="store_true", help="skip the best seed's video")
+    args = parser.parse_args(argv)
+    try:
+        return publish(args.out, args.agent, args.env, args.root, video=not args.no_video)
+    except PublishError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering for the video, before mujoco loads
+    sys.exit(main())

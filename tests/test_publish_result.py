@@ -1,0 +1,115 @@
+"""benchmarks/publish_result.py: a finished result into a (temporary) repository, all or nothing."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import benchmark_scripts
+from leaderboard_helpers import reference_entry
+from musclebench import leaderboard
+
+publish = benchmark_scripts.load("publish_result")
+
+ENV = "musclebench/MyoLegsWalk-v0"
+STEPS = [0, 100, 200]
+
+
+def finished_run(out, agent="sac", scores=((0, 1, 2), (3, 4, 5), (6, 7, 8))):
+    """OUT/results and OUT/curves as the harness leaves them after a run."""
+    entry = reference_entry(agent, list(scores), STEPS, env=ENV)
+    leaderboard.write_yaml_atomic(out / "results" / f"{agent}__MyoLegsWalk.yaml", entry)
+    curve = out / "curves" / f"{agent}__MyoLegsWalk.csv"
+    curve.parent.mkdir(parents=True, exist_ok=True)
+    curve.write_text("step,mean,std,seed_0,seed_1,seed_2\n" +
+                     "".join(f"{p['step']},{p['mean']!r},{p['std']!r},{','.join(map(repr, p['per_seed']))}\n"
+                             for p in entry["curve"]))
+    return entry
+
+
+@pytest.fixture
+def repo(tmp_path):
+    root = tmp_path / "repo"
+    (root / "leaderboards").mkdir(parents=True)
+    (root / "docs").mkdir()
+    return root
+
+
+def board_entries(root):
+    path = leaderboard.board_path(ENV, root / "leaderboards")
+    return leaderboard.load_yaml(path)["entries"] if path.is_file() else []
+
+
+def test_publishes_board_files_tables_and_is_safe_to_repeat(tmp_path, repo, capsys):
+    out = tmp_path / "out"
+    entry = finished_run(out)
+    argv = [str(out), "sac", ENV, "--root", str(repo), "--no-video"]
+    assert publish.main(argv) == 0
+    kept = repo / "docs" / "results" / "reference"
+    for sub, name in (("results", "sac__MyoLegsWalk.yaml"), ("curves", "sac__MyoLegsWalk.csv")):
+        assert (kept / sub / name).read_bytes() == (out / sub / name).read_bytes()
+    [on_board] = board_entries(repo)
+    assert leaderboard.entry_identity(on_board) == leaderboard.entry_identity(entry)
+    assert on_board["mean"] == entry["mean"]
+    assert "sac" in (repo / "docs" / "leaderboards.md").read_text()
+    [row] = json.loads((repo / "docs" / "results" / "tables.json").read_text())[ENV]
+    assert row["agent"] == "sac" and row["final_per_seed"] == entry["final_returns"]
+    assert (repo / "docs" / "figures" / "results" / "MyoLegsWalk.png").is_file()
+    printed = capsys.readouterr().out
+    assert "check_rerun.py" in printed and "a" * 12 in printed  # the re-run check, at the entry's commit
+    # again: nothing is submitted twice, nothing refused
+    assert publish.main(argv) == 0
+    assert len(board_entries(repo)) == 1
+    assert "already holds this entry" in capsys.readouterr().out
+
+
+def test_a_different_kept_result_is_refused_before_anything_is_written(tmp_path, repo, capsys):
+    out = tmp_path / "out"
+    finished_run(out)
+    kept = repo / "docs" / "results" / "reference" / "results" / "sac__MyoLegsWalk.yaml"
+    kept.parent.mkdir(parents=True)
+    kept.write_text("an older result\n")
+    assert publish.main([str(out), "sac", ENV, "--root", str(repo), "--no-video"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "already holds a different result" in err
+    assert kept.read_text() == "an older result\n"
+    assert board_entries(repo) == [] and not (repo / "docs" / "results" / "tables.md").exists()
+
+
+def test_an_entry_of_the_same_identity_with_other_scores_is_refused(tmp_path, repo, capsys):
+    first, second = tmp_path / "first", tmp_path / "second"
+    finished_run(first)
+    assert publish.main([str(first), "sac", ENV, "--root", str(repo), "--no-video"]) == 0
+    # the same agent, config, budget, seeds and commit, other scores: a second run that is not this one
+    finished_run(second, scores=((0, 1, 2), (3, 4, 5), (9, 9, 9)))
+    (repo / "docs" / "results" / "reference").rename(tmp_path / "moved")  # only the board stands in its way
+    capsys.readouterr()
+    assert publish.main([str(second), "sac", ENV, "--root", str(repo), "--no-video"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "identity but other scores" in err
+    assert len(board_entries(repo)) == 1 and not (repo / "docs" / "results" / "reference").exists()
+
+
+@pytest.mark.parametrize("case", ["unfinished", "no curve", "unknown env", "invalid", "another agent"])
+def test_bad_requests_get_one_line(tmp_path, repo, capsys, case):
+    out = tmp_path / "out"
+    finished_run(out)
+    agent, env = "sac", ENV
+    if case == "unfinished":
+        agent = "dynsyn"
+    elif case == "no curve":
+        (out / "curves" / "sac__MyoLegsWalk.csv").unlink()
+    elif case == "unknown env":
+        env = "musclebench/NoSuchTask-v0"
+    elif case == "invalid":
+        path = out / "results" / "sac__MyoLegsWalk.yaml"
+        data = leaderboard.load_yaml(path)
+        data["mean"] = "high"
+        leaderboard.write_yaml_atomic(path, data)
+    elif case == "another agent":
+        path = out / "results" / "sac__MyoLegsWalk.yaml"
+        leaderboard.write_yaml_atomic(path, dict(leaderboard.load_yaml(path), agent="dynsyn"))
+    assert publish.main([str(out), agent, env, "--root", str(repo), "--no-video"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.count("\n") == 1, err
+    assert board_entries(repo) == [] and not (repo / "docs" / "results").exists()
