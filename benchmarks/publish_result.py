@@ -30,6 +30,7 @@ that cannot be carried out (nothing after the failing step is done), 1 when the 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import shutil
 import sys
@@ -45,6 +46,14 @@ from harness.spec import Layout  # noqa: E402
 from musclebench import leaderboard, registry  # noqa: E402
 
 KEPT = Path("docs/results/reference")  # the kept result files, relative to the repository root
+
+
+def shown(path: Path) -> str:
+    """A path as the printed commands use it: relative to the current folder where it lies below."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
 
 
 class PublishError(Exception):
@@ -131,8 +140,9 @@ def publish(out: Path, agent: str, env: str, root: Path, video: bool = True) -> 
         raise PublishError(str(exc).splitlines()[0]) from None
     import results_report
 
-    status = results_report.main([str(kept), "--markdown", str(docs / "results" / "tables.md"),
-                                  "--figures", str(docs / "figures" / "results")])
+    with contextlib.chdir(root):  # tables.json names its sources relative to the repository
+        status = results_report.main([str(KEPT), "--markdown", "docs/results/tables.md",
+                                      "--figures", "docs/figures/results"])
     if status != 0:
         raise PublishError(f"results_report failed (exit {status}) on {kept}")
     if video:
@@ -147,11 +157,12 @@ def publish(out: Path, agent: str, env: str, root: Path, video: bool = True) -> 
     name = result.stem
     print("left to do by hand:")
     print(f"  the re-run check, from a clean worktree at {commit[:12]} (git worktree add --detach WT {commit[:12]}):")
-    print(f"    python benchmarks/check_rerun.py {kept / 'results' / result.name} --code WT "
-          f"--report {kept / 'rerun' / (name + '.md')}")
+    print(f"    python benchmarks/check_rerun.py {shown(kept / 'results' / result.name)} --code WT "
+          f"--report {shown(kept / 'rerun' / (name + '.md'))}")
     print(f"  the {registry.get(env_id).paper_name} paragraph of docs/results.md, quoting docs/results/tables.json")
-    print(f"  git add {kept / 'results' / result.name} {kept / 'curves' / curve.name} "
-          f"docs/figures/results leaderboards docs/leaderboards.md docs/results")
+    added = [kept / "results" / result.name, kept / "curves" / curve.name, docs / "figures",
+             boards, docs / "leaderboards.md", docs / "results"]
+    print(f"  git add {' '.join(shown(path) for path in added)}")
     return 0
 
 

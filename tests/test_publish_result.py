@@ -54,6 +54,7 @@ def test_publishes_board_files_tables_and_is_safe_to_repeat(tmp_path, repo, caps
     assert "sac" in (repo / "docs" / "leaderboards.md").read_text()
     [row] = json.loads((repo / "docs" / "results" / "tables.json").read_text())[ENV]
     assert row["agent"] == "sac" and row["final_per_seed"] == entry["final_returns"]
+    assert row["source"] == "docs/results/reference/results/sac__MyoLegsWalk.yaml"  # no machine path
     assert (repo / "docs" / "figures" / "results" / "MyoLegsWalk.png").is_file()
     printed = capsys.readouterr().out
     assert "check_rerun.py" in printed and "a" * 12 in printed  # the re-run check, at the entry's commit
