@@ -120,7 +120,7 @@ def test_every_number_on_the_results_page_is_quoted_from_the_harness_files():
         if line.startswith("| ") and line.split("|")[1].strip() in {r["agent"] for rows in committed.values() for r in rows}:
             assert line in tables.splitlines(), f"docs/results.md row not in tables.md: {line}"
     quotable = _quotable(committed)
-    pairs = re.findall(r"\d[\d,]*\.\d+ ± \d+\.\d+", page)
+    pairs = re.findall(r"-?\d[\d,]*\.\d+ ± \d+\.\d+", page)  # a velocity or distance may be negative
     assert pairs, "the page quotes no result"
     for pair in pairs:
         assert pair in quotable, f"docs/results.md quotes {pair!r}, which no harness file says"
