@@ -287,6 +287,7 @@ def record_video(spec: RunSpec, env_id: str, source: Any, *, max_steps: int = 50
 
 def _write_frames(layout: Layout, agent: str, env_id: str, frames, fps: int) -> Path:
     import imageio.v3 as iio
+    import numpy as np
 
     mp4 = layout.video(agent, env_id, ".mp4")
     mp4.parent.mkdir(parents=True, exist_ok=True)
@@ -295,6 +296,15 @@ def _write_frames(layout: Layout, agent: str, env_id: str, frames, fps: int) -> 
         return mp4
     except Exception:  # noqa: BLE001 - no FFmpeg/PyAV plugin installed: fall back to GIF
         mp4.unlink(missing_ok=True)
+    # GIF: one palette for the whole clip (from the first frame) and no dithering, so that the
+    # still background is the same bytes in every frame and the encoder keeps only what moved;
+    # a palette and dither per frame made a 1.8 s MyoLegs clip 2.5 MB.
+    from PIL import Image
+
+    images = [Image.fromarray(np.asarray(frame, dtype=np.uint8)) for frame in frames]
+    palette = images[0].quantize(colors=256)
+    clip = [image.quantize(palette=palette, dither=Image.Dither.NONE) for image in images]
     gif = layout.video(agent, env_id, ".gif")
-    iio.imwrite(gif, frames, duration=1000 / fps, loop=0)
+    clip[0].save(gif, format="GIF", save_all=True, append_images=clip[1:], duration=round(1000 / fps),
+                 loop=0, optimize=True)
     return gif
