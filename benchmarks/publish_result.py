@@ -42,6 +42,7 @@ if str(ROOT) not in sys.path[:1]:
 if str(ROOT / "benchmarks") not in sys.path:
     sys.path.insert(1, str(ROOT / "benchmarks"))
 
+import record_best_seed  # noqa: E402  (the one reader of a finished result)
 from harness.spec import Layout  # noqa: E402
 from musclebench import leaderboard, registry  # noqa: E402
 
@@ -63,22 +64,12 @@ class PublishError(Exception):
 def read_result(out: Path, agent: str, env: str) -> tuple[str, Path, Path, dict]:
     """(canonical env id, result file, curve file, validated entry) of a finished run in OUT."""
     try:
-        env_id = registry.get(env).id
-    except (KeyError, ValueError) as exc:
-        raise PublishError(str(exc).strip("'\"")) from None
-    layout = Layout(out)
-    result, curve = layout.result(agent, env_id), layout.curve_csv(agent, env_id)
-    if not result.is_file():
-        raise PublishError(f"no result {result}: the run has not finished, or {out} is not its --out folder")
+        env_id, result, entry = record_best_seed.finished_result(out, agent, env)
+    except record_best_seed.ResultError as exc:
+        raise PublishError(str(exc)) from None
+    curve = Layout(out).curve_csv(agent, env_id)
     if not curve.is_file():
         raise PublishError(f"no curve {curve} beside the result: {out} is incomplete")
-    try:
-        entry = leaderboard.load_yaml(result)
-        problems = leaderboard.validate_entry(entry)
-    except leaderboard.ValidationError as exc:
-        raise PublishError(str(exc).splitlines()[0]) from None
-    if problems:
-        raise PublishError(f"{result}: {problems[0]}")
     if entry.get("agent") != agent or registry.get(entry["env"]).id != env_id:
         raise PublishError(f"{result} holds {entry.get('agent')} on {entry.get('env')}, not {agent} on {env_id}")
     return env_id, result, curve, entry
@@ -146,8 +137,6 @@ def publish(out: Path, agent: str, env: str, root: Path, video: bool = True) -> 
     if status != 0:
         raise PublishError(f"results_report failed (exit {status}) on {kept}")
     if video:
-        import record_best_seed
-
         status = record_best_seed.main([str(out), agent, env_id, "--to", str(docs / "figures" / "results")])
         if status != 0:
             print(f"error: the video of {agent} on {env_id} was not recorded (exit {status}); "

@@ -30,6 +30,33 @@ def best_seed(entry: dict) -> tuple[int, float]:
     return int(seed), float(value)
 
 
+class ResultError(Exception):
+    """A finished result that cannot be read; the message is one line."""
+
+
+def finished_result(out: Path, agent: str, env: str) -> tuple[str, Path, dict]:
+    """(canonical env id, result file, validated entry) of a finished harness run in ``out``."""
+    from harness.spec import Layout
+    from musclebench import registry
+    from musclebench.leaderboard import ValidationError, load_yaml, validate_entry
+
+    try:
+        env_id = registry.get(env).id
+    except (KeyError, ValueError) as exc:
+        raise ResultError(str(exc).strip("'\"")) from None
+    result = Layout(out).result(agent, env_id)
+    if not result.is_file():
+        raise ResultError(f"no result {result}: the run has not finished (or OUT is not its --out folder)")
+    try:
+        entry = load_yaml(result)
+        problems = validate_entry(entry)
+    except ValidationError as exc:
+        raise ResultError(str(exc).splitlines()[0]) from None
+    if problems:
+        raise ResultError(f"{result}: {problems[0]}")
+    return env_id, result, entry
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("out", type=Path, help="the harness --out folder of the result")
@@ -39,27 +66,12 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     from harness.runner import record_video
     from harness.sources import RegistrySource
-    from harness.spec import Layout, RunSpec
-    from musclebench import registry
-    from musclebench.leaderboard import ValidationError, load_yaml, validate_entry
+    from harness.spec import RunSpec
 
     try:
-        env_id = registry.get(args.env).id
-    except (KeyError, ValueError) as exc:
+        env_id, result, entry = finished_result(args.out, args.agent, args.env)
+    except ResultError as exc:
         print(f"error: {exc}", file=sys.stderr)
-        return 2
-    result = Layout(args.out).result(args.agent, env_id)
-    if not result.is_file():
-        print(f"error: no result {result}: the run has not finished (or OUT is not its --out folder)", file=sys.stderr)
-        return 2
-    try:
-        entry = load_yaml(result)
-        problems = validate_entry(entry)
-    except ValidationError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    if problems:
-        print(f"error: {result}: {problems[0]}", file=sys.stderr)
         return 2
     seed, final = best_seed(entry)
     protocol = entry["protocol"]
