@@ -21,7 +21,9 @@ background at the lowest priority (docs/harness.md, "The reference set")::
     python benchmarks/reference_set.py --out ../reference-out --resume --dry-run    # show what is left
 
 Exit status: 0 when every selected result is written; 1 when a run failed (the others went on;
-rerun with ``--resume``); 2 for a request that cannot start; 130 when interrupted.
+rerun with ``--resume``); 2 for a request that cannot start; 130 when interrupted (Ctrl-C, or
+``kill -INT``/``kill`` of this script's process id, also when it runs in the background; the
+running seed keeps every finished evaluation) or when a run was killed by a signal.
 """
 from __future__ import annotations
 
@@ -192,6 +194,46 @@ def seed_progress(out: Path, run: Run) -> list[str]:
     return lines
 
 
+def _signal_name(signum: int) -> str:
+    try:
+        return signal.Signals(signum).name
+    except ValueError:
+        return "unknown"
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt(_signal_name(signum))
+
+
+def run_child(argv: Sequence[str], cwd: Path, env: dict[str, str]) -> int:
+    """Run one ``agents.evaluate`` process to its end; its exit status (negative: killed by that signal).
+
+    A stop of this script reaches the run, however the script was started. Started in the
+    background (``nohup ... &``) a process inherits SIGINT *ignored*, and so would its child: the
+    documented ``kill -INT`` would do nothing. So SIGINT and SIGTERM get handlers here before the
+    child starts (an exec resets handled signals to their default, so the child's Python turns
+    SIGINT into KeyboardInterrupt again), and either signal is passed to the child as SIGINT: the
+    harness's own interruption, which keeps every finished evaluation (exit 130).
+    """
+    previous = {sig: signal.signal(sig, _interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        child = subprocess.Popen(list(argv), cwd=cwd, env=env)
+        try:
+            return child.wait()
+        except KeyboardInterrupt:
+            child.send_signal(signal.SIGINT)
+            while True:
+                try:
+                    code = child.wait()
+                    break
+                except KeyboardInterrupt:  # a second stop while the run winds down: let it finish
+                    continue
+            return 130 if code in (130, -signal.SIGINT) else code
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
 def _log(message: str) -> None:
     print(f"[{time.strftime('%Y-%m-%d %H:%M:%S')}] {message}", flush=True)
 
@@ -306,17 +348,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         watcher = threading.Thread(target=_watch, args=(out, run, stop, args.progress_every), daemon=True)
         watcher.start()
         started = time.perf_counter()
-        child = subprocess.Popen(argv_run, cwd=ROOT, env=child_env(ROOT))
         try:
-            code = child.wait()
-        except KeyboardInterrupt:
-            child.send_signal(signal.SIGINT)
-            child.wait()
-            stop.set()
-            _log(f"interrupted: every finished evaluation is checkpointed; continue with --resume")
-            return 130
+            code = run_child(argv_run, ROOT, child_env(ROOT))
         finally:
             stop.set()
+        if code == 130 or code < 0:
+            how = "interrupted" if code == 130 else f"its run was killed by signal {-code} ({_signal_name(-code)})"
+            _log(f"{how}: every finished evaluation is checkpointed; continue with --resume")
+            return 130
         hours = (time.perf_counter() - started) / 3600
         if code == 0:
             try:
@@ -326,9 +365,6 @@ def main(argv: Sequence[str] | None = None) -> int:
                 return 2
             _log(f"[{index}/{len(runs)}] {run.name}: finished in {hours:.2f} h this session; "
                  + "; ".join(seed_progress(out, run)))
-        elif code == 130:
-            _log("interrupted: continue with --resume")
-            return 130
         elif code == 2:
             print(f"error: {run.name} could not start (exit 2, message above); fix it, then rerun with --resume",
                   file=sys.stderr)

@@ -105,3 +105,51 @@ def test_a_worktree_runs_its_own_code_and_records_its_own_head(tmp_path):
     finally:
         subprocess.run(["git", "-C", str(REPO_ROOT), "worktree", "remove", "--force", str(tree)], capture_output=True,
                        timeout=120)
+
+
+# A stand-in for one agents.evaluate run: says it is ready, then waits; its KeyboardInterrupt is
+# the harness's interruption (exit 130), any other end is an error the test can see.
+_CHILD = """
+import pathlib, sys, time
+mark = pathlib.Path(sys.argv[1])
+mark.write_text("ready")
+try:
+    time.sleep(120)
+    sys.exit(3)
+except KeyboardInterrupt:
+    mark.write_text("interrupted")
+    sys.exit(130)
+"""
+
+# The script as ``nohup ... &`` starts it: SIGINT inherited ignored.
+_DRIVER = """
+import signal, sys
+signal.signal(signal.SIGINT, signal.SIG_IGN)
+sys.path[:0] = [sys.argv[1]]
+import benchmark_scripts
+ref = benchmark_scripts.load("reference_set")
+import os, pathlib
+sys.exit(ref.run_child([sys.executable, "-c", sys.argv[2], sys.argv[3]], pathlib.Path.cwd(), dict(os.environ)))
+"""
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_a_stop_of_a_background_set_reaches_its_run(tmp_path, sig):
+    """``kill -INT`` / ``kill`` of a set started with ``nohup ... &`` interrupts the running seed (exit 130)."""
+    import signal
+    import time
+
+    mark = tmp_path / "mark"
+    driver = subprocess.Popen([sys.executable, "-c", _DRIVER, str(Path(__file__).parent), _CHILD, str(mark)],
+                              cwd=REPO_ROOT)
+    try:
+        deadline = time.monotonic() + 60
+        while not (mark.exists() and mark.read_text() == "ready"):
+            assert time.monotonic() < deadline and driver.poll() is None, "the stand-in run never started"
+            time.sleep(0.05)
+        driver.send_signal(getattr(signal, sig))
+        assert driver.wait(timeout=60) == 130
+        assert mark.read_text() == "interrupted"  # the run itself saw the stop, not only the script
+    finally:
+        if driver.poll() is None:
+            driver.kill()
