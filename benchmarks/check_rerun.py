@@ -104,13 +104,44 @@ def pinned_config(entry: dict, code: Path) -> dict[str, object]:
     return pinned
 
 
-def rerun_command(entry: dict, points: int, out: Path, pinned: dict[str, object]) -> tuple[list[str], list[int]]:
+def rerun_budget(entry: dict, points: int, play: object = None) -> int:
+    """The step the re-run trains to: the ``points``-th evaluation point's, at least the play phase's
+    (``play``; by default the entry's config's ``play_timesteps``)."""
     curve = entry["curve"]
     if not 1 <= points <= len(curve):
         raise RequestError(f"--points must be 1..{len(curve)} (the entry's evaluation points), got {points}")
+    if play is None and isinstance(entry.get("agent_config"), dict):
+        play = entry["agent_config"].get("play_timesteps")
     # A budget shorter than a pinned play phase does not exist (SAR's budget rule refuses it):
     # the re-run then goes to the end of the play phase and compares every point up to there.
-    budget = max(int(curve[points - 1]["step"]), int(pinned.get("play_timesteps", 0)), 1)
+    return max(int(curve[points - 1]["step"]), int(play or 0), 1)
+
+
+def resume_problem(entry: dict, points: int = 2) -> str | None:
+    """Why no re-run of seed 0 can match the entry's first ``points`` points, or None.
+
+    A seed that continued from a checkpoint at step r (``protocol.resumed_at``) has the
+    uninterrupted run's curve up to r only (docs/harness.md, "Determinism"): a resume before
+    the last compared step makes the check fail whatever the code does. An entry written before
+    resumes were recorded says nothing, and the check then runs.
+    """
+    resumed = (entry.get("protocol") or {}).get("resumed_at")
+    if not resumed:
+        return None
+    steps = resumed[entry["seeds"].index(0)]
+    budget = rerun_budget(entry, points)
+    early = [s for s in steps if s < budget]
+    if not early:
+        return None
+    return (f"seed 0 of {entry['agent']} on {entry['env']} continued from a checkpoint at step {early[0]:,}, before "
+            f"step {budget:,}, the last point a re-run check compares: its points after {early[0]:,} are not an "
+            "uninterrupted run's, and no re-run reproduces them; train seed 0 again without a stop (move its "
+            "seed_0 folder and the result aside, then --resume the run)")
+
+
+def rerun_command(entry: dict, points: int, out: Path, pinned: dict[str, object]) -> tuple[list[str], list[int]]:
+    curve = entry["curve"]
+    budget = rerun_budget(entry, points, pinned.get("play_timesteps"))
     steps = [int(p["step"]) for p in curve if int(p["step"]) <= budget]
     protocol = entry["protocol"]
     argv = [sys.executable, "-m", "agents.evaluate", entry["agent"], "--env", entry["env"],
@@ -141,6 +172,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         entry = load_entry(args.result)
+        if (problem := resume_problem(entry, args.points)) is not None:
+            raise RequestError(problem)
         check_code(args.code.resolve(), entry["git_commit"])
         pinned = pinned_config(entry, args.code.resolve())
         with tempfile.TemporaryDirectory(prefix="check-rerun-") as scratch:

@@ -7,7 +7,9 @@ In this order, each step checked before the next, and every step safe to repeat 
 after a failure halfway, or after success, finishes the work and changes nothing twice):
 
 1. reads and validates ``OUT/results/<agent>__<Env>.yaml`` and its curve
-   ``OUT/curves/<agent>__<Env>.csv``;
+   ``OUT/curves/<agent>__<Env>.csv``; refuses an entry whose seed 0 continued from a checkpoint
+   before the points its re-run check compares (``protocol.resumed_at``): no re-run would match
+   them (``--allow-resumed`` publishes it all the same);
 2. refuses when the repository already keeps a *different* file under either name in
    ``docs/results/reference/`` (a kept result is replaced by hand, never silently), or when the
    env's board holds a different entry with the same identity;
@@ -43,6 +45,7 @@ if str(ROOT / "benchmarks") not in sys.path:
     sys.path.insert(1, str(ROOT / "benchmarks"))
 
 import record_best_seed  # noqa: E402  (the one reader of a finished result)
+from check_rerun import resume_problem  # noqa: E402  (what the re-run check compares)
 from harness.spec import Layout  # noqa: E402
 from musclebench import leaderboard, registry  # noqa: E402
 
@@ -108,8 +111,10 @@ def board_state(entry: dict, env_id: str, boards: Path) -> bool:
     return False
 
 
-def publish(out: Path, agent: str, env: str, root: Path, video: bool = True) -> int:
+def publish(out: Path, agent: str, env: str, root: Path, video: bool = True, allow_resumed: bool = False) -> int:
     env_id, result, curve, entry = read_result(out, agent, env)
+    if not allow_resumed and (problem := resume_problem(entry)) is not None:
+        raise PublishError(f"{problem}; or pass --allow-resumed to publish it as it is")
     kept = root / KEPT
     boards, docs = root / "leaderboards", root / "docs"
     copies = check_kept([result, curve], [kept / "results" / result.name, kept / "curves" / curve.name])
@@ -162,9 +167,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("env", help="env id, e.g. musclebench/MyoLegsWalk-v0")
     parser.add_argument("--root", type=Path, default=ROOT, help="the repository to publish into (default: this one)")
     parser.add_argument("--no-video", action="store_true", help="skip the best seed's video")
+    parser.add_argument("--allow-resumed", action="store_true",
+                        help="publish also an entry whose seed 0 resumed before its first re-run-checked point")
     args = parser.parse_args(argv)
     try:
-        return publish(args.out, args.agent, args.env, args.root, video=not args.no_video)
+        return publish(args.out, args.agent, args.env, args.root, video=not args.no_video,
+                       allow_resumed=args.allow_resumed)
     except PublishError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

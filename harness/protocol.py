@@ -175,7 +175,8 @@ def run_seed(spec: RunSpec, env_id: str, seed: int, source: Any, *, bar_position
     """Train and evaluate one seed (or continue it from its checkpoint); returns its record.
 
     The record is what ``progress.json`` holds: the curve (step, per-episode returns and
-    lengths), training seconds and steps, wall seconds, the agent's config and hash, hardware.
+    lengths), training seconds and steps, wall seconds, the agent's config and hash, hardware,
+    and ``resumed_at``, the step of each continuation from a checkpoint (none: absent).
     """
     layout = Layout(spec.out)
     seed_dir = layout.seed_dir(spec.agent, env_id, seed)
@@ -220,6 +221,10 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
         # The checkpoint is written before progress.json; a session that died between the two
         # has a checkpoint ahead of the curve (evaluated again below) -- never behind it.
         progress["curve"] = [p for p in progress["curve"] if p["step"] <= agent.num_timesteps]
+        # Where this seed continued from a checkpoint: the curve up to that step is the
+        # uninterrupted run's, the points after it are not bit-identical to one (docs/harness.md,
+        # "Determinism"), which the re-run check of an entry needs to know (check_rerun.py).
+        progress["resumed_at"] = [*progress.get("resumed_at", []), int(agent.num_timesteps)]
     else:
         # The run's budget is the training length: the learning-rate schedule spans it and the
         # replay buffer holds at most that many transitions (both recorded in the config hash).

@@ -165,6 +165,7 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], s
             "trained_steps": [int(r["curve"][-1]["step"]) for r in records],
             **_play_steps(records),
             **_training_mode(records),
+            **_resumes(records),
         },
         "steps_per_second": float(np.mean(throughput)) if throughput else 0.0,
         "wall_seconds": float(sum(r["wall_seconds"] for r in records)),
@@ -198,6 +199,14 @@ def _play_steps(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     if isinstance(config, dict) and config.get("play_timesteps") is not None:
         return {"play_steps": int(config["play_timesteps"])}
     return {}
+
+
+def _resumes(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """``{"resumed_at": [[steps], ...]}``, one list per seed (seed order), when a seed continued
+    from a checkpoint: its curve after the first such step is not an uninterrupted run's
+    (docs/harness.md, "Determinism"). Absent when no seed's record names a resume."""
+    resumed = [[int(step) for step in r.get("resumed_at", [])] for r in records]
+    return {"resumed_at": resumed} if any(resumed) else {}
 
 
 def _training_mode(records: Sequence[dict[str, Any]]) -> dict[str, Any]:

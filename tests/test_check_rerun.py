@@ -41,6 +41,34 @@ def test_the_command_pins_the_budget_keys_and_stops_at_the_last_compared_point(t
     assert dict(zip(argv[4::2], argv[5::2]))["--steps"] == "150" and steps == [0, 100]
 
 
+def test_a_seed_0_resumed_before_the_compared_points_is_refused_before_anything_runs(tmp_path, capsys):
+    entry = _entry([(0, [1.0, 2.0]), (100, [3.0, 4.0]), (200, [5.0, 6.0])], seeds=(1, 0))
+    assert check.resume_problem(entry) is None  # an entry that records no resume
+    entry["protocol"]["resumed_at"] = [[0], [100, 200]]  # seed 1 at 0; seed 0 at 100 and 200
+    assert check.resume_problem(entry, points=2) is None  # seed 0's points to 100 are the uninterrupted run's
+    message = check.resume_problem(entry, points=3)
+    assert "seed 0 of sac on" in message and "checkpoint at step 100, before step 200" in message
+    entry["agent_config"] = {"play_timesteps": 150}  # SAR compares to the end of its play phase
+    assert "checkpoint at step 100, before step 150" in check.resume_problem(entry, points=2)
+    # the script refuses such an entry at once (exit 2), before it looks for a worktree or runs anything
+    full = leaderboard_entry_resumed_at(tmp_path, [[50_000], [0], [0]])
+    assert check.main([str(full), "--code", str(tmp_path / "no-such-tree")]) == 2
+    error = capsys.readouterr().err
+    assert "checkpoint at step 50,000, before step 100,000" in error and "no-such-tree" not in error
+
+
+def leaderboard_entry_resumed_at(tmp_path, resumed_at):
+    """A valid schema-2 entry file whose seeds 0, 1, 2 continued from checkpoints at ``resumed_at``."""
+    from leaderboard_helpers import reference_entry
+
+    entry = reference_entry("sac", [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]], [0, 100_000])
+    entry["protocol"]["resumed_at"] = resumed_at
+    path = tmp_path / "sac__MyoLegsWalk.yaml"
+    leaderboard.write_yaml_atomic(path, entry)
+    assert leaderboard.validate_entry(entry) == []
+    return path
+
+
 def test_compare_reads_seed_0_wherever_it_is_in_the_entry():
     entry = _entry([(0, [1.0, 2.0]), (100, [3.0, 4.0])], seeds=(5, 0))
     rerun = _entry([(0, [2.0]), (100, [4.5])], seeds=(0,))

@@ -313,6 +313,11 @@ def test_resume_after_interruption_reproduces_the_uninterrupted_run(reference_ru
     assert curves(tmp_path) == curves(reference)
     assert report.entries[ENV]["final_returns"] == yaml.safe_load(
         Layout(reference).result("linear", ENV).read_text())["final_returns"]
+    # The entry says where a seed continued from a checkpoint (seed 0 at 50; seed 1 never
+    # stopped); the uninterrupted run's entry says nothing of resumes.
+    assert report.entries[ENV]["protocol"]["resumed_at"] == [[50], []]
+    assert "resumed_at" not in yaml.safe_load(Layout(reference).result("linear", ENV).read_text())["protocol"]
+    assert leaderboard.validate_entry(report.entries[ENV]) == []
 
 
 def test_resume_with_other_settings_is_refused(reference_run):

@@ -270,6 +270,12 @@ def _with_point(index, **point_changes):
         (make_v2_entry(schema_version=3), "schema_version': must be one of [1, 2]"),
         (make_v2_entry(protocol={**make_v2_entry()["protocol"], "play_steps": 5000}),
          "protocol.play_steps': must be an integer from 0 to steps (4000)"),
+        (make_v2_entry(protocol={**make_v2_entry()["protocol"], "resumed_at": [[2000]]}),
+         "protocol.resumed_at': must be one list of steps per seed (2)"),
+        (make_v2_entry(protocol={**make_v2_entry()["protocol"], "resumed_at": [[3000, 2000], []]}),
+         "protocol.resumed_at': must hold ascending integer steps from 0 to steps (4000)"),
+        (make_v2_entry(protocol={**make_v2_entry()["protocol"], "resumed_at": [[9000], []]}),
+         "protocol.resumed_at': must hold ascending integer steps"),
     ],
 )
 def test_version_2_problems_name_the_field(tmp_path, entry, message):
@@ -277,6 +283,11 @@ def test_version_2_problems_name_the_field(tmp_path, entry, message):
     found = problems_of(path)
     assert message in found, found
     assert len(found.splitlines()) == 1
+
+
+def test_resume_steps_of_each_seed_are_a_valid_field():
+    entry = make_v2_entry(protocol={**make_v2_entry()["protocol"], "resumed_at": [[2000, 2000], []]})
+    assert leaderboard.validate_entry(entry) == []
 
 
 def test_a_play_phase_entry_is_plotted_from_the_end_of_its_play_phase():

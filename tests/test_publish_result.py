@@ -114,3 +114,26 @@ def test_bad_requests_get_one_line(tmp_path, repo, capsys, case):
     err = capsys.readouterr().err
     assert err.startswith("error: ") and err.count("\n") == 1, err
     assert board_entries(repo) == [] and not (repo / "docs" / "results").exists()
+
+
+def test_an_entry_whose_seed_0_resumed_before_its_checked_points_is_refused(tmp_path, repo, capsys):
+    """No re-run reproduces seed 0's points after a resume: publishing it would promise a check
+    that must fail. The refusal names the fix; --allow-resumed publishes it all the same."""
+    out = tmp_path / "out"
+    entry = finished_run(out)
+    path = out / "results" / "sac__MyoLegsWalk.yaml"
+    leaderboard.write_yaml_atomic(path, dict(entry, protocol={**entry["protocol"], "resumed_at": [[50], [], []]}))
+    argv = [str(out), "sac", ENV, "--root", str(repo), "--no-video"]
+    assert publish.main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "checkpoint at step 50, before step 100" in err and "--allow-resumed" in err
+    assert board_entries(repo) == [] and not (repo / "docs" / "results").exists()
+    other = tmp_path / "other"
+    (other / "leaderboards").mkdir(parents=True)
+    (other / "docs").mkdir()
+    assert publish.main([str(out), "sac", ENV, "--root", str(other), "--no-video", "--allow-resumed"]) == 0
+    assert len(board_entries(other)) == 1
+    # a resume after the checked points (seed 0 at 100, the other seeds anywhere) is no obstacle
+    leaderboard.write_yaml_atomic(path, dict(entry, protocol={**entry["protocol"], "resumed_at": [[100], [0], [50]]}))
+    assert publish.main(argv) == 0
+    assert len(board_entries(repo)) == 1

@@ -153,3 +153,30 @@ def test_a_stop_of_a_background_set_reaches_its_run(tmp_path, sig):
     finally:
         if driver.poll() is None:
             driver.kill()
+
+
+@pytest.mark.parametrize(("exit_status", "expected", "runs_started"), [
+    (-9, 130, 1),   # a run killed by a signal (SIGKILL: the out-of-memory killer) stops the set
+    (130, 130, 1),  # an interrupted run stops it too
+    (1, 1, 2),      # a failed seed does not: the next run starts, the set exits 1 at the end
+])
+def test_the_set_stops_when_its_run_was_killed_and_goes_on_after_a_failed_seed(
+        tmp_path, monkeypatch, capsys, exit_status, expected, runs_started):
+    started = []
+
+    def stand_in(argv, cwd, env):
+        started.append(argv[argv.index("-m") + 2])  # the agent of the run
+        return exit_status
+
+    monkeypatch.setattr(ref, "run_child", stand_in)
+    monkeypatch.setattr(ref, "source_commit", lambda root, allow_dirty=False: "c" * 40)
+    monkeypatch.setattr(ref, "imported_roots", lambda root, python: {"agents": str(ref.ROOT / "agents")})
+    code = ref.main(["--out", str(tmp_path / "out"), "--only", "MyoLegsWalk/sac", "--only", "MyoLegsWalk/sar",
+                     "--progress-every", "3600"])
+    assert code == expected
+    assert started == ["sac", "sar"][:runs_started]
+    printed = capsys.readouterr()
+    if exit_status == -9:
+        assert "killed by signal 9 (SIGKILL)" in printed.out and "--resume" in printed.out
+    if exit_status == 1:
+        assert "2 run(s) failed" in printed.err

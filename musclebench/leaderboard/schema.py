@@ -34,7 +34,9 @@ task_metrics            optional (version 2): task metric -> ``{mean, std, per_s
                         forward_velocity, distance, fall_rate)
 protocol                ``{eval_every, eval_episodes, eval_seeds, n_envs, deterministic, backend}``;
                         optional ``play_steps``: steps of a play phase before the agent's training
-                        phase (SAR, Table A.3), where its curve starts in figures
+                        phase (SAR, Table A.3), where its curve starts in figures; optional
+                        ``resumed_at``: per seed, the steps where it continued from a checkpoint
+                        (its curve after the first is not an uninterrupted run's)
 steps_per_second        training throughput of one seed: env steps / seconds inside ``learn``,
                         averaged over seeds
 wall_seconds            wall-clock seconds spent on the seeds (setup, training, evaluation,

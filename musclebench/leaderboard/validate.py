@@ -204,6 +204,9 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
     if play is not None and (not _is_int(play) or not 0 <= play <= entry["steps"]):
         problems.append(problem("protocol.play_steps", f"must be an integer from 0 to steps ({entry['steps']}), "
                                 f"got {_short(play)}"))
+    resumed = protocol.get("resumed_at")
+    if resumed is not None and (message := _resumed_problem(resumed, len(entry["seeds"]), entry["steps"])):
+        problems.append(problem("protocol.resumed_at", message))
     for key in _PROTOCOL_INTS:
         if not _is_int(protocol.get(key)) or protocol[key] <= 0:
             problems.append(problem(f"protocol.{key}", f"must be a positive integer, got {_short(protocol.get(key))}"))
@@ -222,6 +225,17 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
     if n_envs is not None and (not _is_int(n_envs) or n_envs <= 0):
         problems.append(problem("protocol.n_envs", f"must be a positive integer or null, got {_short(n_envs)}"))
     return problems
+
+
+def _resumed_problem(resumed: Any, n_seeds: int, steps: int) -> str | None:
+    """Why ``protocol.resumed_at`` is not one ascending list of steps in 0..steps per seed, or None."""
+    if not isinstance(resumed, list) or len(resumed) != n_seeds:
+        return f"must be one list of steps per seed ({n_seeds}), got {_short(resumed, 80)}"
+    for seed_steps in resumed:
+        if (not isinstance(seed_steps, list) or not all(_is_int(s) and 0 <= s <= steps for s in seed_steps)
+                or seed_steps != sorted(seed_steps)):
+            return f"must hold ascending integer steps from 0 to steps ({steps}), got {_short(seed_steps, 80)}"
+    return None
 
 
 _METRIC_NAME = re.compile(r"[a-z][a-z0-9_]{0,39}")
