@@ -194,6 +194,31 @@ def seed_progress(out: Path, run: Run) -> list[str]:
     return lines
 
 
+def hours_left(out: Path, run: Run) -> float | None:
+    """Wall hours the run still needs at its seeds' pace so far (their ``wall_seconds`` per step
+    trained, setup and evaluations included); None before a seed has trained."""
+    _, run_dir = _paths(out, run)
+    done, seconds, trained = 0, 0.0, 0
+    for seed in SEEDS:
+        try:
+            record = json.loads((run_dir / f"seed_{seed}" / "progress.json").read_text())
+            step = int(record["curve"][-1]["step"]) if record["curve"] else 0
+            seconds, trained = seconds + float(record["wall_seconds"]), trained + int(record["trained_steps"])
+        except (OSError, ValueError, KeyError, TypeError, IndexError):
+            step = 0
+        done += min(step, run.steps)
+    if trained <= 0:
+        return None
+    return (len(SEEDS) * run.steps - done) * seconds / trained / 3600
+
+
+def progress_line(out: Path, run: Run) -> str:
+    """The seeds' progress and, once a seed has trained, the hours left at their pace."""
+    line = "; ".join(seed_progress(out, run))
+    left = hours_left(out, run)
+    return line if left is None else f"{line}; about {left:.1f} h left at the pace so far"
+
+
 def _signal_name(signum: int) -> str:
     try:
         return signal.Signals(signum).name
@@ -243,7 +268,7 @@ def _watch(out: Path, run: Run, stop: threading.Event, every_s: float) -> None:
     while not stop.wait(every_s):
         lines = seed_progress(out, run)
         if lines != last:
-            _log(f"{run.name}: " + "; ".join(lines))
+            _log(f"{run.name}: {progress_line(out, run)}")
             last = lines
 
 
@@ -320,7 +345,7 @@ def main(argv: Sequence[str] | None = None) -> int:
          + ", ".join(f"{r.name} {states[r]}" for r in runs))
     if args.dry_run:
         for run in runs:
-            print(f"# {run.name}: {states[run]}")
+            print(f"# {run.name}: {states[run]}" + (f" ({progress_line(out, run)})" if states[run] == "started" else ""))
             if states[run] != "done":
                 argv_run = command(run, out, args.python, resume=args.resume and states[run] == "started")
                 print(f"cd {shlex.quote(str(ROOT))} && PYTHONPATH={shlex.quote(str(ROOT))} " + shlex.join(argv_run))

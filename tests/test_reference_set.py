@@ -61,6 +61,13 @@ def test_states_new_started_done(tmp_path):
     (tmp_path / "runs" / "sac" / "MyoHandReorient100" / "seed_0" / "progress.json").write_text(
         json.dumps({"curve": [{"step": 50_000, "returns": [1.0, 3.0]}]}))
     assert ref.seed_progress(tmp_path, run)[0] == "seed 0: step 50,000 of 1,000,000 (5 %), return 2.00"
+    assert ref.hours_left(tmp_path, run) is None  # no seed has trained: no pace to go by
+    (tmp_path / "runs" / "sac" / "MyoHandReorient100" / "seed_0" / "progress.json").write_text(json.dumps(
+        {"curve": [{"step": 0, "returns": [0.0]}, {"step": 50_000, "returns": [1.0, 3.0]}],
+         "wall_seconds": 180.0, "trained_steps": 50_000}))
+    # 2.95e6 steps left of three seeds at 180 s per 5e4 steps
+    assert ref.hours_left(tmp_path, run) == pytest.approx(2_950_000 * 180 / 50_000 / 3600)
+    assert ref.progress_line(tmp_path, run).endswith("seed 2: not started; about 3.0 h left at the pace so far")
     result = tmp_path / "results" / "sac__MyoHandReorient100.yaml"
     leaderboard.write_yaml_atomic(result, {"steps": 20_000, "seeds": [0, 1, 2]})
     assert ref.status(tmp_path, run) == "started"  # another budget's result is not this run's
