@@ -35,6 +35,7 @@ if str(ROOT) not in sys.path[:1]:
 if str(ROOT / "benchmarks") not in sys.path:
     sys.path.insert(1, str(ROOT / "benchmarks"))
 
+from harness.spec import Layout  # noqa: E402
 from musclebench.leaderboard import ValidationError, load_yaml, validate_entry  # noqa: E402
 from reference_set import child_env, git  # noqa: E402  (the reference set's git call and child environment)
 
@@ -135,8 +136,8 @@ def resume_problem(entry: dict, points: int = 2) -> str | None:
         return None
     return (f"seed 0 of {entry['agent']} on {entry['env']} continued from a checkpoint at step {early[0]:,}, before "
             f"step {budget:,}, the last point a re-run check compares: its points after {early[0]:,} are not an "
-            "uninterrupted run's, and no re-run reproduces them; train seed 0 again without a stop (move its "
-            "seed_0 folder and the result aside, then --resume the run)")
+            "uninterrupted run's, and no re-run reproduces them; train seed 0 again without a stop "
+            f"(benchmarks/reference_set.py --resume --train-again {Layout.env_name(entry['env'])}/{entry['agent']}/0)")
 
 
 def rerun_command(entry: dict, points: int, out: Path, pinned: dict[str, object]) -> tuple[list[str], list[int]]:

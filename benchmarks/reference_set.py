@@ -19,6 +19,8 @@ background at the lowest priority (docs/harness.md, "The reference set")::
     nice -n 19 python benchmarks/reference_set.py --out ../reference-out            # start
     nice -n 19 python benchmarks/reference_set.py --out ../reference-out --resume   # continue
     python benchmarks/reference_set.py --out ../reference-out --resume --dry-run    # show what is left
+    nice -n 19 python benchmarks/reference_set.py --out ../reference-out --resume \
+        --only MyoLegsWalk/sar --train-again MyoLegsWalk/sar/0     # seed 0 again, from step 0
 
 Exit status: 0 when every selected result is written; 1 when a run failed (the others went on;
 rerun with ``--resume``); 2 for a request that cannot start; 130 when interrupted (Ctrl-C, or
@@ -219,6 +221,55 @@ def progress_line(out: Path, run: Run) -> str:
     return line if left is None else f"{line}; about {left:.1f} h left at the pace so far"
 
 
+def parse_train_again(values: Sequence[str]) -> list[tuple[Run, int]]:
+    """``ENV/AGENT/SEED`` -> (run of the set, seed)."""
+    chosen = []
+    for value in values:
+        env_agent, sep, seed = value.rpartition("/")
+        if not sep or not seed.isdigit() or int(seed) not in SEEDS:
+            raise RequestError(f"--train-again expects ENV/AGENT/SEED with a seed of {list(SEEDS)} "
+                               f"(e.g. MyoLegsWalk/sar/0), got {value!r}")
+        runs = [r for r in REFERENCE_SET if r.name == env_agent]
+        if not runs:
+            raise RequestError(f"--train-again {value!r} names no run of the set; runs: "
+                               + ", ".join(r.name for r in REFERENCE_SET))
+        chosen.append((runs[0], int(seed)))
+    return chosen
+
+
+def set_aside(out: Path, run: Run, seed: int, stamp: str) -> list[Path]:
+    """Move one seed's folder, and the run's result and curve (they contain that seed), out of the
+    set into ``OUT/set-aside/<stamp>/``, so that ``--resume`` trains the seed again from step 0
+    and keeps the other seeds. Nothing is deleted. Refuses while a process holds the seed's lock
+    (a run in progress) and when the seed has no folder. Returns the new paths."""
+    from musclebench import fileio
+
+    from harness.spec import LOCK_FILE, Layout
+
+    result, run_dir = _paths(out, run)
+    seed_dir = run_dir / f"seed_{seed}"
+    if not seed_dir.is_dir():
+        raise RequestError(f"--train-again {run.name}/{seed}: {seed_dir} does not exist; nothing to train again")
+    for folder in (run_dir, seed_dir):  # agents.evaluate holds both while it runs
+        try:
+            with fileio.exclusive_lock(folder / LOCK_FILE, blocking=False):
+                pass
+        except fileio.LockBusy as busy:
+            raise RequestError(f"--train-again {run.name}/{seed}: {busy}; stop that run first") from None
+    curve = Layout(out).curve_csv(run.agent, run.env)
+    target = out / "set-aside" / stamp
+    moved = []
+    for path, name in ((seed_dir, f"{run.agent}__{run.name.split('/')[0]}__seed_{seed}"),
+                       (result, result.name), (curve, f"{curve.stem}.csv")):
+        if path.exists():
+            target.mkdir(parents=True, exist_ok=True)
+            if (target / name).exists():
+                raise RequestError(f"{target / name} exists already; choose another time to set aside")
+            path.rename(target / name)
+            moved.append(target / name)
+    return moved
+
+
 def _signal_name(signum: int) -> str:
     try:
         return signal.Signals(signum).name
@@ -324,6 +375,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--python", default=sys.executable, help="interpreter of the runs (default: this one)")
     parser.add_argument("--progress-every", type=float, default=300.0, metavar="S",
                         help="seconds between progress lines of the running seeds (default %(default)s)")
+    parser.add_argument("--train-again", action="append", default=[], metavar="ENV/AGENT/SEED",
+                        help="with --resume: set that seed's folder and the run's result aside (OUT/set-aside/, "
+                             "nothing deleted) and train the seed again from step 0, e.g. after a resume before "
+                             "its first checked point (repeatable)")
     parser.add_argument("--allow-dirty", action="store_true",
                         help="run with uncommitted code changes (the entries then say git_dirty: true)")
     return parser
@@ -334,9 +389,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = args.out.resolve()
     try:
         runs = select(args.only)
+        again = parse_train_again(args.train_again)
+        if again and not args.resume:
+            raise RequestError("--train-again continues a set: pass --resume too")
+        if again and args.dry_run:
+            raise RequestError("--train-again moves folders; it does not go with --dry-run")
+        outside = sorted({r.name for r, _ in again if r not in runs})
+        if outside:
+            raise RequestError(f"--train-again names {', '.join(outside)}, which --only leaves out")
         commit = source_commit(ROOT, allow_dirty=args.allow_dirty or args.dry_run)
         if not args.dry_run:
             check_state(out, commit, args.resume)
+        stamp = time.strftime("%Y%m%dT%H%M%S")
+        for run, seed in again:
+            for path in set_aside(out, run, seed, stamp):
+                _log(f"{run.name} seed {seed}: set aside to {path}")
     except RequestError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

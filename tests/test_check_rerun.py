@@ -48,6 +48,7 @@ def test_a_seed_0_resumed_before_the_compared_points_is_refused_before_anything_
     assert check.resume_problem(entry, points=2) is None  # seed 0's points to 100 are the uninterrupted run's
     message = check.resume_problem(entry, points=3)
     assert "seed 0 of sac on" in message and "checkpoint at step 100, before step 200" in message
+    assert "--train-again MyoHandReorient100/sac/0" in message  # the fix, as a command of the set
     entry["agent_config"] = {"play_timesteps": 150}  # SAR compares to the end of its play phase
     assert "checkpoint at step 100, before step 150" in check.resume_problem(entry, points=2)
     # the script refuses such an entry at once (exit 2), before it looks for a worktree or runs anything

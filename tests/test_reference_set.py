@@ -187,3 +187,73 @@ def test_the_set_stops_when_its_run_was_killed_and_goes_on_after_a_failed_seed(
         assert "killed by signal 9 (SIGKILL)" in printed.out and "--resume" in printed.out
     if exit_status == 1:
         assert "2 run(s) failed" in printed.err
+
+
+def _seed_folder(out, agent, env, seed):
+    folder = out / "runs" / agent / env / f"seed_{seed}"
+    (folder / "checkpoint").mkdir(parents=True)
+    (folder / "progress.json").write_text(json.dumps({"curve": [{"step": 0, "returns": [1.0]}]}))
+    return folder
+
+
+def test_train_again_sets_a_seed_and_the_result_aside_and_trains_it_from_step_0(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "out"
+    ref.write_state(out, "c" * 40)
+    seeds = {k: _seed_folder(out, "sar", "MyoLegsWalk", k) for k in ref.SEEDS}
+    result = out / "results" / "sar__MyoLegsWalk.yaml"
+    leaderboard.write_yaml_atomic(result, {"steps": 1_000_000, "seeds": [0, 1, 2]})
+    curve = out / "curves" / "sar__MyoLegsWalk.csv"
+    curve.parent.mkdir(parents=True)
+    curve.write_text("step,mean\n")
+    started = []
+
+    def stand_in(argv, cwd, env):
+        started.append(argv)
+        return 0
+
+    monkeypatch.setattr(ref, "run_child", stand_in)
+    monkeypatch.setattr(ref, "check_entry", lambda out, run, commit: None)
+    monkeypatch.setattr(ref, "source_commit", lambda root, allow_dirty=False: "c" * 40)
+    monkeypatch.setattr(ref, "imported_roots", lambda root, python: {"agents": str(ref.ROOT / "agents")})
+    argv = ["--out", str(out), "--only", "MyoLegsWalk/sar", "--progress-every", "3600"]
+    assert ref.main([*argv, "--resume", "--train-again", "MyoLegsWalk/sar/0"]) == 0
+    # seed 0, the result and the curve moved, whole, into one set-aside folder; seeds 1 and 2 kept
+    [aside] = (out / "set-aside").iterdir()
+    assert sorted(p.name for p in aside.iterdir()) == ["sar__MyoLegsWalk.csv", "sar__MyoLegsWalk.yaml",
+                                                       "sar__MyoLegsWalk__seed_0"]
+    assert (aside / "sar__MyoLegsWalk__seed_0" / "progress.json").is_file()
+    assert not seeds[0].exists() and seeds[1].is_dir() and seeds[2].is_dir()
+    assert not result.exists() and not curve.exists()
+    [run] = started  # the run resumed: seeds 1 and 2 continue, seed 0 starts anew
+    assert "--resume" in run and run[run.index("-m") + 2] == "sar"
+    assert "set aside to" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--train-again", "MyoLegsWalk/sar/0"], "pass --resume too"),
+    (["--resume", "--train-again", "MyoLegsWalk/sar/7"], "ENV/AGENT/SEED with a seed of [0, 1, 2]"),
+    (["--resume", "--train-again", "LegsWalk/sar/0"], "names no run of the set"),
+    (["--resume", "--train-again", "MyoHandReorient100/sac/0"], "which --only leaves out"),
+    (["--resume", "--train-again", "MyoLegsWalk/sar/1"], "does not exist; nothing to train again"),
+    (["--resume", "--train-again", "MyoLegsWalk/sar/0"], "is held by another process"),
+])
+def test_train_again_refuses_what_it_cannot_do_and_moves_nothing(tmp_path, monkeypatch, capsys, extra, message):
+    out = tmp_path / "out"
+    ref.write_state(out, "c" * 40)
+    seed_0 = _seed_folder(out, "sar", "MyoLegsWalk", 0)
+    monkeypatch.setattr(ref, "run_child", lambda argv, cwd, env: pytest.fail("nothing may run"))
+    monkeypatch.setattr(ref, "source_commit", lambda root, allow_dirty=False: "c" * 40)
+    argv = ["--out", str(out), "--only", "MyoLegsWalk/sar", *extra]
+    if message == "is held by another process":
+        from musclebench import fileio
+
+        # a run in progress holds the seed's lock (flock: a second open of the file conflicts,
+        # also within one process)
+        with fileio.exclusive_lock(seed_0 / ".lock"):
+            code = ref.main(argv)
+    else:
+        code = ref.main(argv)
+    assert code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and message in err and err.count("\n") == 1, err
+    assert seed_0.is_dir() and not (out / "set-aside").exists()
