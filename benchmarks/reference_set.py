@@ -196,9 +196,8 @@ def seed_progress(out: Path, run: Run) -> list[str]:
     return lines
 
 
-def hours_left(out: Path, run: Run) -> float | None:
-    """Wall hours the run still needs at its seeds' pace so far (their ``wall_seconds`` per step
-    trained, setup and evaluations included); None before a seed has trained."""
+def _totals(out: Path, run: Run) -> tuple[int, float, int]:
+    """(steps evaluated over the seeds, their ``wall_seconds``, their ``trained_steps``)."""
     _, run_dir = _paths(out, run)
     done, seconds, trained = 0, 0.0, 0
     for seed in SEEDS:
@@ -209,16 +208,32 @@ def hours_left(out: Path, run: Run) -> float | None:
         except (OSError, ValueError, KeyError, TypeError, IndexError):
             step = 0
         done += min(step, run.steps)
+    return done, seconds, trained
+
+
+def hours_left(out: Path, run: Run, since: tuple[float, int] | None = None) -> tuple[float, str] | None:
+    """(wall hours the run still needs, the pace it assumes); None before a seed has trained.
+
+    ``since``: (``time.monotonic()``, steps done) when this process began to watch the run; once
+    the run has advanced since, the pace is this session's (steps per wall second as watched).
+    Otherwise the seeds' recorded pace (their ``wall_seconds`` per trained step, setup and
+    evaluations included), which a session run beside other work makes slower than the next.
+    """
+    done, seconds, trained = _totals(out, run)
+    left = len(SEEDS) * run.steps - done
+    if since is not None and done > since[1]:
+        elapsed = time.monotonic() - since[0]
+        return left * elapsed / (done - since[1]) / 3600, "at this session's pace"
     if trained <= 0:
         return None
-    return (len(SEEDS) * run.steps - done) * seconds / trained / 3600
+    return left * seconds / trained / 3600, "at the recorded pace"
 
 
-def progress_line(out: Path, run: Run) -> str:
-    """The seeds' progress and, once a seed has trained, the hours left at their pace."""
+def progress_line(out: Path, run: Run, since: tuple[float, int] | None = None) -> str:
+    """The seeds' progress and, once a seed has trained, the hours left (:func:`hours_left`)."""
     line = "; ".join(seed_progress(out, run))
-    left = hours_left(out, run)
-    return line if left is None else f"{line}; about {left:.1f} h left at the pace so far"
+    left = hours_left(out, run, since)
+    return line if left is None else f"{line}; about {left[0]:.1f} h left {left[1]}"
 
 
 def parse_train_again(values: Sequence[str]) -> list[tuple[Run, int]]:
@@ -315,11 +330,11 @@ def _log(message: str) -> None:
 
 
 def _watch(out: Path, run: Run, stop: threading.Event, every_s: float) -> None:
-    last = None
+    last, since = None, (time.monotonic(), _totals(out, run)[0])
     while not stop.wait(every_s):
         lines = seed_progress(out, run)
         if lines != last:
-            _log(f"{run.name}: {progress_line(out, run)}")
+            _log(f"{run.name}: {progress_line(out, run, since)}")
             last = lines
 
 

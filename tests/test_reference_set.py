@@ -65,9 +65,17 @@ def test_states_new_started_done(tmp_path):
     (tmp_path / "runs" / "sac" / "MyoHandReorient100" / "seed_0" / "progress.json").write_text(json.dumps(
         {"curve": [{"step": 0, "returns": [0.0]}, {"step": 50_000, "returns": [1.0, 3.0]}],
          "wall_seconds": 180.0, "trained_steps": 50_000}))
-    # 2.95e6 steps left of three seeds at 180 s per 5e4 steps
-    assert ref.hours_left(tmp_path, run) == pytest.approx(2_950_000 * 180 / 50_000 / 3600)
-    assert ref.progress_line(tmp_path, run).endswith("seed 2: not started; about 3.0 h left at the pace so far")
+    # 2.95e6 steps left of three seeds at the recorded 180 s per 5e4 steps
+    hours, basis = ref.hours_left(tmp_path, run)
+    assert hours == pytest.approx(2_950_000 * 180 / 50_000 / 3600) and basis == "at the recorded pace"
+    assert ref.progress_line(tmp_path, run).endswith("seed 2: not started; about 3.0 h left at the recorded pace")
+    # watched since 5e4 steps less, 60 s ago: this session's pace, 5e4 steps a minute
+    import time
+
+    hours, basis = ref.hours_left(tmp_path, run, since=(time.monotonic() - 60.0, 0))
+    assert hours == pytest.approx(2_950_000 / 50_000 / 60, rel=0.01) and basis == "at this session's pace"
+    # no step since the watch began: the recorded pace again
+    assert ref.hours_left(tmp_path, run, since=(time.monotonic() - 60.0, 50_000))[1] == "at the recorded pace"
     result = tmp_path / "results" / "sac__MyoHandReorient100.yaml"
     leaderboard.write_yaml_atomic(result, {"steps": 20_000, "seeds": [0, 1, 2]})
     assert ref.status(tmp_path, run) == "started"  # another budget's result is not this run's
