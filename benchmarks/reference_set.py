@@ -248,7 +248,8 @@ def parse_train_again(values: Sequence[str]) -> list[tuple[Run, int]]:
         if not runs:
             raise RequestError(f"--train-again {value!r} names no run of the set; runs: "
                                + ", ".join(r.name for r in REFERENCE_SET))
-        chosen.append((runs[0], int(seed)))
+        if (runs[0], int(seed)) not in chosen:  # named twice: set aside once
+            chosen.append((runs[0], int(seed)))
     return chosen
 
 
@@ -273,16 +274,16 @@ def set_aside(out: Path, run: Run, seed: int, stamp: str) -> list[Path]:
             raise RequestError(f"--train-again {run.name}/{seed}: {busy}; stop that run first") from None
     curve = Layout(out).curve_csv(run.agent, run.env)
     target = out / "set-aside" / stamp
-    moved = []
-    for path, name in ((seed_dir, f"{run.agent}__{run.name.split('/')[0]}__seed_{seed}"),
-                       (result, result.name), (curve, f"{curve.stem}.csv")):
-        if path.exists():
-            target.mkdir(parents=True, exist_ok=True)
-            if (target / name).exists():
-                raise RequestError(f"{target / name} exists already; choose another time to set aside")
-            path.rename(target / name)
-            moved.append(target / name)
-    return moved
+    moves = [(path, target / name) for path, name in (
+        (seed_dir, f"{run.agent}__{run.name.split('/')[0]}__seed_{seed}"), (result, result.name),
+        (curve, curve.name)) if path.exists()]
+    for _, destination in moves:  # all checked before the first move: nothing half done
+        if destination.exists():
+            raise RequestError(f"{destination} exists already; set the seed aside again in a second")
+    target.mkdir(parents=True, exist_ok=True)
+    for path, destination in moves:
+        path.rename(destination)
+    return [destination for _, destination in moves]
 
 
 def _signal_name(signum: int) -> str:
