@@ -428,7 +428,8 @@ def main(argv: Sequence[str] | None = None) -> int:
          + ", ".join(f"{r.name} {states[r]}" for r in runs))
     if args.dry_run:
         for run in runs:
-            print(f"# {run.name}: {states[run]}" + (f" ({progress_line(out, run)})" if states[run] == "started" else ""))
+            detail = f" ({progress_line(out, run)})" if states[run] == "started" else ""
+            print(f"# {run.name}: {states[run]}{detail}")
             if states[run] != "done":
                 argv_run = command(run, out, args.python, resume=args.resume and states[run] == "started")
                 print(f"cd {shlex.quote(str(ROOT))} && PYTHONPATH={shlex.quote(str(ROOT))} " + shlex.join(argv_run))

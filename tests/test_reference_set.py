@@ -224,7 +224,8 @@ def test_train_again_sets_a_seed_and_the_result_aside_and_trains_it_from_step_0(
     monkeypatch.setattr(ref, "source_commit", lambda root, allow_dirty=False: "c" * 40)
     monkeypatch.setattr(ref, "imported_roots", lambda root, python: {"agents": str(ref.ROOT / "agents")})
     argv = ["--out", str(out), "--only", "MyoLegsWalk/sar", "--progress-every", "3600"]
-    assert ref.main([*argv, "--resume", "--train-again", "MyoLegsWalk/sar/0", "--train-again", "MyoLegsWalk/sar/0"]) == 0
+    again = ["--train-again", "MyoLegsWalk/sar/0"]
+    assert ref.main([*argv, "--resume", *again, *again]) == 0  # named twice: set aside once
     # seed 0, the result and the curve moved, whole, into one set-aside folder; seeds 1 and 2 kept
     [aside] = (out / "set-aside").iterdir()
     assert sorted(p.name for p in aside.iterdir()) == ["sar__MyoLegsWalk.csv", "sar__MyoLegsWalk.yaml",
