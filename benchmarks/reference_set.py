@@ -175,17 +175,25 @@ def status(out: Path, run: Run) -> str:
     return "started" if run_dir.exists() else "new"
 
 
+def _record(out: Path, run: Run, seed: int) -> dict | None:
+    """A seed's ``progress.json``, or None when it has none that reads."""
+    _, run_dir = _paths(out, run)
+    try:
+        record = json.loads((run_dir / f"seed_{seed}" / "progress.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return record if isinstance(record, dict) and isinstance(record.get("curve"), list) else None
+
+
 def seed_progress(out: Path, run: Run) -> list[str]:
     """One line per seed: the step and return of its last evaluation (``progress.json``)."""
-    _, run_dir = _paths(out, run)
     lines = []
     for seed in SEEDS:
-        path = run_dir / f"seed_{seed}" / "progress.json"
-        try:
-            curve = json.loads(path.read_text())["curve"]
-        except (OSError, ValueError, KeyError):
+        record = _record(out, run, seed)
+        if record is None:
             lines.append(f"seed {seed}: not started")
             continue
+        curve = record["curve"]
         if not curve:
             lines.append(f"seed {seed}: no evaluation yet")
             continue
@@ -198,14 +206,14 @@ def seed_progress(out: Path, run: Run) -> list[str]:
 
 def _totals(out: Path, run: Run) -> tuple[int, float, int]:
     """(steps evaluated over the seeds, their ``wall_seconds``, their ``trained_steps``)."""
-    _, run_dir = _paths(out, run)
     done, seconds, trained = 0, 0.0, 0
     for seed in SEEDS:
+        record = _record(out, run, seed)
         try:
-            record = json.loads((run_dir / f"seed_{seed}" / "progress.json").read_text())
-            step = int(record["curve"][-1]["step"]) if record["curve"] else 0
-            seconds, trained = seconds + float(record["wall_seconds"]), trained + int(record["trained_steps"])
-        except (OSError, ValueError, KeyError, TypeError, IndexError):
+            step = int(record["curve"][-1]["step"]) if record and record["curve"] else 0
+            if record:
+                seconds, trained = seconds + float(record["wall_seconds"]), trained + int(record["trained_steps"])
+        except (ValueError, KeyError, TypeError):
             step = 0
         done += min(step, run.steps)
     return done, seconds, trained
