@@ -305,6 +305,17 @@ def test_render_shows_task_metrics_and_the_play_phase(tmp_path):
     assert "sar (play 2,000)" in row and "fall 0.25 ± 0.25" in row and "12.00 ± 2.00" in row
 
 
+def test_render_writes_the_task_metrics_in_one_order_whatever_the_file_keeps(tmp_path):
+    boards, docs = tmp_path / "leaderboards", tmp_path / "docs"
+    boards.mkdir()
+    metric = {"mean": 0.25, "std": 0.25, "per_seed": [0.0, 0.5]}
+    shuffled = {"fall_rate": metric, "distance": metric, "forward_velocity": metric}
+    board(boards / "MyoLegsWalk.yaml", make_v2_entry(task_metrics=shuffled))
+    text = leaderboard.render(boards, docs).read_text()
+    row = next(line for line in text.splitlines() if line.startswith("| 1 |"))
+    assert "velocity m/s 0.25 ± 0.25; distance m 0.25 ± 0.25; fall 0.25 ± 0.25" in row
+
+
 # ------------------------------------------------------------------------------- colours
 
 

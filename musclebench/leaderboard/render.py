@@ -34,8 +34,12 @@ METRIC_LABELS = {"success_rate": "success", "drop_rate": "drop", "forward_veloci
 
 def _metrics_cell(entry: Mapping[str, Any]) -> str:
     metrics = entry.get("task_metrics") or {}
-    parts = [f"{METRIC_LABELS.get(name, name)} {value['mean']:.2f} ± {value['std']:.2f}"
-             for name, value in metrics.items()]
+    # One order on every row, whatever order the entry's file keeps: the known metrics as
+    # METRIC_LABELS lists them, then any other by name.
+    known = list(METRIC_LABELS)
+    names = sorted(metrics, key=lambda n: (known.index(n), "") if n in METRIC_LABELS else (len(known), n))
+    parts = [f"{METRIC_LABELS.get(name, name)} {metrics[name]['mean']:.2f} ± {metrics[name]['std']:.2f}"
+             for name in names]
     return "; ".join(_md(p) for p in parts) or "–"
 
 
