@@ -32,11 +32,13 @@ def load_config(name: str, env_id: str, overrides: dict | None = None) -> SACCon
     return agent_class(name).load_config(env_id, overrides)
 
 
-def load_agent(directory: str | Path) -> Agent:
-    """The agent of any reference agent's checkpoint, by the name its manifest records."""
+def load_agent(directory: str | Path, *, policy_only: bool = False) -> Agent:
+    """The agent of any reference agent's checkpoint, by the name its manifest records
+    (``policy_only``: to play its policy only, see ``Agent.load_checkpoint``)."""
     from agents.common.checkpoint import checkpoint_agent
 
-    return agent_class(checkpoint_agent(Path(directory))).load_checkpoint(directory)
+    name = checkpoint_agent(Path(directory), policy_only=policy_only)
+    return agent_class(name).load_checkpoint(directory, policy_only=policy_only)
 
 
 def runtime_facts() -> dict:

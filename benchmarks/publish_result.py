@@ -1,6 +1,6 @@
 """Bring one finished reference result into the repository: the command to run when a run ends.
 
-    python benchmarks/publish_result.py OUT AGENT ENV_ID [--root REPO] [--no-video]
+    python benchmarks/publish_result.py OUT AGENT ENV_ID [--root REPO] [--no-rollouts]
 
 OUT is the harness ``--out`` folder of the run (``benchmarks/reference_set.py --out OUT``).
 In this order, each step checked before the next, and every step safe to repeat (a second call
@@ -21,13 +21,18 @@ after a failure halfway, or after success, finishes the work and changes nothing
 6. writes ``docs/results/tables.md``, ``tables.json`` and ``docs/figures/results/<Env>.png`` anew
    from every kept result (``benchmarks/results_report.py``);
 7. records the best seed's final policy into ``docs/figures/results/`` through
-   ``benchmarks/record_best_seed.py`` (skipped with ``--no-video``; it needs OUT's checkpoints).
+   ``benchmarks/record_best_seed.py``;
+8. writes what that policy's return is made of, term by term, into
+   ``docs/results/reference/reward_breakdown/`` through ``benchmarks/reward_breakdown.py``.
+   Steps 7 and 8 play the final checkpoint (policy only: no replay buffer, so they fit beside a
+   training run) and are skipped with ``--no-rollouts``.
 
 What stays with a person is printed at the end: the re-run check of seed 0
 (``benchmarks/check_rerun.py``, which needs a worktree at the entry's commit and runs minutes to
 a quarter of an hour), the env's paragraph in ``docs/results.md`` (every number quoted from
 ``tables.json``), and the ``git add`` of the new files. Exit status 0 on success, 2 for a request
-that cannot be carried out (nothing after the failing step is done), 1 when the video failed.
+that cannot be carried out (nothing after the failing step is done), 1 when the video or the
+breakdown failed.
 """
 from __future__ import annotations
 
@@ -45,6 +50,7 @@ if str(ROOT / "benchmarks") not in sys.path:
     sys.path.insert(1, str(ROOT / "benchmarks"))
 
 import record_best_seed  # noqa: E402  (the one reader of a finished result)
+import reward_breakdown  # noqa: E402
 from check_rerun import resume_problem  # noqa: E402  (what the re-run check compares)
 from harness.spec import Layout  # noqa: E402
 from musclebench import leaderboard, registry  # noqa: E402
@@ -111,7 +117,7 @@ def board_state(entry: dict, env_id: str, boards: Path) -> bool:
     return False
 
 
-def publish(out: Path, agent: str, env: str, root: Path, video: bool = True, allow_resumed: bool = False) -> int:
+def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, allow_resumed: bool = False) -> int:
     env_id, result, curve, entry = read_result(out, agent, env)
     if not allow_resumed and (problem := resume_problem(entry)) is not None:
         raise PublishError(f"{problem}; or pass --allow-resumed to publish it as it is")
@@ -141,10 +147,15 @@ def publish(out: Path, agent: str, env: str, root: Path, video: bool = True, all
                                       "--figures", "docs/figures/results"])
     if status != 0:
         raise PublishError(f"results_report failed (exit {status}) on {kept}")
-    if video:
+    if rollouts:
         status = record_best_seed.main([str(out), agent, env_id, "--to", str(docs / "figures" / "results")])
         if status != 0:
             print(f"error: the video of {agent} on {env_id} was not recorded (exit {status}); "
+                  f"everything else is published", file=sys.stderr)
+            return 1
+        status = reward_breakdown.main([str(out), agent, env_id, "--to", str(kept / "reward_breakdown")])
+        if status != 0:
+            print(f"error: the reward breakdown of {agent} on {env_id} failed (exit {status}); "
                   f"everything else is published", file=sys.stderr)
             return 1
     commit = str(entry["git_commit"])
@@ -166,12 +177,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("agent", help="registry name of the agent (sac, dynsyn, sar, deprl)")
     parser.add_argument("env", help="env id, e.g. musclebench/MyoLegsWalk-v0")
     parser.add_argument("--root", type=Path, default=ROOT, help="the repository to publish into (default: this one)")
-    parser.add_argument("--no-video", action="store_true", help="skip the best seed's video")
+    parser.add_argument("--no-rollouts", "--no-video", dest="no_rollouts", action="store_true",
+                        help="skip the best seed's video and reward breakdown (both need OUT's checkpoints)")
     parser.add_argument("--allow-resumed", action="store_true",
                         help="publish also an entry whose seed 0 resumed before its first re-run-checked point")
     args = parser.parse_args(argv)
     try:
-        return publish(args.out, args.agent, args.env, args.root, video=not args.no_video,
+        return publish(args.out, args.agent, args.env, args.root, rollouts=not args.no_rollouts,
                        allow_resumed=args.allow_resumed)
     except PublishError as exc:
         print(f"error: {exc}", file=sys.stderr)

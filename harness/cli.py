@@ -130,6 +130,11 @@ class _VideoProgress:
     def load(self, name, directory):
         return _TickingAgent(self._source.load(name, directory), self._bar)
 
+    def load_policy(self, name, directory):
+        from harness.sources import load_policy
+
+        return _TickingAgent(load_policy(self._source, name, directory), self._bar)
+
 
 class _TickingAgent:
     def __init__(self, agent, bar):

@@ -71,3 +71,33 @@ def mean_over_episodes(episodes: Sequence[Mapping[str, float]]) -> dict[str, flo
     """Each metric's mean over the episodes that report it (all of them, for one env)."""
     names = [name for name in METRICS if episodes and all(name in e for e in episodes)]
     return {name: float(np.mean([e[name] for e in episodes])) for name in names}
+
+
+class RewardTermSums:
+    """One episode's sum of each reward term's signed, weighted contribution.
+
+    The musclebench envs put every term's contribution to the step's reward in the step
+    ``info`` as ``reward_<term>`` (:meth:`musclebench.envs.rewards.RewardSum.info`), so the
+    sums add up to the episode's return. Not part of an entry's task metrics: it answers
+    *what the return is made of* (``benchmarks/reward_breakdown.py``).
+    """
+
+    def __init__(self, names: Sequence[str]):
+        self.names = tuple(names)
+        self._keys = tuple(f"reward_{name}" for name in self.names)
+        self.sums = [0.0] * len(self.names)
+
+    @classmethod
+    def of_env(cls, env: Any) -> "RewardTermSums":
+        """For the terms ``env`` declares (``reward_terms`` of its unwrapped env; none for an env
+        without them)."""
+        return cls([term.name for term in getattr(env.unwrapped, "reward_terms", ())])
+
+    def step(self, info: Mapping[str, Any]) -> None:
+        sums = self.sums
+        for slot, key in enumerate(self._keys):
+            sums[slot] += float(info[key])
+
+    def result(self) -> dict[str, float]:
+        return dict(zip(self.names, self.sums))
+

@@ -75,12 +75,18 @@ def evaluate_policy(agent: Any, env_id: str, seeds: Sequence[int], env: Any = No
     return returns, lengths
 
 
-def evaluate_episodes(agent: Any, env_id: str, seeds: Sequence[int],
-                      env: Any = None) -> tuple[list[float], list[int], list[dict[str, float]]]:
-    """:func:`evaluate_policy` plus each episode's task metrics (``harness.metrics``)."""
+def evaluate_episodes(agent: Any, env_id: str, seeds: Sequence[int], env: Any = None, *,
+                      reward_terms: list[dict[str, float]] | None = None,
+                      ) -> tuple[list[float], list[int], list[dict[str, float]]]:
+    """:func:`evaluate_policy` plus each episode's task metrics (``harness.metrics``).
+
+    ``reward_terms``: a list to which each episode's sum of every reward term's contribution
+    (:class:`harness.metrics.RewardTermSums`) is appended; the harness's own evaluation passes
+    none.
+    """
     import gymnasium
 
-    from harness.metrics import EpisodeMetrics
+    from harness.metrics import EpisodeMetrics, RewardTermSums
 
     owned = env is None
     env = gymnasium.make(env_id) if owned else env
@@ -89,11 +95,14 @@ def evaluate_episodes(agent: Any, env_id: str, seeds: Sequence[int],
         for seed in seeds:
             observation, info = env.reset(seed=int(seed))
             episode = EpisodeMetrics(info)
+            terms = RewardTermSums.of_env(env) if reward_terms is not None else None
             total, length = 0.0, 0
             while True:
                 action = agent.predict(observation, deterministic=True)
                 observation, reward, terminated, truncated, info = env.step(action)
                 episode.step(info, terminated)
+                if terms is not None:
+                    terms.step(info)
                 total += float(reward)
                 length += 1
                 if terminated or truncated:
@@ -101,6 +110,8 @@ def evaluate_episodes(agent: Any, env_id: str, seeds: Sequence[int],
             returns.append(total)
             lengths.append(length)
             metrics.append(episode.result())
+            if terms is not None:
+                reward_terms.append(terms.result())
     finally:
         if owned:
             env.close()

@@ -33,6 +33,7 @@ from harness.protocol import (
     run_seed,
     write_json_atomic,
 )
+from harness.sources import load_policy
 
 
 @dataclasses.dataclass
@@ -268,7 +269,7 @@ def record_video(spec: RunSpec, env_id: str, source: Any, *, max_steps: int = 50
               f"Set MUJOCO_GL=egl (GPU/EGL) or MUJOCO_GL=osmesa (software) and rerun with --video "
               f"(MUJOCO_GL is {os.environ.get('MUJOCO_GL')!r}).", file=sys.stderr)
         return None
-    agent = source.load(spec.agent, checkpoint)
+    agent = load_policy(source, spec.agent, checkpoint)  # to play it: no replay buffer, no training envs
     frames = [np.asarray(first)]
     try:
         for step in range(max_steps):

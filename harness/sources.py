@@ -31,6 +31,15 @@ class AgentSource(Protocol):
     # check_overrides(name, env_id, overrides) -> str | None     (the problem with a --set key)
     # runtime_facts() -> dict                                      (recorded under ``hardware``)
     # variant(name, env_id, overrides) -> str | None               (the entry's ``variant`` label)
+    # load_policy(name, directory) -> agent                        (to play a checkpoint's policy only,
+    #                                                               without its replay buffer; default: load)
+
+
+def load_policy(source: Any, name: str, directory: Path) -> Any:
+    """The agent of a checkpoint, to play its policy: ``source.load_policy`` where the source
+    has one (no replay buffer, no training envs), else ``source.load``."""
+    loader = getattr(source, "load_policy", None)
+    return loader(name, directory) if callable(loader) else source.load(name, directory)
 
 
 class RegistrySource:
@@ -53,6 +62,9 @@ class RegistrySource:
 
     def load(self, name, directory):
         return self._harness_checkpoints_only(self._registry().agent_class(name).load_checkpoint(directory))
+
+    def load_policy(self, name, directory):
+        return self._registry().agent_class(name).load_checkpoint(directory, policy_only=True)
 
     # An agent name the registry lacks (a result written by another source, read back to plot it)
     # gets the harness's defaults.

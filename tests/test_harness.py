@@ -254,6 +254,24 @@ def test_task_metrics_are_those_of_the_recorded_episodes(reference_run):
     assert curves(out)[1][-1]["metrics"] == pytest.approx(episodes[0])
 
 
+def test_reward_term_sums_add_up_to_each_episode_return(reference_run):
+    """The per-term sums of an evaluation are the env's terms, and they add up to the return."""
+    out, _ = reference_run
+    agent = LinearRandomSearch.load_checkpoint(Layout(out).seed_dir("linear", ENV, 1) / "checkpoint")
+    from harness.protocol import evaluate_episodes, evaluate_policy
+
+    terms: list[dict[str, float]] = []
+    returns, lengths, _ = evaluate_episodes(agent, ENV, [10_000, 10_001], reward_terms=terms)
+    assert (returns, lengths) == evaluate_policy(agent, ENV, [10_000, 10_001])  # the harness's numbers, unchanged
+    env = gymnasium.make(ENV)
+    names = [term.name for term in env.unwrapped.reward_terms]
+    env.close()
+    assert [list(t) for t in terms] == [names, names]
+    for episode, total in zip(terms, returns):
+        assert sum(episode.values()) == pytest.approx(total, rel=1e-9, abs=1e-9)
+        assert sum(value != 0.0 for value in episode.values()) >= 2
+
+
 @pytest.mark.parametrize(
     ("agent", "env", "steps", "overrides", "expected"),
     [

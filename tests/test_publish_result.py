@@ -43,7 +43,7 @@ def board_entries(root):
 def test_publishes_board_files_tables_and_is_safe_to_repeat(tmp_path, repo, capsys):
     out = tmp_path / "out"
     entry = finished_run(out)
-    argv = [str(out), "sac", ENV, "--root", str(repo), "--no-video"]
+    argv = [str(out), "sac", ENV, "--root", str(repo), "--no-rollouts"]
     assert publish.main(argv) == 0
     kept = repo / "docs" / "results" / "reference"
     for sub, name in (("results", "sac__MyoLegsWalk.yaml"), ("curves", "sac__MyoLegsWalk.csv")):
@@ -70,7 +70,7 @@ def test_a_different_kept_result_is_refused_before_anything_is_written(tmp_path,
     kept = repo / "docs" / "results" / "reference" / "results" / "sac__MyoLegsWalk.yaml"
     kept.parent.mkdir(parents=True)
     kept.write_text("an older result\n")
-    assert publish.main([str(out), "sac", ENV, "--root", str(repo), "--no-video"]) == 2
+    assert publish.main([str(out), "sac", ENV, "--root", str(repo), "--no-rollouts"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "already holds a different result" in err
     assert kept.read_text() == "an older result\n"
@@ -80,12 +80,12 @@ def test_a_different_kept_result_is_refused_before_anything_is_written(tmp_path,
 def test_an_entry_of_the_same_identity_with_other_scores_is_refused(tmp_path, repo, capsys):
     first, second = tmp_path / "first", tmp_path / "second"
     finished_run(first)
-    assert publish.main([str(first), "sac", ENV, "--root", str(repo), "--no-video"]) == 0
+    assert publish.main([str(first), "sac", ENV, "--root", str(repo), "--no-rollouts"]) == 0
     # the same agent, config, budget, seeds and commit, other scores: a second run that is not this one
     finished_run(second, scores=((0, 1, 2), (3, 4, 5), (9, 9, 9)))
     (repo / "docs" / "results" / "reference").rename(tmp_path / "moved")  # only the board stands in its way
     capsys.readouterr()
-    assert publish.main([str(second), "sac", ENV, "--root", str(repo), "--no-video"]) == 2
+    assert publish.main([str(second), "sac", ENV, "--root", str(repo), "--no-rollouts"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "identity but other scores" in err
     assert len(board_entries(repo)) == 1 and not (repo / "docs" / "results" / "reference").exists()
@@ -110,7 +110,7 @@ def test_bad_requests_get_one_line(tmp_path, repo, capsys, case):
     elif case == "another agent":
         path = out / "results" / "sac__MyoLegsWalk.yaml"
         leaderboard.write_yaml_atomic(path, dict(leaderboard.load_yaml(path), agent="dynsyn"))
-    assert publish.main([str(out), agent, env, "--root", str(repo), "--no-video"]) == 2
+    assert publish.main([str(out), agent, env, "--root", str(repo), "--no-rollouts"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: ") and err.count("\n") == 1, err
     assert board_entries(repo) == [] and not (repo / "docs" / "results").exists()
@@ -123,7 +123,7 @@ def test_an_entry_whose_seed_0_resumed_before_its_checked_points_is_refused(tmp_
     entry = finished_run(out)
     path = out / "results" / "sac__MyoLegsWalk.yaml"
     leaderboard.write_yaml_atomic(path, dict(entry, protocol={**entry["protocol"], "resumed_at": [[50], [], []]}))
-    argv = [str(out), "sac", ENV, "--root", str(repo), "--no-video"]
+    argv = [str(out), "sac", ENV, "--root", str(repo), "--no-rollouts"]
     assert publish.main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "checkpoint at step 50, before step 100" in err and "--allow-resumed" in err
@@ -131,7 +131,7 @@ def test_an_entry_whose_seed_0_resumed_before_its_checked_points_is_refused(tmp_
     other = tmp_path / "other"
     (other / "leaderboards").mkdir(parents=True)
     (other / "docs").mkdir()
-    assert publish.main([str(out), "sac", ENV, "--root", str(other), "--no-video", "--allow-resumed"]) == 0
+    assert publish.main([str(out), "sac", ENV, "--root", str(other), "--no-rollouts", "--allow-resumed"]) == 0
     assert len(board_entries(other)) == 1
     # a resume after the checked points (seed 0 at 100, the other seeds anywhere) is no obstacle
     leaderboard.write_yaml_atomic(path, dict(entry, protocol={**entry["protocol"], "resumed_at": [[100], [0], [50]]}))

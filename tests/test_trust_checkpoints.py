@@ -242,3 +242,63 @@ def test_an_agent_class_loads_only_its_own_checkpoints(tmp_path):
         assert type(restored) is DynSynAgent and restored.num_timesteps == 200
     finally:
         restored.close()
+
+
+def _trained(name: str, root: Path):
+    """A checkpoint of ``name`` on the toy task, 4 envs, taken after 300 steps (SAR: in its
+    training phase, on the synergies of a 200-step play phase; DynSyn: with its weights open)."""
+    from agents.registry import make_agent
+
+    extra = {"sac": {}, "dynsyn": {"groups": toy_task.GROUPS, "weight_start": 0, "weight_rate": 1e-3},
+             "sar": {"play_timesteps": 200, "synergy_dim": 3, "preview_episodes": 10, "collection_episodes": 30},
+             "deprl": {"intervention_proba": 0.5, "test_episode_every": 0,
+                       "dep_sensors": list(range(4, 10))}}[name]  # the toy task observes no muscle lengths
+    agent = make_agent(name, toy_task.ENV_ID, seed=2, n_envs=4, config_overrides={**CONFIG, **extra})
+    try:
+        agent.learn(300)
+        agent.save_checkpoint(root)
+    finally:
+        agent.close()
+    return root
+
+
+@pytest.mark.parametrize("name", ["sac", "dynsyn", "sar", "deprl"])
+def test_a_policy_only_load_plays_the_same_policy_without_the_replay(name, tmp_path):
+    """``policy_only``: the full load's actions, from ``state.pt`` alone, with one env and no
+    replay (what a video or a reward breakdown beside a training run needs); it cannot train."""
+    root = _trained(name, tmp_path / "ckpt")
+    step = next(root.glob("step_*"))
+    full = load_checkpoint(root)
+    observations = np.random.default_rng(0).normal(size=(8, *full.vec_env.observation_space.shape)).astype(np.float32)
+    try:
+        expected = [full.predict(o) for o in observations]
+        full_replay = full.model.replay_buffer.buffer_size
+    finally:
+        full.close()
+    for chunk in (step / "replay_main").glob("*.npy"):  # not read, so not checked either
+        flip_bytes(chunk, count=8)
+    played = load_checkpoint(root, policy_only=True)
+    try:
+        assert played.policy_only and played.num_timesteps == 300
+        assert played.vec_env.num_envs == 1 and played.model.replay_buffer.buffer_size == 1 < full_replay
+        for observation, action in zip(observations, expected):
+            np.testing.assert_array_equal(played.predict(observation), action)
+        with pytest.raises(RuntimeError, match="policy_only=True.*cannot learn"):
+            played.learn(10)
+        with pytest.raises(RuntimeError, match="cannot save a checkpoint"):
+            played.save_checkpoint(tmp_path / "again")
+    finally:
+        played.close()
+    with pytest.raises(CheckpointError, match="corrupt"):  # the full load checks every file
+        load_checkpoint(root)
+
+
+def test_a_policy_only_load_still_checks_the_state_it_reads(two_checkpoints, tmp_path, capsys):
+    root = copy_root(two_checkpoints[0], tmp_path / "checkpoints")
+    flip_bytes(root / "step_000000000200" / "state.pt")
+    agent = load_checkpoint(root, policy_only=True)
+    try:
+        assert agent.num_timesteps == 100  # the damaged latest refused, the previous one played
+    finally:
+        agent.close()
+    assert "state.pt is corrupt" in capsys.readouterr().err

@@ -249,6 +249,7 @@ class Agent:
         :attr:`num_timesteps` (the harness's progress; ``False`` stops training early). ``callback``:
         SB3 callbacks, for users of these SB3-based agents; the harness never passes one.
         """
+        self._refuse_policy_only("learn")
         if steps < 0:
             raise ValueError(f"steps must be >= 0, got {steps}")
         if steps == 0:
@@ -299,6 +300,7 @@ class Agent:
             model.flush_updates()
 
     def save_checkpoint(self, directory: str | Path) -> Path:
+        self._refuse_policy_only("save a checkpoint")
         return checkpoint.save_checkpoint(self, Path(directory))
 
     @staticmethod
@@ -307,10 +309,11 @@ class Agent:
         return checkpoint.prune_checkpoints(Path(directory), keep)
 
     @classmethod
-    def load_checkpoint(cls, directory: str | Path) -> Agent:
+    def load_checkpoint(cls, directory: str | Path, *, policy_only: bool = False) -> Agent:
         """The agent of a checkpoint of this class (``CheckpointError`` for another agent's:
-        ``agents.registry.load_agent`` loads any)."""
-        return checkpoint.load_checkpoint(Path(directory), cls)
+        ``agents.registry.load_agent`` loads any). ``policy_only``: to play the policy, not to
+        train (no replay buffer, one env; ``agents.common.checkpoint.load_checkpoint``)."""
+        return checkpoint.load_checkpoint(Path(directory), cls, policy_only=policy_only)
 
     @classmethod
     def _for_restore(cls, manifest: dict[str, Any], extra: dict[str, Any], **kwargs) -> Agent:
@@ -324,6 +327,16 @@ class Agent:
 
     def _restore_extra_state(self, state: dict[str, Any]) -> None:
         pass
+
+    def _restore_policy_state(self, state: dict[str, Any]) -> None:
+        """What a policy-only load restores of :meth:`_extra_state`: all of it unless a subclass
+        keeps training-only state there (DEP-RL's exploration controller)."""
+        self._restore_extra_state(state)
+
+    def _refuse_policy_only(self, what: str) -> None:
+        if getattr(self, "policy_only", False):
+            raise RuntimeError(f"{self.name} on {self.env_id}: this agent was loaded with policy_only=True, to play its "
+                               f"policy; it cannot {what} (load the checkpoint without policy_only to train on)")
 
     def _models(self) -> list[tuple[str, Any, VecNormalize]]:
         """The (name, SB3 model, VecNormalize) triples a checkpoint stores."""

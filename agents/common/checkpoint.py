@@ -369,9 +369,15 @@ def _none_usable(directory: Path, problems: list[str]) -> str:
             + ". Restore the files from a backup, or delete the run's folder and start it again")
 
 
-def verify_checkpoint(step_dir: Path) -> dict[str, Any]:
+POLICY_ONLY_STATE = "state.pt"  # the one file a policy-only load reads
+
+
+def verify_checkpoint(step_dir: Path, only: tuple[str, ...] | None = None) -> dict[str, Any]:
     """The manifest of ``step_dir`` after checking every file it lists (size and SHA-256) and
     that no file is missing from it.
+
+    ``only``: check just these listed files (a policy-only load reads ``state.pt`` alone; the
+    replay arrays, gigabytes at the paper's budgets, are neither hashed nor read).
 
     Raises:
         CheckpointError: naming the file and what is wrong with it.
@@ -397,6 +403,8 @@ def verify_checkpoint(step_dir: Path) -> dict[str, Any]:
         path = step_dir / name
         if ".." in Path(name).parts or Path(name).is_absolute():
             raise CheckpointError(f"{manifest_path} names a file outside the checkpoint: {name!r}")
+        if only is not None and name not in only:
+            continue
         if not path.is_file():
             raise CheckpointError(f"{path} is missing")
         size = path.stat().st_size
@@ -409,7 +417,7 @@ def verify_checkpoint(step_dir: Path) -> dict[str, Any]:
                       if path.stat().st_nlink > 1 else "")
             raise CheckpointError(f"{path} is corrupt: sha256 {digest}, the manifest says "
                                   f"{expected.get('sha256')}{shared}")
-    unlisted = sorted(set(_listed_files(step_dir)) - set(files))
+    unlisted = sorted(set(_listed_files(step_dir)) - set(files)) if only is None else []
     if unlisted:
         raise CheckpointError(f"{step_dir} holds files its manifest does not list: {', '.join(unlisted[:5])}")
     return manifest
@@ -435,13 +443,20 @@ def _read_state(step_dir: Path) -> dict[str, Any]:
     return _decode(state)
 
 
-def load_checkpoint(directory: Path, agent_class: type, **agent_kwargs):
+def load_checkpoint(directory: Path, agent_class: type, *, policy_only: bool = False, **agent_kwargs):
     """Rebuild an ``agent_class`` agent from a checkpoint and restore its state; training continues with ``learn``.
 
     ``directory``: a checkpoint root (the newest verified step directory is used, with a message
     on stderr when that is not the one ``latest.json`` names) or one step directory. The
     checkpoint must be of ``agent_class`` (its manifest names the agent); the class to use for
     any checkpoint is ``agents.registry.load_agent``'s business, not this module's.
+
+    ``policy_only``: the agent to *play* the saved policy (``predict``), not to train on: one env
+    in this process, an empty one-transition replay buffer, and of the files only ``state.pt``
+    verified and read (:func:`policy_config`). Its ``predict`` gives the full load's actions;
+    ``learn`` and ``save_checkpoint`` refuse. Loading the final checkpoint of a 3e6-step
+    Legs-Walk run this way needs no 7 GB buffer and no 80 envs (a video, a reward breakdown,
+    beside a training run).
 
     Raises:
         CheckpointError: no candidate is complete, uncorrupted and plain data, or the checkpoint
@@ -451,7 +466,7 @@ def load_checkpoint(directory: Path, agent_class: type, **agent_kwargs):
     problems: list[str] = []
     for step_dir in checkpoint_candidates(directory):
         try:
-            agent = _load_step(step_dir, agent_class, agent_kwargs)
+            agent = _load_step(step_dir, agent_class, agent_kwargs, policy_only)
         except CheckpointError as exc:
             if isinstance(exc, WrongAgentError):
                 raise
@@ -465,8 +480,9 @@ def load_checkpoint(directory: Path, agent_class: type, **agent_kwargs):
     raise CheckpointError(_none_usable(directory, problems))
 
 
-def checkpoint_agent(directory: Path) -> str:
-    """The agent name the newest verified checkpoint under ``directory`` records in its manifest.
+def checkpoint_agent(directory: Path, *, policy_only: bool = False) -> str:
+    """The agent name the newest verified checkpoint under ``directory`` records in its manifest
+    (``policy_only``: verified as a policy-only load reads it, ``state.pt`` alone).
 
     Raises:
         CheckpointError: no candidate is complete and uncorrupted.
@@ -475,14 +491,21 @@ def checkpoint_agent(directory: Path) -> str:
     problems: list[str] = []
     for step_dir in checkpoint_candidates(directory):
         try:
-            return str(verify_checkpoint(step_dir)["agent"])
+            return str(verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,) if policy_only else None)["agent"])
         except CheckpointError as exc:
             problems.append(str(exc))
     raise CheckpointError(_none_usable(directory, problems))
 
 
-def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any]):
-    manifest = verify_checkpoint(step_dir)
+def policy_config(config: dict[str, Any]) -> dict[str, Any]:
+    """A checkpoint's config for playing its policy: one env in this process, a one-transition
+    replay buffer. Nothing here shapes the networks, the observation normalization or an
+    action: those come from the checkpoint unchanged."""
+    return {**config, "n_envs": 1, "n_workers": 0, "buffer_size": 1}
+
+
+def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any], policy_only: bool = False):
+    manifest = verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,) if policy_only else None)
     if manifest["agent"] != agent_class.name:
         raise WrongAgentError(f"checkpoint {step_dir} holds a {manifest['agent']!r} agent, not {agent_class.name!r}: "
                               f"load it with agents.registry.load_agent, or the {manifest['agent']!r} agent's "
@@ -492,14 +515,21 @@ def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any]):
         raise CheckpointError(f"{step_dir / 'state.pt'} has format {state['format']}, its manifest says "
                               f"{manifest['format']}")
     layout = "whole" if manifest["format"] == 2 else "chunks"
+    if policy_only:
+        manifest = {**manifest, "config": policy_config(manifest["config"])}
     agent = agent_class._for_restore(manifest, state["extra"], **agent_kwargs)
     try:
         for name, model, vecnorm in agent._models():
             _restore_model_state(model, vecnorm, state["models"][name])
-            model.replay_buffer.load(step_dir / f"replay_{name}", layout=layout)
+            if not policy_only:
+                model.replay_buffer.load(step_dir / f"replay_{name}", layout=layout)
             vecnorm.seed(agent.seed + agent.num_timesteps)
-        restore_rng_states(agent._models()[0][1], state["rng"])
-        agent._restore_extra_state(state["extra"])
+        if policy_only:
+            agent._restore_policy_state(state["extra"])
+            agent.policy_only = True
+        else:
+            restore_rng_states(agent._models()[0][1], state["rng"])
+            agent._restore_extra_state(state["extra"])
     except ReplayFormatError as exc:
         agent.close()
         raise CheckpointError(str(exc)) from None

@@ -205,3 +205,8 @@ class DepRLAgent(Agent):
     def _restore_extra_state(self, state: dict[str, Any]) -> None:
         self.dep_switch.dep.load_state(state["dep"])
         self.dep_switch.schedule.load_state(state["schedule"])
+
+    def _restore_policy_state(self, state: dict[str, Any]) -> None:
+        # DEP and its intervention schedule only explore during training (one row per training
+        # env); predict never goes through them.
+        pass

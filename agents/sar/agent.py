@@ -226,6 +226,7 @@ class SARAgent(Agent):
         return self._play_steps_done + int(self.model.num_timesteps)
 
     def learn(self, steps: int, *, on_step=None, callback=None, progress_bar: bool = False) -> None:
+        self._refuse_policy_only("learn")
         if steps < 0:
             raise ValueError(f"steps must be >= 0, got {steps}")
         callback = self._callbacks(on_step, callback)
