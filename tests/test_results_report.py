@@ -107,7 +107,39 @@ def _quotable(committed: dict) -> set[str]:
         for line in csv_path.read_text().splitlines()[1:]:
             step, mean, std = line.split(",")[:3]
             values.add(f"{float(mean):.2f} ± {float(std):.2f}")
+    for record in _breakdowns():  # as benchmarks/reward_breakdown.py writes its Markdown
+        values.add(f"{record['mean_return']:.2f} ± {record['std_return']:.2f}")
+        values.add(f"{record['mean_length']:.1f}")
+        steps = sum(e["length"] for e in record["episodes"])
+        values.add(f"{sum(e['return'] for e in record['episodes']) / steps:.3f}")
+        for row in record["terms"].values():
+            values.add(f"{row['per_episode_mean']:.2f} ± {row['per_episode_std']:.2f}")
+            values.add(f"{row['per_step']:.3f}")
+            values.add(f"{abs(row['per_step']):.3f}")  # a loss quoted as "loses 7.231"
+            values.add(f"{100 * row['share']:.1f} %")
     return values
+
+
+def _breakdowns() -> list[dict]:
+    return [json.loads(p.read_text()) for p in sorted((REFERENCE / "reward_breakdown").glob("*.json"))]
+
+
+def test_every_reward_breakdown_reproduces_its_entry_and_adds_up():
+    """The kept breakdowns: one per kept result, each of its entry's best seed, whose episodes
+    gave that seed's final return, with terms that add up to every episode's return."""
+    from musclebench import leaderboard
+
+    records = _breakdowns()
+    assert {(r["agent"], r["env"]) for r in records} == {
+        (e["agent"], e["env"]) for e in map(leaderboard.load_yaml, sorted((REFERENCE / "results").glob("*.yaml")))}
+    for record in records:
+        entry = leaderboard.load_yaml(REFERENCE / "results" / record["entry"])
+        assert record["matches_entry"] and record["entry_commit"] == entry["git_commit"]
+        assert record["mean_return"] == pytest.approx(entry["final_returns"][entry["seeds"].index(record["seed"])])
+        assert record["seed"] == entry["seeds"][int(np.argmax(entry["final_returns"]))]
+        assert not record["code_dirty"]
+        for episode in record["episodes"]:
+            assert sum(episode["terms"].values()) == pytest.approx(episode["return"], rel=1e-9, abs=1e-9)
 
 
 def test_every_number_on_the_results_page_is_quoted_from_the_harness_files():
@@ -127,6 +159,8 @@ def test_every_number_on_the_results_page_is_quoted_from_the_harness_files():
     prose = "\n".join(line for line in page.splitlines() if not line.startswith("|"))
     for number in re.findall(r"(?<![\w.])\d{1,3}(?:,\d{3})+(?![\w])", prose):  # step counts in the prose
         assert number in quotable, f"docs/results.md quotes {number!r} steps, which no harness file says"
+    for number in re.findall(r"(?<![\d.])-?\d+\.\d{3}(?![\d])|(?<![\d.])-?\d+\.\d %", prose):  # breakdowns
+        assert number in quotable, f"docs/results.md quotes {number!r}, which no reward breakdown says"
 
 
 # ------------------------------------------------------------------ benchmarks/record_best_seed.py
