@@ -241,6 +241,27 @@ def test_batched_vec_env_matches_dummy_vec_env():
         dummy.close()
 
 
+@pytest.mark.parametrize("how, said", [(signal.SIGKILL, "was killed by signal 9 (SIGKILL: on Linux most often the "
+                                                         "kernel's out-of-memory killer; see dmesg)"),
+                                       (signal.SIGTERM, "was killed by signal 15")])
+def test_a_dead_sampler_worker_is_named_with_how_it_ended(how, said):
+    """A worker killed under the learner (the OOM killer did it to a Legs-Walk run) is one line
+    naming the worker, its envs and the signal, not a bare EOFError; close() still returns."""
+    from agents.common.vec_env import BatchedSubprocVecEnv, SamplerWorkerDied
+
+    batched = BatchedSubprocVecEnv([lambda: gym.make(TOY) for _ in range(4)], n_workers=2)
+    try:
+        batched.reset()
+        os.kill(batched.processes[1].pid, how)
+        batched.processes[1].join(timeout=30)
+        with pytest.raises(SamplerWorkerDied) as caught:
+            batched.step(np.zeros((4, *batched.action_space.shape), np.float32))
+        assert str(caught.value) == f"sampler worker 1 (pid {batched.processes[1].pid}, envs 2-3) {said}"
+    finally:
+        batched.close()
+    assert batched.closed
+
+
 # ---------------------------------------------------------------------------------------- learning
 @pytest.mark.parametrize("agent_class, extra, steps", [
     (SACAgent, {}, 5000),

@@ -103,6 +103,10 @@ def _worker(remote, parent_remote, env_fns_wrapper, start, buffers, layout) -> N
         pass
 
 
+class SamplerWorkerDied(RuntimeError):
+    """A worker process of :class:`BatchedSubprocVecEnv` is gone; the message says how it ended."""
+
+
 class BatchedSubprocVecEnv(VecEnv):
     """SB3 ``VecEnv`` over ``len(env_fns)`` environments stepped by ``n_workers`` processes.
 
@@ -167,17 +171,47 @@ class BatchedSubprocVecEnv(VecEnv):
         self.render_mode = render_mode
         self.reset_infos = [{} for _ in range(n_envs)]
 
+    def _recv(self, worker: int) -> Any:
+        """The next message of ``worker``, or :class:`SamplerWorkerDied` when its pipe ended."""
+        try:
+            return self.remotes[worker].recv()
+        except (EOFError, ConnectionResetError, BrokenPipeError):
+            raise self._died(worker) from None
+
+    def _send(self, worker: int, message: tuple[str, Any]) -> None:
+        try:
+            self.remotes[worker].send(message)
+        except (ConnectionResetError, BrokenPipeError):
+            raise self._died(worker) from None
+
+    def _died(self, worker: int) -> SamplerWorkerDied:
+        """One line on how a worker whose pipe ended finished: a worker killed by the kernel's
+        out-of-memory killer otherwise surfaces as a bare ``EOFError``."""
+        process = self.processes[worker]
+        process.join(timeout=5)
+        code = process.exitcode
+        if code is None:
+            how = "closed its pipe but is still running"
+        elif code < 0:
+            how = f"was killed by signal {-code}"
+            if -code == 9:
+                how += " (SIGKILL: on Linux most often the kernel's out-of-memory killer; see dmesg)"
+        else:
+            how = f"exited with status {code}"
+        first, last = self._slices[worker]
+        return SamplerWorkerDied(f"sampler worker {worker} (pid {process.pid}, envs {first}-{last - 1}) {how}")
+
     # ------------------------------------------------------------------ stepping
     def step_async(self, actions: np.ndarray) -> None:
         self._actions[...] = np.asarray(actions).reshape(self._actions.shape)
-        for remote in self.remotes:
-            remote.send(("step", None))
+        for k in range(len(self.remotes)):
+            self._send(k, ("step", None))
         self.waiting = True
 
     def step_wait(self):
         infos: list[dict] = []
-        for k, remote in enumerate(self.remotes):
-            worker_infos, resets = remote.recv()
+        for k in range(len(self.remotes)):
+            worker_infos, resets = self._recv(k)
             infos.extend(worker_infos)
             start = self._slices[k][0]
             for i, reset_info in resets:
@@ -186,12 +220,12 @@ class BatchedSubprocVecEnv(VecEnv):
         return self._obs.copy(), self._rewards.astype(np.float32), self._dones.copy(), infos
 
     def reset(self):
-        for k, remote in enumerate(self.remotes):
+        for k in range(len(self.remotes)):
             start, stop = self._slices[k]
-            remote.send(("reset", [(self._seeds[i], self._options[i]) for i in range(start, stop)]))
-        for k, remote in enumerate(self.remotes):
+            self._send(k, ("reset", [(self._seeds[i], self._options[i]) for i in range(start, stop)]))
+        for k in range(len(self.remotes)):
             start, stop = self._slices[k]
-            self.reset_infos[start:stop] = remote.recv()
+            self.reset_infos[start:stop] = self._recv(k)
         self._reset_seeds()
         self._reset_options()
         return self._obs.copy()
@@ -201,7 +235,10 @@ class BatchedSubprocVecEnv(VecEnv):
             return
         if self.waiting:
             for remote in self.remotes:
-                remote.recv()
+                try:
+                    remote.recv()
+                except (EOFError, ConnectionResetError, BrokenPipeError):
+                    pass  # a dead worker: nothing to wait for
         for remote in self.remotes:
             try:
                 remote.send(("close", None))
@@ -225,15 +262,15 @@ class BatchedSubprocVecEnv(VecEnv):
     def _ask(self, indices: VecEnvIndices, make_message: Callable[[int], tuple[str, Any]]) -> list[Any]:
         targets = self._targets(indices)
         for worker, local in targets:
-            self.remotes[worker].send(make_message(local))
-        return [self.remotes[worker].recv() for worker, _ in targets]
+            self._send(worker, make_message(local))
+        return [self._recv(worker) for worker, _ in targets]
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         return self._ask(indices, lambda local: ("get_attr", (local, attr_name)))
 
     def has_attr(self, attr_name: str) -> bool:
-        self.remotes[0].send(("has_attr", attr_name))
-        return bool(self.remotes[0].recv())
+        self._send(0, ("has_attr", attr_name))
+        return bool(self._recv(0))
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
         self._ask(indices, lambda local: ("set_attr", (local, attr_name, value)))
