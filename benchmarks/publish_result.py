@@ -23,7 +23,8 @@ after a failure halfway, or after success, finishes the work and changes nothing
 7. records the best seed's final policy into ``docs/figures/results/`` through
    ``benchmarks/record_best_seed.py``;
 8. writes what that policy's return is made of, term by term, into
-   ``docs/results/reference/reward_breakdown/`` through ``benchmarks/reward_breakdown.py``.
+   ``docs/results/reference/reward_breakdown/`` through ``benchmarks/reward_breakdown.py``, and
+   the tables of step 6 again with it.
    Steps 7 and 8 play the final checkpoint (policy only: no replay buffer, so they fit beside a
    training run) and are skipped with ``--no-rollouts``.
 
@@ -117,6 +118,17 @@ def board_state(entry: dict, env_id: str, boards: Path) -> bool:
     return False
 
 
+def write_tables(root: Path) -> None:
+    """docs/results/tables.md, tables.json and the figures anew from every kept result."""
+    import results_report
+
+    with contextlib.chdir(root):  # tables.json names its sources relative to the repository
+        status = results_report.main([str(KEPT), "--markdown", "docs/results/tables.md",
+                                      "--figures", "docs/figures/results"])
+    if status != 0:
+        raise PublishError(f"results_report failed (exit {status}) on {root / KEPT}")
+
+
 def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, allow_resumed: bool = False) -> int:
     env_id, result, curve, entry = read_result(out, agent, env)
     if not allow_resumed and (problem := resume_problem(entry)) is not None:
@@ -140,13 +152,7 @@ def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, 
         print(f"rendered {leaderboard.render(boards, docs)}")
     except leaderboard.ValidationError as exc:
         raise PublishError(str(exc).splitlines()[0]) from None
-    import results_report
-
-    with contextlib.chdir(root):  # tables.json names its sources relative to the repository
-        status = results_report.main([str(KEPT), "--markdown", "docs/results/tables.md",
-                                      "--figures", "docs/figures/results"])
-    if status != 0:
-        raise PublishError(f"results_report failed (exit {status}) on {kept}")
+    write_tables(root)
     if rollouts:
         status = record_best_seed.main([str(out), agent, env_id, "--to", str(docs / "figures" / "results")])
         if status != 0:
@@ -158,6 +164,7 @@ def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, 
             print(f"error: the reward breakdown of {agent} on {env_id} failed (exit {status}); "
                   f"everything else is published", file=sys.stderr)
             return 1
+        write_tables(root)  # again, with the new breakdown's table
     commit = str(entry["git_commit"])
     name = result.stem
     print("left to do by hand:")

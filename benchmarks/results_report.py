@@ -16,6 +16,12 @@ divided by its step range, i.e. the mean return over training (the unit of a ret
 Steps to SAC's final return: the first evaluation step of the plotted mean curve at or above
 SAC's final mean return ("not reached" otherwise; "–" without a SAC entry for the env).
 
+Where an OUT also holds ``reward_breakdown/<agent>__<Env>.json`` (``benchmarks/reward_breakdown.py``,
+which plays the best seed's final policy on the entry's evaluation seeds), a second table per
+env gives each agent's reward per step by term over those episodes, with the episode length:
+what each return is made of. A breakdown that does not reproduce its entry (another entry's
+commit, another seed's return) is refused.
+
 Every number also goes to ``--json`` (default: beside the markdown) with the file it is quoted
 from, so that a page quoting the tables can be checked against it.
 """
@@ -23,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from collections.abc import Mapping, Sequence
@@ -48,6 +55,33 @@ AGENT_ORDER = ("dynsyn", "sac", "sar")
 
 class ReportError(Exception):
     pass
+
+
+def breakdowns(out_dirs: Sequence[Path], results: Mapping[str, list[tuple[Path, Mapping[str, Any]]]]
+               ) -> dict[tuple[str, str], dict[str, Any]]:
+    """(env id, agent) -> its reward breakdown record, each checked against the result it explains."""
+    entries = {(env, entry["agent"]): entry for env, rows in results.items() for _, entry in rows}
+    found: dict[tuple[str, str], dict[str, Any]] = {}
+    for out in out_dirs:
+        for path in sorted((Path(out) / "reward_breakdown").glob("*__*.json")):
+            try:
+                record = json.loads(path.read_text())
+                key = (registry.get(record["env"]).id, record["agent"])
+                entry = entries.get(key)
+                problem = None
+                if entry is None:
+                    problem = "explains no result given"
+                elif record["entry_commit"] != entry["git_commit"] or not record["matches_entry"]:
+                    problem = f"is not of the result's entry (commit {entry['git_commit'][:10]})"
+                elif not math.isclose(record["mean_return"], entry["final_returns"][list(entry["seeds"]).index(record["seed"])],
+                                      rel_tol=1e-9, abs_tol=1e-9):
+                    problem = f"does not give seed {record['seed']}'s final return of the entry"
+            except (OSError, ValueError, KeyError, TypeError, registry.UnknownEnvironmentError) as exc:
+                raise ReportError(f"{path} is not a reward breakdown: {type(exc).__name__}: {exc}") from None
+            if problem:
+                raise ReportError(f"{path} {problem}; run benchmarks/reward_breakdown.py again")
+            found[key] = record
+    return found
 
 
 def collect(out_dirs: Sequence[Path]) -> dict[str, list[tuple[Path, dict[str, Any]]]]:
@@ -85,8 +119,10 @@ def steps_to_reach(steps: Sequence[int], values: Sequence[float], target: float)
     return next((int(s) for s, v in zip(steps, values) if v >= target), None)
 
 
-def summarize(env_id: str, results: Sequence[tuple[Path, Mapping[str, Any]]]) -> list[dict[str, Any]]:
-    """One row per agent, every value quoted from (or computed from) its result file."""
+def summarize(env_id: str, results: Sequence[tuple[Path, Mapping[str, Any]]],
+              explained: Mapping[tuple[str, str], Mapping[str, Any]] | None = None) -> list[dict[str, Any]]:
+    """One row per agent, every value quoted from (or computed from) its result file, and from
+    its reward breakdown where ``explained`` has one."""
     sac = next((entry for _, entry in results if entry["agent"] == "sac"), None)
     target = float(sac["mean"]) if sac is not None else None
     rows = []
@@ -109,6 +145,16 @@ def summarize(env_id: str, results: Sequence[tuple[Path, Mapping[str, Any]]]) ->
             "sac_final_mean": target,
             "steps_to_sac_final": None if target is None else steps_to_reach(series["steps"], series["mean"], target),
         })
+        record = (explained or {}).get((env_id, entry["agent"]))
+        if record is not None:
+            steps = sum(e["length"] for e in record["episodes"])
+            rows[-1]["breakdown"] = {
+                "seed": int(record["seed"]),
+                "episodes": len(record["episodes"]),
+                "mean_length": float(record["mean_length"]),
+                "per_step": {name: float(t["per_step"]) for name, t in record["terms"].items()},
+                "return_per_step": sum(e["return"] for e in record["episodes"]) / steps,
+            }
     return rows
 
 
@@ -138,6 +184,19 @@ def markdown(tables: Mapping[str, list[dict[str, Any]]], figures: Mapping[str, P
             cells += [f"{r['auc']:.2f}", _fmt_steps(r["steps_to_sac_final"], r["sac_final_mean"] is not None)]
             lines.append("| " + " | ".join(cells) + " |")
         lines += ["", "Quoted from: " + ", ".join(f"`{Path(r['source']).name}` ({r['git_commit'][:10]})" for r in rows), ""]
+        explained = [r for r in rows if "breakdown" in r]
+        if explained:
+            terms = list(explained[0]["breakdown"]["per_step"])
+            lines += ["Reward per step by term, over the final evaluation episodes of each agent's best seed "
+                      "(`reward_breakdown/<agent>__<Env>.md`):", ""]
+            header = ["agent", "seed", "episode length"] + terms + ["return per step"]
+            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            for r in explained:
+                b = r["breakdown"]
+                cells = [r["agent"], str(b["seed"]), f"{b['mean_length']:.1f}"]
+                cells += [f"{b['per_step'].get(t, 0.0):.3f}" for t in terms] + [f"{b['return_per_step']:.3f}"]
+                lines.append("| " + " | ".join(cells) + " |")
+            lines.append("")
     return "\n".join(lines).rstrip() + "\n"
 
 
@@ -153,9 +212,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ReportError, registry.UnknownEnvironmentError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    try:
+        explained = breakdowns(args.outs, results)
+    except ReportError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     tables, figures = {}, {}
     for env_id, env_results in results.items():
-        tables[env_id] = summarize(env_id, env_results)
+        tables[env_id] = summarize(env_id, env_results, explained)
         entry = registry.get(env_id)
         series = []
         for _, result in env_results:

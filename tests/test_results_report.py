@@ -177,3 +177,39 @@ def test_record_best_seed_refuses_an_unfinished_run_in_one_line(tmp_path, capsys
     assert "\n" not in err and "no result" in err and "dynsyn__MyoHandReorient100.yaml" in err
     assert record.main([str(tmp_path), "sac", "musclebench/Nope-v0"]) == 2
     assert "unknown musclebench environment" in capsys.readouterr().err
+
+
+def _breakdown_of(entry, seed_index=-1, **changes):
+    """A reward breakdown record as benchmarks/reward_breakdown.py writes it, of one seed."""
+    seed, final = entry["seeds"][seed_index], entry["final_returns"][seed_index]
+    episodes = [{"eval_seed": 10_000 + i, "return": final, "length": 10,
+                 "terms": {"position": -0.5, "bonus": final + 0.5}} for i in range(2)]
+    record = {"env": entry["env"], "agent": entry["agent"], "seed": seed, "entry_commit": entry["git_commit"],
+              "episodes": episodes, "mean_return": final, "std_return": 0.0, "mean_length": 10.0,
+              "matches_entry": True,
+              "terms": {"position": {"per_step": -0.05}, "bonus": {"per_step": (final + 0.5) / 10}}}
+    return {**record, **changes}
+
+
+def test_a_reward_breakdown_beside_a_result_becomes_its_table_and_a_wrong_one_is_refused(outs, capsys):
+    tmp, (first, second), entries = outs
+    folder = first / "reward_breakdown"
+    folder.mkdir()
+    (folder / "sac__MyoHandReorient100.json").write_text(json.dumps(_breakdown_of(entries["sac"])))
+    md = tmp / "tables.md"
+    assert report.main([str(first), str(second), "--markdown", str(md), "--figures", str(tmp / "fig")]) == 0
+    final = entries["sac"]["final_returns"][-1]
+    assert f"| sac | {entries['sac']['seeds'][-1]} | 10.0 | -0.050 | {(final + 0.5) / 10:.3f} | {final / 10:.3f} |" \
+        in md.read_text().splitlines()
+    rows = {r["agent"]: r for r in json.loads(md.with_suffix(".json").read_text())[ENV]}
+    assert rows["sac"]["breakdown"]["per_step"] == {"position": -0.05, "bonus": (final + 0.5) / 10}
+    assert "breakdown" not in rows["dynsyn"]
+    for wrong, said in ((_breakdown_of(entries["sac"], mean_return=final + 1.0), "does not give seed"),
+                        (_breakdown_of(entries["sac"], entry_commit="b" * 40), "is not of the result's entry"),
+                        (_breakdown_of(entries["sac"], agent="deprl"), "explains no result given")):
+        (folder / "sac__MyoHandReorient100.json").write_text(json.dumps(wrong))
+        assert report.main([str(first), str(second), "--markdown", str(md), "--figures", str(tmp / "fig")]) == 2
+        assert said in capsys.readouterr().err
+    (folder / "sac__MyoHandReorient100.json").write_text("{not json")
+    assert report.main([str(first), "--markdown", str(md), "--figures", str(tmp / "fig")]) == 2
+    assert "is not a reward breakdown" in capsys.readouterr().err
