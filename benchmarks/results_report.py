@@ -158,13 +158,57 @@ def summarize(env_id: str, results: Sequence[tuple[Path, Mapping[str, Any]]],
     return rows
 
 
+def plot_reward_per_step(rows: Sequence[Mapping[str, Any]], path: Path, title: str) -> Path:
+    """Grouped horizontal bars: per reward term (and the whole return), each explained agent's
+    reward per step over its best seed's final episodes, in the agent's colour. Terms that are
+    0 for every agent (a weight of 0, a term that never fired) are left out."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from musclebench.fileio import atomic_output
+    from musclebench.leaderboard import agent_color
+
+    explained = [r for r in rows if "breakdown" in r]
+    terms = [t for t in explained[0]["breakdown"]["per_step"]
+             if any(r["breakdown"]["per_step"].get(t, 0.0) != 0.0 for r in explained)]
+    labels = terms + ["return"]
+    height = 0.8 / len(explained)
+    fig, ax = plt.subplots(figsize=(5.6, 0.8 + 0.3 * len(labels) * max(1, len(explained)) ** 0.5), dpi=150)
+    for k, r in enumerate(explained):
+        b = r["breakdown"]
+        values = [b["per_step"].get(t, 0.0) for t in terms] + [b["return_per_step"]]
+        y = np.arange(len(labels)) + (k - (len(explained) - 1) / 2) * height
+        ax.barh(y, values, height=height, color=agent_color(r["agent"]),
+                label=f"{r['agent']} (seed {b['seed']}, {b['mean_length']:.0f} steps)")
+    ax.set_yticks(np.arange(len(labels)), labels)
+    ax.invert_yaxis()
+    ax.axvline(0.0, color="black", linewidth=0.6)
+    ax.set_xlabel("reward per step (best seed's final episodes)")
+    ax.set_title(title, fontsize=10, fontweight="bold")
+    ax.spines["top"].set_visible(False)
+    ax.spines["right"].set_visible(False)
+    ax.grid(True, axis="x", alpha=0.3, linewidth=0.6)
+    ax.legend(frameon=False, fontsize=7, loc="upper center", bbox_to_anchor=(0.4, -0.12), ncol=min(3, len(explained)))
+    fig.tight_layout()
+    try:
+        with atomic_output(path, suffix=".png") as tmp:
+            fig.savefig(tmp, bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    return path
+
+
 def _fmt_steps(value: int | None, has_target: bool) -> str:
     if not has_target:
         return "–"
     return "not reached" if value is None else f"{value:,}"
 
 
-def markdown(tables: Mapping[str, list[dict[str, Any]]], figures: Mapping[str, Path], relative_to: Path) -> str:
+def markdown(tables: Mapping[str, list[dict[str, Any]]], figures: Mapping[str, Path], relative_to: Path,
+             term_figures: Mapping[str, Path] | None = None) -> str:
     lines = []
     for env_id, rows in tables.items():
         entry = registry.get(env_id)
@@ -197,6 +241,9 @@ def markdown(tables: Mapping[str, list[dict[str, Any]]], figures: Mapping[str, P
                 cells += [f"{b['per_step'].get(t, 0.0):.3f}" for t in terms] + [f"{b['return_per_step']:.3f}"]
                 lines.append("| " + " | ".join(cells) + " |")
             lines.append("")
+            if term_figures and env_id in term_figures:
+                figure = os.path.relpath(term_figures[env_id], relative_to).replace(os.sep, "/")
+                lines += [f"![{entry.paper_name}: reward per step by term]({figure})", ""]
     return "\n".join(lines).rstrip() + "\n"
 
 
@@ -229,10 +276,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             series.append(entry_series(result, label))
         figures[env_id] = plot_learning_curves(series, args.figures / f"{entry.name}.png",
                                                title=f"{entry.paper_name}\nmean ± SD over seeds (band)")
-    write_text_atomic(args.markdown, markdown(tables, figures, args.markdown.parent))
+    term_figures = {}
+    for env_id, rows in tables.items():
+        if any("breakdown" in r for r in rows):
+            entry = registry.get(env_id)
+            term_figures[env_id] = plot_reward_per_step(rows, args.figures / f"{entry.name}_reward_per_step.png",
+                                                        f"{entry.paper_name}: what the return is made of")
+    write_text_atomic(args.markdown, markdown(tables, figures, args.markdown.parent, term_figures))
     json_path = args.json or args.markdown.with_suffix(".json")
     write_text_atomic(json_path, json.dumps({env: rows for env, rows in tables.items()}, indent=1) + "\n")
-    print(f"wrote {args.markdown}, {json_path} and {len(figures)} figure(s) in {args.figures}")
+    print(f"wrote {args.markdown}, {json_path} and {len(figures) + len(term_figures)} figure(s) in {args.figures}")
     return 0
 
 

@@ -204,6 +204,8 @@ def test_a_reward_breakdown_beside_a_result_becomes_its_table_and_a_wrong_one_is
     rows = {r["agent"]: r for r in json.loads(md.with_suffix(".json").read_text())[ENV]}
     assert rows["sac"]["breakdown"]["per_step"] == {"position": -0.05, "bonus": (final + 0.5) / 10}
     assert "breakdown" not in rows["dynsyn"]
+    assert (tmp / "fig" / "MyoHandReorient100_reward_per_step.png").stat().st_size > 1000
+    assert "(fig/MyoHandReorient100_reward_per_step.png)" in md.read_text()
     for wrong, said in ((_breakdown_of(entries["sac"], mean_return=final + 1.0), "does not give seed"),
                         (_breakdown_of(entries["sac"], entry_commit="b" * 40), "is not of the result's entry"),
                         (_breakdown_of(entries["sac"], agent="deprl"), "explains no result given")):
