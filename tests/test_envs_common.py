@@ -280,3 +280,67 @@ def test_reuse_compiled_compiles_once_per_arguments_and_hands_out_copies():
     assert b.geom_size[0, 0] == 1
     build(), build()  # outside the block every call compiles
     assert calls == [1, 2, 1, 1]
+    with reuse_compiled():
+        e, f, g = build(shared=True), build(shared=True), build()
+    assert e is f and g is not e and calls == [1, 2, 1, 1, 1]  # one compile: shared and copied alike
+    assert build(shared=True) is not e and calls[-1] == 1 and len(calls) == 6  # outside: compiles afresh
+
+
+# The envs that declare their model constant (musclebench.models, "shared"): the flat walks, the
+# full-body gait, the arm. Every other env keeps a model of its own in a sampler worker.
+SHARING = {"MyoLegsWalk", "LegsWalk", "LegsWalkFast", "LegsWalkDiagnal", "FullBodyGait", "ArmLocate"}
+
+
+def _model_digest(model) -> str:
+    import hashlib
+
+    buffer = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)
+    mujoco.mj_saveModel(model, None, buffer)
+    return hashlib.sha256(buffer.tobytes()).hexdigest()
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_a_shared_model_is_never_written_and_steps_as_an_own_one(entry):
+    """In a sampler worker (reuse_compiled) the envs that share one model leave it byte for byte
+    as compiled through resets and steps, and two of them stepped in turn give the observations
+    of an env alone; the others get models of their own."""
+    from musclebench.models import reuse_compiled
+
+    actions = np.random.default_rng(3).uniform(-1, 1, size=(12, entry.n_muscles)).astype(np.float32)
+
+    def rollout(env, seed):
+        rows = [env.reset(seed=seed)[0]]
+        for action in actions:
+            obs, reward, terminated, truncated, _ = env.step(action)
+            rows.append(np.append(obs, reward))
+            if terminated or truncated:
+                rows.append(env.reset(seed=seed + 1)[0])
+        return rows
+
+    alone = gymnasium.make(entry.id)
+    expected = rollout(alone, 5)
+    alone.close()
+    with reuse_compiled():
+        first, second = gymnasium.make(entry.id), gymnasium.make(entry.id)
+    try:
+        model_a, model_b = first.unwrapped.model, second.unwrapped.model
+        shares = model_a is model_b
+        assert shares == (entry.name in SHARING), f"{entry.name}: shares its model: {shares}"
+        if not shares:
+            return
+        before = _model_digest(model_a)
+        second.reset(seed=9)
+        rows = [first.reset(seed=5)[0]]
+        for action in actions:  # in turn, as a worker steps its envs
+            obs, reward, terminated, truncated, _ = first.step(action)
+            second.step(-action)
+            rows.append(np.append(obs, reward))
+            if terminated or truncated:
+                rows.append(first.reset(seed=6)[0])
+        assert _model_digest(model_a) == before
+    finally:
+        first.close()
+        second.close()
+    assert len(rows) == len(expected)
+    for got, want in zip(rows, expected):
+        np.testing.assert_array_equal(got, want)

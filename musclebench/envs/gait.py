@@ -188,7 +188,7 @@ class GaitEnv(MuscleEnv):
         render options of :class:`~musclebench.envs.base.MuscleEnv`."""
         if reset_noise_scale < 0:
             raise ValueError(f"reset_noise_scale must be non-negative, got {reset_noise_scale}")
-        model = ms_human.build_fullbody()
+        model = ms_human.build_fullbody(shared=True)  # never written to: a worker's envs may share it (musclebench.models)
         self.reference = GaitReference.from_file(motion_file)
         if self.reference.nq != model.nq:
             raise ValueError(

@@ -156,7 +156,7 @@ class LocateEnv(MuscleEnv):
         self.min_object_height = min_object_height
         self.reset_noise_scale = reset_noise_scale
 
-        model = ms_human.build_arm()
+        model = ms_human.build_arm(shared=True)  # never written to: a worker's envs may share it (musclebench.models)
         self._bind(model)
         super().__init__(model, position_orientation_weight=self.position_weight * self.orientation_weight, **options)
 

@@ -124,7 +124,9 @@ class WalkEnv(MuscleEnv):
         self.hill_height = hill_height
         self.rough_range = rough_range
 
-        model = self.body.build(terrain)
+        # On flat ground the walk never writes to its model, so a sampler worker's envs may share
+        # one (musclebench.models, "shared"); a terrain's heightfield is written at every reset.
+        model = self.body.build(terrain, shared=terrain == "flat")
         self._bind(model)
         # A side view that follows the walker.
         self.default_camera_config = {

@@ -26,7 +26,7 @@ class WalkBody:
     position, used to stand the body on the ground at reset.
     """
 
-    build: Callable[[str], mujoco.MjModel]
+    build: Callable[..., mujoco.MjModel]  # (terrain, shared=False): musclebench.models.compiled
     root_body: str
     torso_body: str
     forward: tuple[float, float]
@@ -39,16 +39,16 @@ class WalkBody:
     hip_regularized_joints: tuple[str, ...] = ("hip_adduction_l", "hip_adduction_r", "hip_rotation_l", "hip_rotation_r")
 
 
-def _build_myolegs(terrain: str) -> mujoco.MjModel:
+def _build_myolegs(terrain: str, shared: bool = False) -> mujoco.MjModel:
     from musclebench.models import myolegs
 
-    return myolegs.build(terrain)
+    return myolegs.build(terrain, shared=shared)
 
 
-def _build_legs(terrain: str) -> mujoco.MjModel:
+def _build_legs(terrain: str, shared: bool = False) -> mujoco.MjModel:
     from musclebench.models import ms_human
 
-    return ms_human.build_legs(terrain)
+    return ms_human.build_legs(terrain, shared=shared)
 
 
 BODIES: dict[str, WalkBody] = {
