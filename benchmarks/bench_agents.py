@@ -15,7 +15,6 @@ import time
 
 import numpy as np
 
-os.environ.setdefault("MUSCLEBENCH_ASSETS", os.path.join(os.path.dirname(__file__), "..", "..", "shared", "assets"))
 
 from agents.registry import make_agent  # noqa: E402
 from agents.sar import Synergies  # noqa: E402
@@ -48,7 +47,7 @@ def main() -> None:
     common = {"buffer_size": args.buffer}
     with tempfile.TemporaryDirectory() as tmp:
         rng = np.random.default_rng(0)
-        synergy_path = os.path.join(tmp, "synergies.pkl")
+        synergy_path = os.path.join(tmp, "synergies.npz")
         Synergies.fit(rng.uniform(0, 1, (2000, n_muscles)), dim=20).save(synergy_path)  # cost does not depend on values
         rates = {
             "sac": measure("sac", args.env, args.steps, args.envs, common),

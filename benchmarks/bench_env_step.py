@@ -25,7 +25,6 @@ or under pytest-benchmark (one benchmark per env, the ratio in ``extra_info``)::
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 
@@ -33,9 +32,6 @@ import gymnasium
 import mujoco
 import numpy as np
 
-os.environ.setdefault(
-    "MUSCLEBENCH_ASSETS", os.path.join(os.path.dirname(__file__), "..", "..", "shared", "assets")
-)
 import musclebench  # noqa: E402
 from musclebench import registry  # noqa: E402
 from musclebench.envs.base import normalize_action  # noqa: E402

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import gc
-import os
 import time
 
 import gymnasium
@@ -25,7 +24,6 @@ import mujoco
 import numpy as np
 
 # Like the other benchmarks: the local asset mirror beside the repository unless told otherwise.
-os.environ.setdefault("MUSCLEBENCH_ASSETS", os.path.join(os.path.dirname(__file__), "..", "..", "shared", "assets"))
 import musclebench  # noqa: E402,F401  (registers the ids)
 import musclebench.envs.gait  # noqa: F401  (import cost is not the environment's memory)
 

@@ -11,13 +11,11 @@ from __future__ import annotations
 
 import argparse
 import functools
-import os
 import time
 
 import gymnasium as gym
 import numpy as np
 
-os.environ.setdefault("MUSCLEBENCH_ASSETS", os.path.join(os.path.dirname(__file__), "..", "..", "shared", "assets"))
 
 import musclebench  # noqa: E402,F401
 from agents.common.agent import make_env  # noqa: E402
