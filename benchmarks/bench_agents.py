@@ -15,9 +15,8 @@ import time
 
 import numpy as np
 
-
-from agents.registry import make_agent  # noqa: E402
-from agents.sar import Synergies  # noqa: E402
+from agents.registry import make_agent
+from agents.sar import Synergies
 
 
 def measure(name: str, env_id: str, steps: int, n_envs: int, overrides: dict) -> float:

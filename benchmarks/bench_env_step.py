@@ -32,9 +32,9 @@ import gymnasium
 import mujoco
 import numpy as np
 
-import musclebench  # noqa: E402
-from musclebench import registry  # noqa: E402
-from musclebench.envs.base import normalize_action  # noqa: E402
+import musclebench  # noqa: F401  (registers the ids)
+from musclebench import registry
+from musclebench.envs.base import normalize_action
 
 
 def _actions(n_steps: int, n_muscles: int, seed: int = 0) -> np.ndarray:

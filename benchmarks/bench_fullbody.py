@@ -23,8 +23,7 @@ import gymnasium
 import mujoco
 import numpy as np
 
-# Like the other benchmarks: the local asset mirror beside the repository unless told otherwise.
-import musclebench  # noqa: E402,F401  (registers the ids)
+import musclebench  # noqa: F401  (registers the ids)
 import musclebench.envs.gait  # noqa: F401  (import cost is not the environment's memory)
 
 ENV_ID = "musclebench/FullBodyGait-v0"

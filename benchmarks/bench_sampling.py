@@ -16,10 +16,9 @@ import time
 import gymnasium as gym
 import numpy as np
 
-
-import musclebench  # noqa: E402,F401
-from agents.common.agent import make_env  # noqa: E402
-from agents.common.vec_env import BatchedSubprocVecEnv, usable_cores  # noqa: E402
+import musclebench  # noqa: F401
+from agents.common.agent import make_env
+from agents.common.vec_env import BatchedSubprocVecEnv, usable_cores
 
 
 def single_env_rate(env_id: str, steps: int) -> float:

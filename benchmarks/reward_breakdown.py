@@ -21,10 +21,10 @@ from __future__ import annotations
 
 import argparse
 import datetime
-import json
 import math
 import sys
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path[:1]:
@@ -37,15 +37,9 @@ import numpy as np  # noqa: E402
 import record_best_seed  # noqa: E402  (the one reader of a finished result)
 
 
-def term_table(env_id: str) -> list[tuple[str, float]]:
+def term_table(env: Any) -> list[tuple[str, float]]:
     """(term, signed weight) of the env's reward, in its declared order."""
-    import gymnasium
-
-    env = gymnasium.make(env_id)
-    try:
-        return [(name, float(weight)) for name, weight, _ in env.unwrapped.reward_table()]
-    finally:
-        env.close()
+    return [(name, float(weight)) for name, weight, _ in env.unwrapped.reward_table()]
 
 
 def summarize(episodes: list[dict[str, float]], returns: list[float], lengths: list[int],
@@ -87,13 +81,17 @@ def report(out: Path, agent: str, env: str, seed: int | None = None) -> tuple[di
     checkpoint = Layout(out).seed_dir(agent, env_id, seed) / CHECKPOINT_DIR
     if not checkpoint.is_dir():
         raise record_best_seed.ResultError(f"no checkpoint {checkpoint}: OUT lacks the run's checkpoints")
+    import gymnasium
+
     policy = load_policy(RegistrySource(), agent, checkpoint)  # no replay buffer, no training envs
+    env = gymnasium.make(env_id)  # one env for the episodes and the weights
     episodes: list[dict[str, float]] = []
     try:
-        returns, lengths, _ = evaluate_episodes(policy, env_id, eval_seeds, reward_terms=episodes)
+        returns, lengths, _ = evaluate_episodes(policy, env_id, eval_seeds, env, reward_terms=episodes)
+        weights = term_table(env)
     finally:
+        env.close()
         policy.close()
-    weights = term_table(env_id)
     mean_return = float(np.mean(returns))
     record = {
         "env": env_id,

@@ -75,6 +75,8 @@ class Agent:
     config_class: ClassVar[type[SACConfig]] = SACConfig
     # The SB3 algorithm class (a subclass of MuscleSAC may hook into the loop: DEP-RL).
     model_class: ClassVar[type[MuscleSAC]] = MuscleSAC
+    # True for an agent loaded with load_checkpoint(..., policy_only=True): it plays, never trains.
+    policy_only: bool = False
 
     def __init__(
         self,
@@ -334,7 +336,7 @@ class Agent:
         self._restore_extra_state(state)
 
     def _refuse_policy_only(self, what: str) -> None:
-        if getattr(self, "policy_only", False):
+        if self.policy_only:
             raise RuntimeError(f"{self.name} on {self.env_id}: this agent was loaded with policy_only=True, to play its "
                                f"policy; it cannot {what} (load the checkpoint without policy_only to train on)")
 
