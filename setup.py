@@ -8,7 +8,7 @@ data of ``synergy`` (``synergy/groupings/*.json``, read with ``importlib.resourc
 from setuptools import find_packages, setup
 
 setup(
-    packages=find_packages(include=["musclebench", "musclebench.*", "agents", "agents.*", "synergy", "synergy.*"])
+    packages=find_packages(include=["musclebench", "musclebench.*", "synergy", "synergy.*", "agents", "agents.*", "harness", "harness.*"])
     + ["musclebench_assets"],
     package_dir={"musclebench_assets": "assets"},
     package_data={"musclebench_assets": ["*.json"], "agents": ["configs/*.yaml"], "synergy": ["groupings/*.json"]},

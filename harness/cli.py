@@ -65,7 +65,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m agents.evaluate", description=__doc__.split("\n\n")[0],
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="Defaults (the embedded smoke run): " + ", ".join(f"{k}={v}" for k, v in DEFAULTS.items()))
-    parser.add_argument("agent", help="sac, dynsyn, sar (any name in agents.registry.AGENTS)")
+    parser.add_argument("agent", help="sac, dynsyn, sar or deprl (any name in agents.registry.AGENTS)")
     parser.add_argument("--env", action="append", default=None, metavar="ID",
                         help=f"environment id, repeatable (default: {DEFAULTS['env'][0]})")
     parser.add_argument("--steps", type=int, default=DEFAULTS["steps"],

@@ -1,4 +1,4 @@
-"""Env cards follow the registry, rendering works offscreen, and a wheel carries assets/ and the groupings."""
+"""Env cards follow the registry, rendering works offscreen, the wheel carries every package, and the commands work from any folder."""
 from __future__ import annotations
 
 import posixpath
@@ -53,21 +53,71 @@ def test_invalid_render_mode_is_rejected():
         gymnasium.make("musclebench/MyoLegsWalk-v0", render_mode="ascii").unwrapped
 
 
-def test_wheel_carries_the_assets_folder(tmp_path):
+PACKAGES = ("musclebench", "synergy", "agents", "harness")
+
+
+def test_wheel_carries_every_package_the_assets_and_the_front_door(tmp_path):
     subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(tmp_path), str(REPO)],
         check=True,
         capture_output=True,
     )
     (wheel,) = tmp_path.glob("musclebench-*.whl")
-    names = set(zipfile.ZipFile(wheel).namelist())
+    archive = zipfile.ZipFile(wheel)
+    names = set(archive.namelist())
     shipped = {f"musclebench_assets/{p.relative_to(REPO / 'assets').as_posix()}" for p in (REPO / "assets").rglob("*.json")}
     assert shipped, "assets/ holds no data files"
     groupings = {p.relative_to(REPO).as_posix() for p in (REPO / "synergy" / "groupings").glob("*.json")}
     assert groupings, "synergy/groupings/ holds no groupings"
     shipped |= groupings
+    shipped |= {p.relative_to(REPO).as_posix() for p in (REPO / "agents" / "configs").glob("*.yaml")}
+    # Every module of every top-level package: a package left out of setup.py fails here.
+    for package in PACKAGES:
+        shipped |= {p.relative_to(REPO).as_posix() for p in (REPO / package).rglob("*.py")}
     assert shipped <= names, f"missing from the wheel: {sorted(shipped - names)}"
-    assert "musclebench/envs/base.py" in names and "agents/__init__.py" in names and "synergy/grouping.py" in names
+    (entry_points,) = [n for n in names if n.endswith(".dist-info/entry_points.txt")]
+    assert "musclebench = harness.front_door:main" in archive.read(entry_points).decode()
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["-m", "agents.evaluate", "--help"],
+        ["-m", "musclebench.leaderboard", "--boards", str(REPO / "leaderboards"), "validate"],
+        ["-m", "harness.front_door", "leaderboard", "--help"],
+    ],
+    ids=["evaluate-help", "leaderboard-validate", "front-door"],
+)
+def test_the_commands_work_from_a_folder_outside_the_repository(tmp_path, command):
+    """The installed package, not the checkout's root on sys.path, must carry every module a command needs."""
+    run = subprocess.run([sys.executable, *command], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "Traceback" not in run.stderr
+
+
+def test_the_evaluate_help_names_every_registered_agent(tmp_path):
+    from agents.registry import AGENTS
+
+    run = subprocess.run([sys.executable, "-m", "agents.evaluate", "--help"], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    helptext = " ".join(run.stdout.split())
+    missing = [name for name in AGENTS if name not in helptext]
+    assert not missing, f"python -m agents.evaluate --help does not name {missing}"
+
+
+def test_the_front_door_names_a_missing_extra_in_one_line(monkeypatch, capsys):
+    from harness import front_door
+
+    def no_torch(_name):
+        raise ModuleNotFoundError("No module named 'torch'", name="torch")
+
+    monkeypatch.setattr(front_door, "_command_main", no_torch)
+    assert front_door.main(["evaluate", "sac"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "musclebench[agents]" in err
+    assert front_door.main(["nope"]) == 2
+    assert "unknown command 'nope'" in capsys.readouterr().err
 
 
 def test_quoted_analysis_summaries_match_the_files_analyze_wrote():
