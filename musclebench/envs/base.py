@@ -20,7 +20,10 @@ The base owns what the tasks share (see ``docs/design.md``):
   ``info`` keys (of the last finite state); stepping again without ``reset()`` raises
   :class:`UnstableEpisodeError`;
 * seeding and rendering (the keyword arguments ``render_mode``, ``width``, ``height`` and
-  ``camera_name``, taken here once for every task).
+  ``camera_name``, taken here once for every task);
+* the configuration record (:meth:`MuscleEnv.env_config`, :func:`task_config`): every
+  constructor option with the value the env was built with, defaults included, render options
+  aside, and its hash (:func:`config_sha256`), which every result entry records (``docs/harness.md``).
 
 A task subclass declares only what is its own: its observation blocks, its reward terms, its
 termination and its reset distribution. Its constructor takes its own parameters and passes
@@ -28,8 +31,13 @@ termination and its reset distribution. Its constructor takes its own parameters
 """
 from __future__ import annotations
 
+import hashlib
+import importlib
 import inspect
+import json
 import math
+import os
+from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import gymnasium
@@ -42,8 +50,9 @@ from musclebench.envs.observation import ObservationBlock, ObservationBuffer, Ob
 from musclebench.envs.rewards import ACTION_REGULARIZATION, DONE, RewardSum, RewardTerm, weights_from_keywords
 
 __all__ = [
-    "CONTROL_DT", "SATURATION", "SIGMOID_CENTER", "SIGMOID_STEEPNESS", "MuscleEnv", "ObservationBlock",
-    "ObservationBuffer", "ObservationLayout", "RewardTerm", "UnstableEpisodeError", "normalize_action",
+    "CONTROL_DT", "RENDER_OPTIONS", "SATURATION", "SIGMOID_CENTER", "SIGMOID_STEEPNESS", "MuscleEnv",
+    "ObservationBlock", "ObservationBuffer", "ObservationLayout", "RewardTerm", "UnstableEpisodeError",
+    "config_sha256", "default_task_config", "normalize_action", "task_config",
 ]
 
 CONTROL_DT = 0.01
@@ -54,6 +63,13 @@ _INSTABILITY_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQPOS,
     mujoco.mjtWarning.mjWARN_BADQVEL,
 )
+
+
+RENDER_OPTIONS = frozenset({"render_mode", "width", "height", "camera_name"})
+"""Constructor keywords that change how an env is drawn, not the task: never part of its configuration."""
+
+EPISODE_LENGTH = "max_episode_steps"
+"""The key of the episode length (Gymnasium's ``TimeLimit``) in :func:`task_config`."""
 
 
 class UnstableEpisodeError(RuntimeError):
@@ -156,6 +172,45 @@ class MuscleEnv(gymnasium.Env):
             if name != "self" and parameter.kind not in (parameter.VAR_POSITIONAL, parameter.VAR_KEYWORD)
         }
         return {**own, **cls.weight_keywords()}
+
+    # ------------------------------------------------------------------ configuration record
+    def __new__(cls, *args: Any, **kwargs: Any):
+        # The arguments of the constructor call, kept before any __init__ runs (a subclass's
+        # included), so that env_config() records what was passed whatever a task does with it.
+        env = super().__new__(cls)
+        env._constructor_arguments = (args, dict(kwargs))
+        return env
+
+    @classmethod
+    def resolve_options(cls, options: dict[str, Any]) -> dict[str, Any]:
+        """Hook: the effective value of every option, from the passed-or-default ones.
+
+        A task whose default stands for a value chosen at construction (e.g. ``None`` meaning
+        "the body's own") overrides this to return the chosen value, so that the record shows
+        it and an in-place change of that choice changes the hash. A pure function of
+        ``options``: no model is built.
+        """
+        return options
+
+    @classmethod
+    def config_of(cls, **kwargs: Any) -> dict[str, Any]:
+        """The configuration of ``cls(**kwargs)`` without building it: every option of
+        :meth:`parameters` (the task's keywords and the reward weights, render options aside)
+        with its effective value, the defaults included, as plain JSON values.
+
+        A passed keyword that :meth:`parameters` does not list is recorded all the same (the
+        tests require every task's :meth:`parameters` to list all it accepts)."""
+        options = {name: value for name, value in cls.parameters().items() if name not in RENDER_OPTIONS}
+        options.update((name, value) for name, value in kwargs.items() if name not in RENDER_OPTIONS)
+        resolved = cls.resolve_options(options)
+        return {str(name): _jsonable(value, f"{cls.__name__}: option {name}") for name, value in resolved.items()}
+
+    def env_config(self) -> dict[str, Any]:
+        """This env's configuration: every constructor option with the value it was built with
+        (its default where none was passed), render options aside; JSON-able. The episode length
+        is a wrapper's (Gymnasium's ``TimeLimit``): :func:`task_config` adds it."""
+        args, kwargs = getattr(self, "_constructor_arguments", ((), {}))
+        return type(self).config_of(**_passed_keywords(type(self), args, kwargs))
 
     # ------------------------------------------------------------------ task hooks
     def _observation_blocks(self) -> list[ObservationBlock]:
@@ -399,3 +454,92 @@ class MuscleEnv(gymnasium.Env):
     def reward_table(self) -> list[tuple[str, float, str]]:
         """Rows (term, signed weight, description) for documentation."""
         return self._reward.table()
+
+
+# ---------------------------------------------------------------------- configuration record
+def _passed_keywords(cls: type, args: tuple, kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """The keyword form of a constructor call of ``cls``: positional arguments by name, the
+    ``**options`` of its signature merged in."""
+    signature = inspect.signature(cls.__init__)
+    bound = signature.bind_partial(None, *args, **kwargs)  # None stands for self
+    first = next(iter(signature.parameters))
+    passed: dict[str, Any] = {}
+    for name, value in bound.arguments.items():
+        kind = signature.parameters[name].kind
+        if name == first or kind is inspect.Parameter.VAR_POSITIONAL:
+            continue
+        if kind is inspect.Parameter.VAR_KEYWORD:
+            passed.update(value)
+        else:
+            passed[name] = value
+    return passed
+
+
+def _jsonable(value: Any, where: str) -> Any:
+    """``value`` as plain JSON: tuples and arrays as lists, numpy scalars as numbers, paths as text."""
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, (np.bool_,)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        if not math.isfinite(value):
+            raise ValueError(f"{where} is {value}, not a finite number")
+        return float(value)
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [_jsonable(v, where) for v in (value.tolist() if isinstance(value, np.ndarray) else value)]
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v, f"{where}.{k}") for k, v in value.items()}
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    raise TypeError(f"{where} is a {type(value).__name__} ({value!r:.60}), which a configuration record "
+                    "cannot hold (plain numbers, text, booleans, None and lists or mappings of them)")
+
+
+def _time_limit(env: Any) -> int | None:
+    """The episode length of the ``TimeLimit`` among ``env``'s wrappers; None without one."""
+    while isinstance(env, gymnasium.Wrapper):
+        if isinstance(env, gymnasium.wrappers.TimeLimit):
+            return int(env._max_episode_steps)
+        env = env.env
+    return None
+
+
+def task_config(env: Any) -> dict[str, Any]:
+    """What a result records of the env it ran on: :meth:`MuscleEnv.env_config` of the
+    unwrapped env and the episode length (``max_episode_steps``) of its ``TimeLimit`` (None
+    without one), as ``gymnasium.make`` builds it."""
+    config = env.unwrapped.env_config()
+    config[EPISODE_LENGTH] = _time_limit(env)
+    return config
+
+
+def default_task_config(env_id: str) -> dict[str, Any]:
+    """:func:`task_config` of ``gymnasium.make(env_id)``, computed without building the env:
+    its class's options with the registry's keyword arguments and episode length."""
+    from musclebench import registry
+
+    entry = registry.get(env_id)
+    module, _, name = entry.entry_point.partition(":")
+    cls = getattr(importlib.import_module(module), name)
+    return {**cls.config_of(**entry.kwargs), EPISODE_LENGTH: entry.max_episode_steps}
+
+
+def _canonical(value: Any) -> Any:
+    # Numbers as floats (a weight of 0 and of 0.0 is one configuration, as YAML may write either).
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return value
+    if isinstance(value, (int, float)):
+        return float(value)
+    if isinstance(value, list):
+        return [_canonical(v) for v in value]
+    if isinstance(value, Mapping):
+        return {str(k): _canonical(v) for k, v in value.items()}
+    raise TypeError(f"a configuration holds a {type(value).__name__} ({value!r:.60}), not a JSON value")
+
+
+def config_sha256(config: Mapping[str, Any]) -> str:
+    """sha256 (hex) of a configuration's canonical JSON: keys sorted, numbers as floats, no spaces."""
+    text = json.dumps(_canonical(dict(config)), sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
