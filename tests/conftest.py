@@ -29,9 +29,14 @@ def pytest_configure(config):
 
 @pytest.fixture(scope="session")
 def shared_assets() -> Path:
-    path = Path(os.environ["MUSCLEBENCH_ASSETS"])
+    """The local asset mirror; a clone without one (offline, no ``../shared/assets``) skips, naming how to get it."""
+    configured = os.environ.get("MUSCLEBENCH_ASSETS")
+    if not configured:
+        pytest.skip("no local asset mirror: MUSCLEBENCH_ASSETS is not set and ../shared/assets does not exist "
+                    "(set MUSCLEBENCH_ASSETS=<folder with ms_human_700/, ostrich/, motion/>; see the README)")
+    path = Path(configured)
     if not path.is_dir():
-        pytest.skip(f"the local asset mirror {path} is missing")
+        pytest.skip(f"the local asset mirror {path} (MUSCLEBENCH_ASSETS) is missing")
     return path
 
 
