@@ -44,7 +44,8 @@ def folder_lock(folder: Path, what: str) -> Iterator[None]:
     holder's pid and host, which the refusal names.
 
     Raises:
-        HarnessError: another process holds the lock.
+        HarnessError: another process holds the lock, or ``folder/.lock`` is a symbolic link or
+            not a file (never followed, never written: ``musclebench.fileio.exclusive_lock``).
     """
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / LOCK_FILE
@@ -55,6 +56,8 @@ def folder_lock(folder: Path, what: str) -> Iterator[None]:
         holder = f" (pid {busy.pid})" if busy.pid is not None else ""
         raise HarnessError(f"{what} is in use by another process{holder}, holding {path}; wait for it to "
                            "finish, or choose another --out") from None
+    except fileio.LockRefused as refused:  # a planted link at the lock path: its target stays untouched
+        raise HarnessError(f"{what} cannot be locked: {refused}") from None
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
@@ -196,8 +199,11 @@ def run_seed(spec: RunSpec, env_id: str, seed: int, source: Any, *, bar_position
 
 
 def _has_checkpoint(checkpoint_dir: Path) -> bool:
-    # Any file: an agent of the harness contract may lay out its checkpoint its own way.
-    return checkpoint_dir.is_dir() and any(checkpoint_dir.iterdir())
+    # Any file: an agent of the harness contract may lay out its checkpoint its own way. Hidden
+    # entries are temporaries of an interrupted save (the agents' ``.tmp-*`` folders, the atomic
+    # writers' ``.<name>.<random>.tmp``), never a checkpoint: a first save killed midway leaves
+    # a seed that --resume starts afresh.
+    return checkpoint_dir.is_dir() and any(not p.name.startswith(".") for p in checkpoint_dir.iterdir())
 
 
 def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_position: int) -> dict[str, Any]:
@@ -252,11 +258,15 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
     import gymnasium
 
     from harness.metrics import mean_over_episodes
+    from musclebench.envs.base import task_config
 
     # One evaluation env per seed and session, apart from the training envs (the MyoLegs model
     # takes seconds to compile; a fresh env per evaluation point would double a small run).
     eval_env = gymnasium.make(env_id)
     progress["env_model_sha256"] = model_sha256(eval_env)
+    # What the entry records of the env (every constructor option and the episode length) and
+    # hashes beside the model's checksum (docs/harness.md, "The env configuration").
+    progress["env_config"] = task_config(eval_env)
     eval_log = _EvalLog(log_dir)
     bar = _make_bar(spec, env_id, seed, bar_position, agent.num_timesteps)
 

@@ -10,7 +10,12 @@ never a partial one, and a failure at any step removes the temporary file.
 :func:`exclusive_lock` is the one inter-process lock: the kernel's ``flock`` on a lock file that
 is never deleted (deleting it after release would let a waiter lock the old, unlinked inode
 while a newcomer locks a fresh one). The kernel releases it when the holder's process ends,
-however it ends, so a killed process never leaves a stale lock.
+however it ends, so a killed process never leaves a stale lock. A lock path may sit in a folder
+that came from elsewhere (a clone's ``leaderboards/``, a copied run folder), so the lock file is
+opened without following a symbolic link (:class:`LockRefused`: one line) and the holder line is
+written only into a lock file: one this call created, or a single-link regular file holding
+nothing but an earlier holder line. Any other file at the path is locked but never truncated
+or written.
 
 Standard library only (``filelock`` is imported on platforms without ``fcntl``).
 """
@@ -18,11 +23,14 @@ Standard library only (``filelock`` is imported on platforms without ``fcntl``).
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
+import re
 import secrets
 import shutil
 import socket
+import stat
 import time
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
@@ -30,6 +38,7 @@ from typing import IO, Any
 
 __all__ = [
     "LockBusy",
+    "LockRefused",
     "atomic_output",
     "exclusive_lock",
     "replace_dir_atomic",
@@ -202,10 +211,72 @@ class LockBusy(RuntimeError):
         super().__init__(f"lock file {self.path} is held by {who}{after}")
 
 
+class LockRefused(OSError):
+    """The lock path is not a lock file this process may use: a symbolic link (never followed,
+    so a planted link cannot point the lock at another file) or not a regular file. One line
+    naming the path and the fix."""
+
+
+_HOLDER = re.compile(rb"[0-9]{1,10} [^\s]{1,200}\n?")  # what a holder writes: "<pid> <host>\n"
+_HOLDER_BYTES = 256
+
+
 def _read_holder(fd: int) -> str | None:
     with contextlib.suppress(OSError, UnicodeDecodeError):
-        return os.pread(fd, 256, 0).decode("utf-8").strip() or None
+        raw = os.pread(fd, _HOLDER_BYTES + 1, 0)
+        if _HOLDER.fullmatch(raw):  # anything else is not a holder line: not shown as one
+            return raw.decode("utf-8").strip()
     return None
+
+
+def _open_lock_file(path: Path) -> tuple[int, bool]:
+    """``(fd, created)``: the lock file opened read-write, never through a symbolic link.
+
+    ``created``: this call made the file (``O_CREAT | O_EXCL``). An existing path is opened with
+    ``O_NOFOLLOW`` and must be a regular file; a link or anything else is :class:`LockRefused`.
+    """
+    nofollow = getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
+    for _ in range(10):  # a lock file deleted between the two opens: create it again
+        try:
+            return os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL | nofollow, 0o644), True
+        except FileExistsError:
+            pass
+        try:
+            fd = os.open(path, os.O_RDWR | os.O_NONBLOCK | nofollow)
+        except FileNotFoundError:
+            continue
+        except OSError as exc:
+            if exc.errno == errno.EISDIR:
+                raise LockRefused(f"lock file {path} is a folder, not a lock file; remove it and retry") from None
+            if exc.errno == errno.ELOOP or path.is_symlink():
+                target = os.readlink(path) if path.is_symlink() else "?"
+                raise LockRefused(f"lock file {path} is a symbolic link (to {target}); a lock never "
+                                  f"follows a link, so nothing was written through it: delete the link "
+                                  f"(rm '{path}') and retry") from None
+            raise
+        mode = os.fstat(fd).st_mode
+        if not stat.S_ISREG(mode):
+            os.close(fd)
+            raise LockRefused(f"lock file {path} is not a regular file; delete it (it holds no "
+                              "data of musclebench's) and retry")
+        return fd, False
+    raise LockRefused(f"lock file {path} keeps disappearing while it is opened; retry")  # pragma: no cover
+
+
+def _is_lock_file(fd: int, created: bool) -> bool:
+    """Whether the holder line may be written into ``fd``: a file this call created, or a
+    single-link regular file that holds nothing but a holder line (or nothing at all). A
+    hardlink to, or a copy of, any other file is never truncated."""
+    if created:
+        return True
+    info = os.fstat(fd)
+    if info.st_nlink != 1 or info.st_size > _HOLDER_BYTES:
+        return False
+    try:
+        raw = os.pread(fd, _HOLDER_BYTES + 1, 0)
+    except OSError:
+        return False
+    return raw == b"" or _HOLDER.fullmatch(raw) is not None
 
 
 @contextlib.contextmanager
@@ -217,7 +288,9 @@ def exclusive_lock(path: PathLike, *, blocking: bool = True, timeout: float | No
     holder releases it or dies); with ``timeout`` seconds it waits at most that long.
     ``blocking=False`` tries once. Either way a lock not obtained raises :class:`LockBusy`,
     whose message names the lock file and the holder's pid. The holder writes
-    ``"<pid> <host>"`` into the file while it holds it.
+    ``"<pid> <host>"`` into the file while it holds it, when the file is a lock file (see the
+    module docstring); a symbolic link at ``path`` raises :class:`LockRefused` and is not
+    followed.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -227,7 +300,7 @@ def exclusive_lock(path: PathLike, *, blocking: bool = True, timeout: float | No
         with _filelock(path, blocking, timeout):
             yield path
         return
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    fd, created = _open_lock_file(path)
     try:
         if blocking and timeout is None:
             fcntl.flock(fd, fcntl.LOCK_EX)
@@ -242,9 +315,10 @@ def exclusive_lock(path: PathLike, *, blocking: bool = True, timeout: float | No
                         raise LockBusy(path, _read_holder(fd), waited_s=timeout if blocking else None) from None
                     time.sleep(_POLL_S)
         try:
-            with contextlib.suppress(OSError):
-                os.ftruncate(fd, 0)
-                os.pwrite(fd, f"{os.getpid()} {socket.gethostname()}\n".encode(), 0)
+            if _is_lock_file(fd, created):  # checked under the lock: no other holder writes now
+                with contextlib.suppress(OSError):
+                    os.ftruncate(fd, 0)
+                    os.pwrite(fd, f"{os.getpid()} {socket.gethostname()}\n".encode(), 0)
             yield path
         finally:
             fcntl.flock(fd, fcntl.LOCK_UN)

@@ -21,7 +21,7 @@ from musclebench.assets.constants import (
 from musclebench.assets.digests import _file_digests, _local_path, _pinned_files, sha256_file
 from musclebench.assets.errors import AssetChecksumError, AssetNotFoundError
 from musclebench.assets.verify import _verify_cached
-from musclebench.fileio import LockBusy, exclusive_lock, replace_dir_atomic, write_json_atomic
+from musclebench.fileio import LockBusy, LockRefused, exclusive_lock, replace_dir_atomic, write_json_atomic
 
 
 def cache_dir() -> Path:
@@ -51,6 +51,9 @@ def _from_download(name: str, pinned: Mapping[str, Any], sources: list[tuple[str
     except LockBusy as exc:
         sources.append((f"cache {target}", f"still locked by another process ({lock_path})"))
         raise AssetNotFoundError(name, sources) from exc
+    except LockRefused as exc:  # a planted link at the lock path: refused, its target untouched
+        sources.append((f"cache {target}", f"not used: {exc}"))
+        raise AssetNotFoundError(name, sources) from None
     except OSError as exc:
         outcome = f"cannot write: {exc}; set {ENV_CACHE} to a writable folder"
         sources.append((f"cache {cache}", outcome))
