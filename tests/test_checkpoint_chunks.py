@@ -349,16 +349,20 @@ def test_checkpoints_write_only_the_dirty_chunks_and_load_after_prune(tmp_path, 
         restored.close()
 
 
-def test_a_fallback_resume_does_not_link_into_the_checkpoint_it_did_not_load(tmp_path, small_chunks):
+def test_a_fallback_resume_does_not_link_into_the_checkpoint_it_did_not_load(tmp_path, small_chunks, capsys):
     root = tmp_path / "ckpt"
-    first, _ = two_checkpoints(root)
+    first, second = two_checkpoints(root)
     restored = SACAgent.load_checkpoint(first)  # latest.json still names step 200
     try:
         restored.learn(100)
         again = restored.save_checkpoint(root)
     finally:
         restored.close()
-    assert again.name == "step_000000000200"  # already there: nothing rewritten
+    # The step 200 this agent did not load is moved aside and written anew, linking nothing of it.
+    assert again == second and (root / "refused-step_000000000200").is_dir()
+    assert "moved aside to refused-step_000000000200" in capsys.readouterr().err
+    refused = replay_files(root / "refused-step_000000000200")
+    assert not any(shares_inode(refused[name], path) for name, path in replay_files(again).items() if name in refused)
     verify_checkpoint(again)
 
 

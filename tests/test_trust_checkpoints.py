@@ -302,3 +302,171 @@ def test_a_policy_only_load_still_checks_the_state_it_reads(two_checkpoints, tmp
     finally:
         agent.close()
     assert "state.pt is corrupt" in capsys.readouterr().err
+
+
+# ------------------------------------------------------- refused checkpoints, interrupted saves
+
+
+def _resign(step: Path, state: dict) -> None:
+    """Write ``state`` as ``step/state.pt`` and its manifest entry to match: the files verify."""
+    import hashlib
+
+    th.save(state, step / "state.pt")
+    data = (step / "state.pt").read_bytes()
+    manifest = json.loads((step / "manifest.json").read_text())
+    manifest["files"]["state.pt"] = {"size": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+    (step / "manifest.json").write_text(json.dumps(manifest))
+    verify_checkpoint(step)
+
+
+def _first_array(value):
+    """The first stored numpy array (``{__ndarray__, dtype, shape}``) inside a raw state."""
+    if isinstance(value, dict):
+        if "__ndarray__" in value:
+            return value
+        values = value.values()
+    elif isinstance(value, (list, tuple)):
+        values = value
+    else:
+        return None
+    for item in values:
+        found = _first_array(item)
+        if found is not None:
+            return found
+    return None
+
+
+def test_a_refused_checkpoint_is_moved_aside_and_written_anew_when_the_run_reaches_its_step(
+        two_checkpoints, tmp_path, capsys):
+    root = copy_root(two_checkpoints[0], tmp_path / "checkpoints")
+    flip_bytes(root / "step_000000000200" / "state.pt")
+    agent = load_checkpoint(root)  # falls back to step 100
+    try:
+        assert agent.num_timesteps == 100
+        agent.learn(100)
+        again = agent.save_checkpoint(root)
+    finally:
+        agent.close()
+    err = capsys.readouterr().err
+    assert "moved aside to refused-step_000000000200" in err
+    assert again.name == "step_000000000200" and (root / "refused-step_000000000200" / "state.pt").is_file()
+    verify_checkpoint(again)
+    # the next resume takes the new step 200 at once: the damage is not met again
+    resumed = load_checkpoint(root)
+    try:
+        assert resumed.num_timesteps == 200
+    finally:
+        resumed.close()
+    assert "not usable" not in capsys.readouterr().err
+
+
+def test_a_resumed_run_keeps_the_checkpoint_it_loaded_when_it_saves_that_step_again(two_checkpoints, tmp_path, capsys):
+    root = copy_root(two_checkpoints[0], tmp_path / "checkpoints")
+    agent = load_checkpoint(root)
+    try:
+        before = (root / "step_000000000200" / "state.pt").stat().st_ino
+        assert agent.save_checkpoint(root).name == "step_000000000200"  # the harness does this
+    finally:
+        agent.close()
+    assert (root / "step_000000000200" / "state.pt").stat().st_ino == before
+    assert not list(root.glob("refused-*")) and "moved aside" not in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("damage", ["shape", "dtype", "dtype missing", "extra missing", "models missing"])
+def test_every_decode_error_of_a_re_signed_state_falls_back_in_one_line(two_checkpoints, tmp_path, capsys, damage):
+    root = copy_root(two_checkpoints[0], tmp_path / "checkpoints")
+    latest = root / "step_000000000200"
+    state = th.load(latest / "state.pt", weights_only=True)
+    array = _first_array(state)
+    if damage == "shape":
+        array["shape"] = [999_999_999]
+    elif damage == "dtype":
+        array["dtype"] = "zz9"
+    elif damage == "dtype missing":
+        del array["dtype"]
+    elif damage == "extra missing":
+        del state["extra"]
+    else:
+        state["models"] = {}
+    _resign(latest, state)
+    agent = load_checkpoint(root)
+    try:
+        assert agent.num_timesteps == 100
+    finally:
+        agent.close()
+    warnings = [line for line in capsys.readouterr().err.splitlines() if str(latest) in line]
+    assert len(warnings) == 1 and "is not usable" in warnings[0]
+
+
+def _failing_write(error: int):
+    def write(tmp: Path, linker) -> None:
+        (tmp / "state.pt").write_bytes(b"partial")
+        raise OSError(error, os.strerror(error))
+    return write
+
+
+@pytest.mark.parametrize("error, says", [(28, "the disk is full"), (30, "read-only file system")])
+def test_a_full_disk_or_read_only_folder_is_one_line_and_the_previous_checkpoint_stays(
+        two_checkpoints, tmp_path, error, says):
+    from agents.common.checkpoint import write_step_directory
+
+    root = copy_root(two_checkpoints[0], tmp_path / "checkpoints")
+    pointer = (root / "latest.json").read_text()
+    with pytest.raises(CheckpointError) as info:
+        write_step_directory(root, 300, _failing_write(error), {}, keep=2)
+    message = str(info.value)
+    assert "\n" not in message and says in message and str(root) in message and "--resume" in message
+    if error == 28:
+        assert "MiB free" in message
+    assert (root / "latest.json").read_text() == pointer and not list(root.glob(".tmp-*"))
+    assert not (root / "step_000000000300").exists()
+
+
+def test_a_full_disk_while_torch_writes_the_state_names_the_disk(two_checkpoints, tmp_path, monkeypatch):
+    """torch.save into a full disk used to end in "unexpected pos" without a word of the disk."""
+    import builtins
+
+    from agents.common import checkpoint as checkpoint_module
+
+    class _Full:
+        def __init__(self, *args, **kwargs):
+            self.file = builtins.open(*args, **kwargs)
+
+        def write(self, data):
+            raise OSError(28, "No space left on device")
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.file.close()
+
+    root = copy_root(two_checkpoints[0], tmp_path / "checkpoints")
+    agent = load_checkpoint(root)
+    try:
+        agent.learn(20)
+        monkeypatch.setattr(checkpoint_module, "open", _Full, raising=False)
+        with pytest.raises(CheckpointError, match="the disk is full"):
+            agent.save_checkpoint(root)
+    finally:
+        agent.close()
+    assert not list(root.glob(".tmp-*")) and json.loads((root / "latest.json").read_text())["num_timesteps"] == 200
+
+
+def test_a_seed_whose_first_save_was_interrupted_resumes_as_a_fresh_seed(tmp_path):
+    """Killed during its first checkpoint: only a ``.tmp-*`` folder, no progress.json yet."""
+    from test_harness import ENV, SMALL
+
+    from harness import cli as evaluate
+
+    out = tmp_path / "out"
+    checkpoint = Layout(out).seed_dir("sac", ENV, 0) / "checkpoint"
+    leftover = checkpoint / ".tmp-step_000000000000-4242"
+    leftover.mkdir(parents=True)
+    (leftover / "state.pt").write_bytes(b"PK\x03\x04 half a file")
+    argv = ["sac", "--out", str(out), "--steps", "40", "--eval-every", "40", "--seeds", "1", "--n-envs", "2",
+            "--eval-episodes", "1", "--no-progress", "--resume", *SMALL]
+    assert evaluate.main(argv) == 0
+    progress = json.loads((checkpoint.parent / PROGRESS_FILE).read_text())
+    assert [p["step"] for p in progress["curve"]] == [0, 40] and "resumed_at" not in progress
+    assert not leftover.exists()

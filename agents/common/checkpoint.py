@@ -24,7 +24,11 @@ A checkpoint is written into a hidden temporary directory, every file flushed an
 renamed into place (``os.replace``: atomic on POSIX); ``latest.json`` is replaced the same way
 last. A process killed mid-write leaves a ``.tmp-*`` directory that the next save removes and
 ``latest.json`` still names the previous complete checkpoint. Older checkpoints beyond
-``checkpoint_keep`` are deleted after the pointer moved.
+``checkpoint_keep`` are deleted after the pointer moved. A step directory already there when a
+save reaches its step is kept only if it is the one the agent was loaded from or saved itself;
+any other (one a fallback refused, or of an abandoned history) is moved aside as
+``refused-step_*`` and written anew. A full disk or a folder that cannot be written is one
+:class:`CheckpointError` line naming the folder, and the previous checkpoint stays intact.
 
 Loading trusts nothing of what it reads (see docs/trust.md): every file is checked against the
 manifest's size and SHA-256 before it is opened, ``state.pt`` is read with
@@ -39,6 +43,8 @@ state in worker processes is not part of a checkpoint.
 """
 from __future__ import annotations
 
+import errno
+import io
 import json
 import os
 import pickle
@@ -255,8 +261,10 @@ def save_checkpoint(agent, directory: Path) -> Path:
             "rng": rng_states(models[0][1]),
             "extra": agent._extra_state(),
         }
+        buffer = io.BytesIO()  # serialized first: a full disk is then an OSError naming ENOSPC
+        th.save(_encode(state), buffer)
         with open(tmp / "state.pt", "wb") as handle:
-            th.save(_encode(state), handle)
+            handle.write(buffer.getbuffer())
         for name, model, _ in models:
             model.replay_buffer.save(tmp / f"replay_{name}", previous=linker.replay_dir(f"replay_{name}"),
                                      link=linker)
@@ -267,45 +275,112 @@ def save_checkpoint(agent, directory: Path) -> Path:
         "models": [name for name, _, _ in models],
         "log_dir": None if agent.log_dir is None else str(agent.log_dir),
     }
-    return write_step_directory(Path(directory), agent.num_timesteps, write, fields,
-                                keep=max(int(agent.config.checkpoint_keep), 1))
+    own = getattr(agent, "_checkpoints_of_its_own", None)
+    if own is None:
+        own = agent._checkpoints_of_its_own = set()
+    final = write_step_directory(Path(directory), agent.num_timesteps, write, fields,
+                                 keep=max(int(agent.config.checkpoint_keep), 1), own=own)
+    own.add(final.resolve())
+    return final
 
 
-def write_step_directory(directory: Path, step: int, write, fields: dict[str, Any], keep: int) -> Path:
+def write_step_directory(directory: Path, step: int, write, fields: dict[str, Any], keep: int,
+                         own: set[Path] | frozenset[Path] = frozenset()) -> Path:
     """The steps of every checkpoint: ``write(tmp, linker)`` fills a temporary directory (replay
     buffers pass ``linker`` to :meth:`CompactReplayBuffer.save`), which is fsynced, given its
     manifest (``fields`` and the table of files; linked chunks carry their previous entries),
     renamed to ``step_<step>``; ``latest.json`` moves to it and all but the newest ``keep``
-    step directories are deleted. A step directory that already exists complete is kept as it
-    is. Used by :func:`save_checkpoint` and benchmarks/bench_checkpoint.py.
+    step directories up to ``step`` are deleted (later ones, of an abandoned history, wait until
+    the run reaches them). A step directory already there is kept as it is when it is one of
+    ``own`` (resolved paths: the checkpoint the agent was loaded from, those it saved); any
+    other is moved aside (:func:`_move_aside`) and written anew. Used by :func:`save_checkpoint`
+    and benchmarks/bench_checkpoint.py.
+
+    Raises:
+        CheckpointError: the folder cannot be written (read-only, full disk, no permission), in
+            one line naming it; the temporary directory is removed and ``latest.json`` still
+            names the previous checkpoint.
     """
-    directory.mkdir(parents=True, exist_ok=True)
-    for stale in directory.glob(".tmp-*"):
-        shutil.rmtree(stale, ignore_errors=True) if stale.is_dir() else stale.unlink(missing_ok=True)
     final = directory / f"step_{step:012d}"
-    if final.is_dir() and (final / "manifest.json").is_file():
-        fileio.write_json_atomic(directory / "latest.json", {"step_dir": final.name, "num_timesteps": step},
-                                indent=1, sort_keys=True)
-        return final
     tmp = directory / f".tmp-{final.name}-{os.getpid()}"
-    tmp.mkdir()
-    linker = _ChunkLinker(directory, tmp)
-    write(tmp, linker)
-    _fsync_tree(tmp)
-    manifest = {
-        "format": FORMAT_VERSION, **fields, "num_timesteps": step,
-        "files": _file_table(tmp, linker.linked),  # written last: a checkpoint without it is incomplete
-    }
-    with open(tmp / MANIFEST, "w") as handle:
-        json.dump(manifest, handle, indent=1, sort_keys=True, default=str)
-    _fsync_tree(tmp)
-    os.replace(tmp, final)
-    fileio.write_json_atomic(directory / "latest.json", {"step_dir": final.name, "num_timesteps": step},
-                                indent=1, sort_keys=True)
-    for old in sorted(directory.glob("step_*"))[:-keep]:
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        if not os.access(directory, os.W_OK):
+            raise OSError(errno.EACCES, "the folder is not writable")
+        for stale in directory.glob(".tmp-*"):
+            shutil.rmtree(stale, ignore_errors=True) if stale.is_dir() else stale.unlink(missing_ok=True)
+        if final.exists() or final.is_symlink():
+            if final.resolve() in own and (final / MANIFEST).is_file():
+                _point_latest(directory, final, step)
+                return final
+            _move_aside(final)
+        tmp.mkdir()
+        linker = _ChunkLinker(directory, tmp)
+        write(tmp, linker)
+        _fsync_tree(tmp)
+        manifest = {
+            "format": FORMAT_VERSION, **fields, "num_timesteps": step,
+            "files": _file_table(tmp, linker.linked),  # written last: a checkpoint without it is incomplete
+        }
+        with open(tmp / MANIFEST, "w") as handle:
+            json.dump(manifest, handle, indent=1, sort_keys=True, default=str)
+        _fsync_tree(tmp)
+        os.replace(tmp, final)
+        _point_latest(directory, final, step)
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        if exc.errno in _CANNOT_WRITE:
+            raise CheckpointError(_cannot_write(directory, step, exc)) from None
+        raise
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    reached = [p for p in sorted(directory.glob("step_*")) if _step_of(p) is not None and _step_of(p) <= step]
+    for old in reached[:-keep]:
         if old.name != final.name:
             shutil.rmtree(old, ignore_errors=True)
     return final
+
+
+_CANNOT_WRITE = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EFBIG}
+
+
+def _cannot_write(directory: Path, step: int, exc: OSError) -> str:
+    """One line: which folder, why (a full disk with what is free), what to do."""
+    try:
+        free = f"{shutil.disk_usage(directory if directory.exists() else directory.parent).free / 2**20:,.0f} MiB free"
+    except OSError:
+        free = "free space unknown"
+    why = {errno.ENOSPC: f"the disk is full ({free})", errno.EDQUOT: f"the disk quota is used up ({free})",
+           errno.EFBIG: "a file would exceed the file-size limit",
+           errno.EROFS: "the folder is on a read-only file system"}.get(exc.errno, "the folder is not writable")
+    return (f"cannot write the checkpoint of step {step} in {directory}: {why} ({exc.strerror or exc}); make room "
+            "or choose a writable --out, then rerun with --resume (the previous checkpoint, if any, is intact)")
+
+
+def _point_latest(directory: Path, final: Path, step: int) -> None:
+    fileio.write_json_atomic(directory / "latest.json", {"step_dir": final.name, "num_timesteps": step},
+                             indent=1, sort_keys=True)
+
+
+def _step_of(path: Path) -> int | None:
+    digits = path.name[len("step_"):]
+    return int(digits) if path.name.startswith("step_") and digits.isdigit() else None
+
+
+def _move_aside(final: Path) -> Path:
+    """Rename a step directory this agent neither loaded nor saved to ``refused-<name>`` (``.2``,
+    ``.3``, ... when taken), with one line on stderr; nothing in it is deleted or read."""
+    aside = final.with_name(f"refused-{final.name}")
+    n = 1
+    while aside.exists() or aside.is_symlink():
+        n += 1
+        aside = final.with_name(f"refused-{final.name}.{n}")
+    os.replace(final, aside)
+    print(f"warning: checkpoint {final} is not one this run loaded or saved (a fallback refused it, or it is "
+          f"of an abandoned history): moved aside to {aside.name} and written anew; delete it once inspected",
+          file=sys.stderr)
+    return aside
 
 
 def prune_checkpoints(directory: Path, keep: int = 1) -> list[Path]:
@@ -436,11 +511,21 @@ def _read_state(step_dir: Path) -> dict[str, Any]:
         detail = lines[0].replace("WeightsUnpickler error: ", "").split(". Please use")[0] if lines else type(exc).__name__
         raise CheckpointError(f"{path} holds objects other than tensors and plain data; refused without running "
                               f"anything ({detail[:200]})") from None
-    except (RuntimeError, EOFError, OSError, ValueError) as exc:
-        raise CheckpointError(f"{path} cannot be read: {type(exc).__name__}: {str(exc)[:200]}") from None
+    except Exception as exc:  # noqa: BLE001 - whatever a crafted file makes the reader raise is a refusal
+        raise CheckpointError(f"{path} cannot be read: {type(exc).__name__}: {_one_line(exc)}") from None
     if not isinstance(state, dict) or state.get("format") not in READABLE_FORMATS:
         raise CheckpointError(f"{path} is not a checkpoint state of format {' or '.join(map(str, READABLE_FORMATS))}")
-    return _decode(state)
+    try:
+        return _decode(state)
+    except CheckpointError as exc:
+        raise CheckpointError(f"{path}: {exc}") from None
+    except Exception as exc:  # noqa: BLE001 - an array whose dtype or shape does not fit its bytes
+        raise CheckpointError(f"{path} holds an array that cannot be decoded: {type(exc).__name__}: "
+                              f"{_one_line(exc)}") from None
+
+
+def _one_line(exc: BaseException, limit: int = 200) -> str:
+    return " ".join(str(exc).split())[:limit]
 
 
 def load_checkpoint(directory: Path, agent_class: type, *, policy_only: bool = False, **agent_kwargs):
@@ -515,9 +600,13 @@ def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any], 
         raise CheckpointError(f"{step_dir / 'state.pt'} has format {state['format']}, its manifest says "
                               f"{manifest['format']}")
     layout = "whole" if manifest["format"] == 2 else "chunks"
-    if policy_only:
-        manifest = {**manifest, "config": policy_config(manifest["config"])}
-    agent = agent_class._for_restore(manifest, state["extra"], **agent_kwargs)
+    try:
+        if policy_only:
+            manifest = {**manifest, "config": policy_config(manifest["config"])}
+        agent = agent_class._for_restore(manifest, state["extra"], **agent_kwargs)
+    except _DOES_NOT_FIT as exc:
+        raise CheckpointError(f"{step_dir} does not fit the {manifest.get('agent')} agent it names: "
+                              f"{type(exc).__name__}: {_one_line(exc)}") from None
     try:
         for name, model, vecnorm in agent._models():
             _restore_model_state(model, vecnorm, state["models"][name])
@@ -533,12 +622,17 @@ def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any], 
     except ReplayFormatError as exc:
         agent.close()
         raise CheckpointError(str(exc)) from None
-    except (KeyError, ValueError, RuntimeError, TypeError) as exc:
+    except _DOES_NOT_FIT as exc:
         agent.close()
         raise CheckpointError(f"{step_dir} does not fit the {manifest['agent']} agent it names: "
-                              f"{type(exc).__name__}: {str(exc)[:200]}") from None
+                              f"{type(exc).__name__}: {_one_line(exc)}") from None
     agent._last_checkpoint_step = agent.num_timesteps
+    agent._checkpoints_of_its_own = {step_dir.resolve()}  # a later save at this step keeps it
     return agent
+
+
+# What restoring a verified but re-signed state of the wrong shapes or types raises.
+_DOES_NOT_FIT = (KeyError, ValueError, RuntimeError, TypeError, AttributeError, IndexError, OverflowError)
 
 
 class PeriodicCheckpoint(BaseCallback):
