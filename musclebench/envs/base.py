@@ -31,6 +31,7 @@ termination and its reset distribution. Its constructor takes its own parameters
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib
 import inspect
@@ -47,6 +48,7 @@ import numpy as np
 # Re-exported: these names have always been importable from the base.
 from musclebench.envs.actions import SATURATION, SIGMOID_CENTER, SIGMOID_STEEPNESS, action_problem, normalize_action
 from musclebench.envs.observation import ObservationBlock, ObservationBuffer, ObservationLayout
+from musclebench.envs.rendering import human_render_error, human_render_problem
 from musclebench.envs.rewards import ACTION_REGULARIZATION, DONE, RewardSum, RewardTerm, weights_from_keywords
 
 __all__ = [
@@ -108,6 +110,14 @@ class MuscleEnv(gymnasium.Env):
                 f"{type(self).__name__}: render_mode must be one of {self.metadata['render_modes']} "
                 f"or None, got {render_mode!r}"
             )
+        # Only the modes that can work in this process: where no window can open, "human" is
+        # refused here with a Python error (GLFW would abort the interpreter at the first frame),
+        # and Gymnasium's check_env checks the modes that remain.
+        human_problem = human_render_problem()
+        if human_problem is not None:
+            if render_mode == "human":
+                raise ValueError(human_render_error(type(self).__name__, human_problem))
+            self.metadata = {**self.metadata, "render_modes": [m for m in self.metadata["render_modes"] if m != "human"]}
         self.model = model
         self.data = mujoco.MjData(model)
         self.frame_skip = int(round(CONTROL_DT / model.opt.timestep))
@@ -174,20 +184,39 @@ class MuscleEnv(gymnasium.Env):
         return {**own, **cls.weight_keywords()}
 
     # ------------------------------------------------------------------ configuration record
-    def __new__(cls, *args: Any, **kwargs: Any):
-        # The arguments of the constructor call, kept before any __init__ runs (a subclass's
-        # included), so that env_config() records what was passed whatever a task does with it.
-        env = super().__new__(cls)
-        env._constructor_arguments = (args, dict(kwargs))
-        return env
+    def __init_subclass__(cls, **kwargs: Any):
+        super().__init_subclass__(**kwargs)
+        init = cls.__dict__.get("__init__")
+        if init is not None and not getattr(init, "_records_options", False):
+            cls.__init__ = _recording_init(init)
+
+    @classmethod
+    def option_defaults(cls) -> dict[str, Any]:
+        """Every option the constructor takes, with its default, render options aside:
+        :meth:`parameters` (the task's keywords and the reward weights), then the keywords of
+        the classes above it that its ``**options`` reach."""
+        defaults = {name: value for name, value in cls.parameters().items() if name not in RENDER_OPTIONS}
+        for klass in cls.__mro__:
+            if klass is MuscleEnv or not issubclass(klass, MuscleEnv):
+                break
+            if "__init__" not in klass.__dict__:
+                continue
+            parameters = inspect.signature(klass.__init__).parameters
+            for name, parameter in list(parameters.items())[1:]:
+                if (parameter.kind not in (parameter.VAR_POSITIONAL, parameter.VAR_KEYWORD)
+                        and parameter.default is not parameter.empty and name not in RENDER_OPTIONS):
+                    defaults.setdefault(name, parameter.default)
+            if not any(p.kind is p.VAR_KEYWORD for p in parameters.values()):
+                break  # nothing passes further up
+        return defaults
 
     @classmethod
     def resolve_options(cls, options: dict[str, Any]) -> dict[str, Any]:
         """Hook: the effective value of every option, from the passed-or-default ones.
 
         A task whose default stands for a value chosen at construction (e.g. ``None`` meaning
-        "the body's own") overrides this to return the chosen value, so that the record shows
-        it and an in-place change of that choice changes the hash. A pure function of
+        "the start's own noise") overrides this to return the chosen value, so that the record
+        shows it and an in-place change of that choice changes the hash. A pure function of
         ``options``: no model is built.
         """
         return options
@@ -195,22 +224,21 @@ class MuscleEnv(gymnasium.Env):
     @classmethod
     def config_of(cls, **kwargs: Any) -> dict[str, Any]:
         """The configuration of ``cls(**kwargs)`` without building it: every option of
-        :meth:`parameters` (the task's keywords and the reward weights, render options aside)
-        with its effective value, the defaults included, as plain JSON values.
-
-        A passed keyword that :meth:`parameters` does not list is recorded all the same (the
-        tests require every task's :meth:`parameters` to list all it accepts)."""
-        options = {name: value for name, value in cls.parameters().items() if name not in RENDER_OPTIONS}
+        :meth:`option_defaults` with its effective value (:meth:`resolve_options`), the defaults
+        included, render options aside, as plain JSON values. A passed keyword that no
+        signature names is recorded all the same."""
+        options = cls.option_defaults()
         options.update((name, value) for name, value in kwargs.items() if name not in RENDER_OPTIONS)
         resolved = cls.resolve_options(options)
         return {str(name): _jsonable(value, f"{cls.__name__}: option {name}") for name, value in resolved.items()}
 
     def env_config(self) -> dict[str, Any]:
         """This env's configuration: every constructor option with the value it was built with
-        (its default where none was passed), render options aside; JSON-able. The episode length
-        is a wrapper's (Gymnasium's ``TimeLimit``): :func:`task_config` adds it."""
-        args, kwargs = getattr(self, "_constructor_arguments", ((), {}))
-        return type(self).config_of(**_passed_keywords(type(self), args, kwargs))
+        (its default where none was passed), render options aside; JSON-able. The values are
+        those each constructor of the task received (a subclass's choice for its parent's option
+        included). The episode length is a wrapper's (Gymnasium's ``TimeLimit``):
+        :func:`task_config` adds it."""
+        return type(self).config_of(**getattr(self, "_received_options", {}))
 
     # ------------------------------------------------------------------ task hooks
     def _observation_blocks(self) -> list[ObservationBlock]:
@@ -457,22 +485,34 @@ class MuscleEnv(gymnasium.Env):
 
 
 # ---------------------------------------------------------------------- configuration record
-def _passed_keywords(cls: type, args: tuple, kwargs: Mapping[str, Any]) -> dict[str, Any]:
-    """The keyword form of a constructor call of ``cls``: positional arguments by name, the
-    ``**options`` of its signature merged in."""
-    signature = inspect.signature(cls.__init__)
-    bound = signature.bind_partial(None, *args, **kwargs)  # None stands for self
-    first = next(iter(signature.parameters))
-    passed: dict[str, Any] = {}
-    for name, value in bound.arguments.items():
-        kind = signature.parameters[name].kind
-        if name == first or kind is inspect.Parameter.VAR_POSITIONAL:
-            continue
-        if kind is inspect.Parameter.VAR_KEYWORD:
-            passed.update(value)
-        else:
-            passed[name] = value
-    return passed
+def _recording_init(init):
+    """``init`` keeping the options it receives in ``self._received_options``: every named
+    keyword with its value (defaults included) and what its ``**options`` carries. Constructors
+    run outermost first, so a class further up, which is called with what its subclass chose,
+    has the last word."""
+    signature = inspect.signature(init)
+    first = next(iter(signature.parameters), None)
+
+    @functools.wraps(init)
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        try:
+            bound = signature.bind(self, *args, **kwargs)
+        except TypeError:  # the call itself is wrong: let the constructor say so
+            return init(self, *args, **kwargs)
+        bound.apply_defaults()
+        received = self.__dict__.setdefault("_received_options", {})
+        for name, value in bound.arguments.items():
+            kind = signature.parameters[name].kind
+            if name == first or kind is inspect.Parameter.VAR_POSITIONAL:
+                continue
+            if kind is inspect.Parameter.VAR_KEYWORD:
+                received.update(value)
+            else:
+                received[name] = value
+        return init(self, *args, **kwargs)
+
+    __init__._records_options = True  # type: ignore[attr-defined]
+    return __init__
 
 
 def _jsonable(value: Any, where: str) -> Any:
