@@ -114,7 +114,7 @@ def test_legs_variants_differ_only_by_targets():
 
 
 def test_legs_initial_push_moves_the_root_forward():
-    env = WalkEnv(body="legs", initial_forward_velocity=1.5, action_regularization_weight=0.0)
+    env = WalkEnv(body="legs", start="stand", initial_forward_velocity=1.5, action_regularization_weight=0.0)
     env.reset(seed=0)
     model, data = env.model, env.data
     root_dofs = {model.joint(j).name: model.jnt_dofadr[model.joint(j).id] for j in ("pelvis_tx", "pelvis_ty", "pelvis_tz")}

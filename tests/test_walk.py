@@ -1,4 +1,4 @@
-"""The walk task on MyoLegs: reward terms, termination, terrains, heading."""
+"""The walk task on MyoLegs and Legs: reward terms, termination, terrains, heading, starts."""
 from __future__ import annotations
 
 import gymnasium
@@ -7,13 +7,22 @@ import numpy as np
 import pytest
 
 import musclebench  # noqa: F401  (registers the ids)
-from musclebench.envs.walk import STANDING_CLEARANCE, WalkEnv
+from musclebench.envs import walk_keyframes
+from musclebench.envs.walk import STANDING_CLEARANCE, STARTS, WalkEnv
 from musclebench.models import ground, terrain
 
 
 @pytest.fixture(scope="module")
 def flat():
     env = WalkEnv("myolegs")
+    yield env
+    env.close()
+
+
+@pytest.fixture(scope="module")
+def standing():
+    """The standing start (``start="stand"``), for the tests of standing behaviour."""
+    env = WalkEnv("myolegs", start="stand")
     yield env
     env.close()
 
@@ -73,7 +82,8 @@ def test_default_weights_follow_table_a2(flat):
     assert flat.target_velocity.tolist() == [1.2, 0.0]
 
 
-def test_reset_pose_stands_on_the_floor_facing_minus_y(flat):
+def test_reset_pose_stands_on_the_floor_facing_minus_y(standing):
+    flat = standing
     flat.reset(seed=0)
     model, data = flat.model, flat.data
     # The toes are ahead of the heels along the heading.
@@ -94,7 +104,8 @@ def test_falling_terminates_with_the_done_penalty(flat):
     assert info["done"] == 1.0 and info["reward_done"] == -100.0
 
 
-def test_turning_away_terminates(flat):
+def test_turning_away_terminates(standing):
+    flat = standing
     flat.reset(seed=0)
     quat = np.zeros(4)
     mujoco.mju_axisAngle2Quat(quat, [0.0, 0.0, 1.0], np.deg2rad(60))  # sin(60°) = 0.87 > 0.8
@@ -211,8 +222,8 @@ def _feet_clearance(env) -> tuple[float, float]:
 
 @pytest.mark.parametrize("terrain_name", terrain.TERRAINS)
 def test_feet_stand_on_the_ground_at_reset_on_every_terrain(terrain_name):
-    """Issue 14: the body used to be raised by the highest cell within 0.4 m (Hilly: 5 cm of air)."""
-    env = WalkEnv("myolegs", terrain_name)
+    """The standing start: the body used to be raised by the highest cell within 0.4 m (Hilly: 5 cm of air)."""
+    env = WalkEnv("myolegs", terrain_name, start="stand")
     for seed in range(4):
         env.reset(seed=seed)
         feet, rest = _feet_clearance(env)
@@ -228,9 +239,11 @@ def test_feet_stand_on_the_ground_at_reset_on_every_terrain(terrain_name):
     env.close()
 
 
+@pytest.mark.parametrize("start", STARTS)
 @pytest.mark.parametrize("env_id", ["musclebench/MyoLegsWalk-v0", "musclebench/LegsWalk-v0"])
-def test_reset_pose_satisfies_the_knee_couplings(env_id):
-    env = gymnasium.make(env_id)
+def test_reset_pose_satisfies_the_knee_couplings(env_id, start):
+    """Positions and velocities: the driven knee joints follow their driver at reset, whatever the start."""
+    env = gymnasium.make(env_id, start=start)
     env.reset(seed=5)
     model, data = env.unwrapped.model, env.unwrapped.data
     mujoco.mj_forward(model, data)
@@ -241,4 +254,167 @@ def test_reset_pose_satisfies_the_knee_couplings(env_id):
     ]
     assert joint_rows, "the model has joint couplings"
     assert np.abs(data.efc_pos[joint_rows]).max() < 1e-9
+    assert np.abs(data.efc_vel[joint_rows]).max() < 1e-9
+    env.close()
+
+
+# ---------------------------------------------------------------------------- starts
+MYOLEGS_WALKS = ["musclebench/MyoLegsWalk-v0", "musclebench/MyoLegsWalkHilly-v0", "musclebench/MyoLegsWalkRough-v0"]
+LEGS_WALKS = ["musclebench/LegsWalk-v0", "musclebench/LegsWalkFast-v0", "musclebench/LegsWalkDiagnal-v0"]
+
+
+def _driven_joints(model) -> set[int]:
+    return {int(model.eq_obj1id[e]) for e in range(model.neq) if model.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT}
+
+
+def _com_speed(env) -> float:
+    mujoco.mj_subtreeVel(env.model, env.data)
+    return float(np.linalg.norm(env.data.subtree_linvel[env._root_id]))
+
+
+def _qvel_of(env, joint: str) -> float:
+    return float(env.data.qvel[env.model.jnt_dofadr[env.model.joint(joint).id]])
+
+
+def _qpos_of(env, joint: str) -> float:
+    return float(env.data.qpos[env.model.jnt_qposadr[env.model.joint(joint).id]])
+
+
+@pytest.mark.parametrize("env_id", MYOLEGS_WALKS)
+def test_myolegs_walks_start_from_myosuite_walk_keyframe(env_id):
+    """MyoSuite's reset_type="init": keyframe 2, the right leg in mid-swing at 1.5 m/s."""
+    env = gymnasium.make(env_id)
+    base = env.unwrapped
+    assert base.start == "stride"
+    key_qpos = np.array(walk_keyframes.KEY_QPOS[2])
+    key_qvel = np.array(walk_keyframes.KEY_QVEL[2])
+    for seed in (0, 1):
+        env.reset(seed=seed)
+        model, data = base.model, base.data
+        # The joints the keyframe sets (the driven knee joints follow their equality instead).
+        hinges = [j for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
+        free = [j for j in hinges if j not in _driven_joints(model)]
+        addresses = [model.jnt_qposadr[j] for j in free]
+        near = np.abs(data.qpos[addresses] - key_qpos[addresses]) < 0.05
+        assert near.mean() >= 0.9 and len(free) >= 14
+        np.testing.assert_allclose(data.qpos[addresses], key_qpos[addresses], atol=1e-12)  # no noise
+        dofs = [model.jnt_dofadr[j] for j in free]
+        np.testing.assert_allclose(data.qvel[dofs], key_qvel[dofs], atol=1e-12)
+        assert _com_speed(base) >= 1.0
+        assert _qvel_of(base, "hip_flexion_r") == pytest.approx(4.9066)
+        assert data.qvel[1] == pytest.approx(-1.5)  # forward is world -y
+        # The root: MyoSuite's quaternion composed with +90 degrees about z (nearly the identity).
+        expected = np.zeros(4)
+        mujoco.mju_mulQuat(expected, key_qpos[3:7], walk_keyframes.root_yaw_quaternion())
+        np.testing.assert_allclose(data.qpos[3:7], expected, atol=1e-12)
+        assert base._phase() == 0.0
+        if base.terrain == "flat":
+            assert data.qpos[2] == 1.0  # the keyframe's root height, as upstream
+        else:
+            feet, rest = _feet_clearance(base)
+            assert min(feet, rest) == pytest.approx(STANDING_CLEARANCE, abs=3e-4)
+        assert not base._is_terminated()
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", LEGS_WALKS)
+def test_legs_walks_start_in_a_stride_of_the_gait_cycle(env_id):
+    from musclebench.envs.gait import GaitReference
+
+    env = gymnasium.make(env_id)
+    base = env.unwrapped
+    reference = GaitReference.from_file()
+    frame = base.stride_frame
+    env.reset(seed=0)
+    model, data = base.model, base.data
+    assert _com_speed(base) >= 0.5
+    assert _qpos_of(base, "hip_flexion_r") - _qpos_of(base, "hip_flexion_l") >= 0.15
+    # The pose and velocities of the gait frame (the first 36 of the full body's coordinates).
+    hinges = [j for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE and j not in _driven_joints(model)]
+    addresses = [model.jnt_qposadr[j] for j in hinges]
+    np.testing.assert_allclose(data.qpos[addresses], reference.qpos[frame, addresses], atol=1e-12)
+    np.testing.assert_allclose(data.qvel[addresses], reference.qvel[frame, addresses], atol=1e-12)
+    # The default frame is the one whose hips are furthest apart, right forward: the hip
+    # reference's pose at phase 0, where the phase counter starts.
+    right, left = (model.jnt_qposadr[model.joint(j).id] for j in ("hip_flexion_r", "hip_flexion_l"))
+    assert frame == int(np.argmax(reference.qpos[:, right] - reference.qpos[:, left]))
+    assert base._phase() == 0.0
+    # At the origin, lowest point 2 mm above the floor.
+    assert data.qpos[0] == 0.0 and data.qpos[2] == 0.0
+    feet, rest = _feet_clearance(base)
+    assert min(feet, rest) == pytest.approx(STANDING_CLEARANCE, abs=1e-4)
+    assert not base._is_terminated()
+    # Deterministic, as MyoSuite's keyframe start.
+    first = data.qpos.copy()
+    env.reset(seed=1)
+    np.testing.assert_array_equal(data.qpos, first)
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", MYOLEGS_WALKS + LEGS_WALKS)
+def test_the_standing_start_is_one_option_away(env_id):
+    env = gymnasium.make(env_id, start="stand")
+    base = env.unwrapped
+    env.reset(seed=3)
+    assert not base.data.qvel.any()  # standing still
+    joints = base._non_root_qpos(base.model)
+    # The standing pose with U(+-0.01) rad on the joint angles, as the first version.
+    assert np.abs(base.data.qpos[joints] - base._standing_qpos[joints]).max() <= 0.01
+    assert np.abs(base.data.qpos[joints] - base._standing_qpos[joints]).max() > 0.0
+    assert not base._is_terminated()
+    env.close()
+
+
+def test_bad_start_options_are_named():
+    with pytest.raises(ValueError, match=r"WalkEnv\(body='myolegs'\): start='running' is not one of"):
+        WalkEnv("myolegs", start="running")
+    with pytest.raises(ValueError, match="reset_noise_scale"):
+        WalkEnv("legs", reset_noise_scale=-0.1)
+    with pytest.raises(ValueError, match="stride_frame"):
+        WalkEnv("myolegs", stride_frame=3)
+    with pytest.raises(ValueError, match="stride_frame must be a frame"):
+        WalkEnv("legs", stride_frame=500)
+
+
+def test_myolegs_random_start_is_myosuites():
+    """Key 2 or its mirror key 3, N(0, 0.02) on all but the root height and rotation."""
+    env = WalkEnv("myolegs", start="random")
+    model, data = env.model, env.data
+    free = [model.jnt_qposadr[j] for j in range(model.njnt)
+            if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE and j not in _driven_joints(model)]
+    keys, deviations = set(), []
+    for seed in range(12):
+        env.reset(seed=seed)
+        right_hip_velocity = _qvel_of(env, "hip_flexion_r")
+        key = 2 if right_hip_velocity == pytest.approx(4.9066) else 3
+        assert key == 2 or right_hip_velocity == pytest.approx(-0.576)
+        keys.add(key)
+        key_qpos = np.array(walk_keyframes.KEY_QPOS[key])
+        assert data.qpos[2] == 1.0
+        assert data.qpos[3:7] == pytest.approx(env._keyframes[key][0][3:7], abs=1e-15)
+        deviations.append(data.qpos[free] - key_qpos[free])
+    assert keys == {2, 3}
+    deviations = np.concatenate(deviations)
+    assert 0.015 < deviations.std() < 0.025 and abs(deviations.mean()) < 0.006
+    env.close()
+
+
+def test_legs_random_start_draws_a_frame_and_starts_the_phase_with_it():
+    from musclebench.envs.gait import GaitReference
+
+    reference = GaitReference.from_file()
+    env = WalkEnv("legs", start="random", action_regularization_weight=0.0)
+    model, data = env.model, env.data
+    right = model.jnt_qposadr[model.joint("hip_flexion_r").id]
+    phases = set()
+    for seed in range(6):
+        env.reset(seed=seed)
+        frame = int(np.argmin(np.abs(reference.qpos[:, right] - data.qpos[right]) + np.abs(reference.qvel[:, right] - data.qvel[right])))
+        assert data.qpos[right] == reference.qpos[frame, right]
+        expected = ((frame - env.stride_frame) % reference.n_frames) / reference.n_frames
+        assert env._phase() == pytest.approx(expected)
+        phases.add(round(env._phase(), 6))
+        env.step(np.zeros(100, dtype=np.float32))
+        assert env._phase() == pytest.approx((expected + 0.01) % 1.0)
+    assert len(phases) >= 4
     env.close()

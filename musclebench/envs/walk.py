@@ -12,11 +12,32 @@ import numpy as np
 
 from musclebench.envs.base import MuscleEnv, ObservationBlock
 from musclebench.envs.rewards import RewardTerm, action_regularization_term, done_term
-from musclebench.envs.walk_bodies import BODIES, STANDING_CLEARANCE, WalkBody, satisfy_joint_couplings, standing_qpos
+from musclebench.envs import walk_keyframes
+from musclebench.envs.walk_bodies import (
+    BODIES,
+    STANDING_CLEARANCE,
+    WalkBody,
+    satisfy_joint_coupling_velocities,
+    satisfy_joint_couplings,
+    standing_qpos,
+)
 from musclebench.models import ground
 from musclebench.models import terrain as terrain_module
 
-__all__ = ["BODIES", "STANDING_CLEARANCE", "WalkBody", "WalkEnv", "satisfy_joint_couplings", "standing_qpos"]
+__all__ = ["BODIES", "STANDING_CLEARANCE", "STARTS", "WalkBody", "WalkEnv", "satisfy_joint_couplings", "standing_qpos"]
+
+STARTS = ("stride", "random", "stand")
+"""The values of ``WalkEnv(start=...)``; the first is the default (upstream's)."""
+
+# reset_noise_scale=None: each start's own noise (WalkEnv's docstring, "Reset").
+_DEFAULT_NOISE = {
+    ("myosuite_keyframe", "stride"): 0.0,
+    ("myosuite_keyframe", "random"): walk_keyframes.RANDOM_NOISE_SD,
+    ("myosuite_keyframe", "stand"): 0.01,
+    ("gait_cycle", "stride"): 0.0,
+    ("gait_cycle", "random"): 0.0,
+    ("gait_cycle", "stand"): 0.01,
+}
 
 
 class WalkEnv(MuscleEnv):
@@ -35,7 +56,7 @@ class WalkEnv(MuscleEnv):
     | feet_heights | 2 | height of the left and right foot (talus) (m) |
     | com_height | 1 | centre-of-mass height (m) |
     | feet_relative_positions | 6 | left and right foot minus pelvis, world frame (m) |
-    | phase | 1 | gait phase in [0, 1): (steps / hip_period) mod 1 |
+    | phase | 1 | gait phase in [0, 1): (steps / hip_period + phase0) mod 1 (phase0: see Reset) |
     | muscle_length, muscle_velocity, muscle_force, muscle_activation | 4 x n_muscles | muscle state |
 
     Reward ``R = w_v R_v - w_c R_c + w_r R_r + w_j R_j - w_a R_a - w_d R_d``:
@@ -59,12 +80,36 @@ class WalkEnv(MuscleEnv):
     meaningless); or the heading turned so far that |heading · lateral| > ``max_rotation``
     (0.8: about 53 degrees of yaw).
 
-    Reset: the model's standing pose (``qpos0`` with the feet 2 mm above the floor), joint
-    angles perturbed by U(±``reset_noise_scale``) rad, velocities zero plus
-    ``initial_forward_velocity`` on the root. On a terrain the perturbed pose is then moved
+    Reset (``start``; the default is upstream's, ``docs/decisions.md``):
+
+    | start | MyoLegs | Legs |
+    |---|---|---|
+    | ``"stride"`` (default) | MyoSuite's walk keyframe 2 (its ``reset_type="init"``): the right leg in mid-swing, root 1.0 m up moving 1.5 m/s forward, the keyframe's joint velocities | frame ``stride_frame`` of the shipped gait cycle (``walking_gait.npz``; default: the frame where right minus left hip flexion is largest, the pose of phase 0 of the hip reference), with the cycle's joint velocities |
+    | ``"random"`` | MyoSuite's ``reset_type="random"``: key 2 or its mirror key 3 (probability 1/2), N(0, ``reset_noise_scale``) on every coordinate but the root height and rotation | a uniformly drawn frame of the gait cycle; the gait phase starts at that frame's offset from ``stride_frame`` (see below) |
+    | ``"stand"`` | the standing pose, velocity zero (the first version's only start) | the same |
+
+    ``reset_noise_scale`` (rad) defaults by start: ``"stand"`` U(±0.01) on the joint angles;
+    ``"stride"`` none (MyoSuite's keyframe start is deterministic); ``"random"`` MyoLegs
+    N(0, 0.02) (MyoSuite's), Legs none. A number replaces the default scale: the half-width of
+    the uniform noise (``"stand"``, ``"stride"``, Legs ``"random"``) or the SD of MyoLegs'
+    ``"random"`` noise. ``initial_forward_velocity`` (m/s) is added to the root's velocity
+    along the heading, whatever the start.
+
+    Every start sets the joints that a joint equality drives (the knee translations and
+    rotations, the patella) from their driver, positions and velocities: MyoSuite's keyframes
+    carry its standing keyframe's values there, which violate the equalities at the stride's
+    knee angle. Root frame: MyoSuite's root quaternion is composed with +90 degrees about z
+    (``musclebench.envs.walk_keyframes``). Height: on flat ground the MyoLegs keyframe keeps its
+    1.0 m root (its lowest point 2.4 cm up, as upstream); the gait-cycle start and the standing
+    pose are moved vertically until their lowest point is 2 mm above the floor, and the
+    gait-cycle start to the origin of the ground plane. On a terrain any start is moved
     vertically until its lowest point is 2 mm above the terrain under it (the feet stand on
     the ground where they are, not above the highest bump nearby). Rough terrain is redrawn at
     every reset from the reset seed; the hilly profile is fixed.
+
+    The gait phase is ``(steps / hip_period + phase0) mod 1``; ``phase0`` is 0 except for the
+    Legs ``"random"`` start, where it is the start frame's fraction of the gait cycle after
+    ``stride_frame`` (so the hip reference meets the pose where phase 0 meets the stride frame).
 
     The torso orientation is the quaternion of the body named ``torso`` (MyoLegs). The
     MS-Human-700 Legs model has no joint between the pelvis and the sternum, so its torso is
@@ -94,7 +139,9 @@ class WalkEnv(MuscleEnv):
         hip_period: int = 100,
         hip_amplitude: float = 0.8,
         velocity_kernel: str = "gaussian",
-        reset_noise_scale: float = 0.01,
+        start: str = "stride",
+        stride_frame: int | None = None,
+        reset_noise_scale: float | None = None,
         initial_forward_velocity: float = 0.0,
         hill_height: float = 0.63,
         rough_range: tuple[float, float] = (-0.02, 0.06),
@@ -110,7 +157,12 @@ class WalkEnv(MuscleEnv):
             raise ValueError(f"velocity_kernel must be 'gaussian' or 'sqrt', got {velocity_kernel!r}")
         if hip_period < 1:
             raise ValueError(f"hip_period must be a positive number of steps, got {hip_period}")
+        if start not in STARTS:
+            raise ValueError(f"WalkEnv(body={body!r}): start={start!r} is not one of {', '.join(map(repr, STARTS))}")
+        if reset_noise_scale is not None and not reset_noise_scale >= 0:
+            raise ValueError(f"WalkEnv(body={body!r}): reset_noise_scale must be None or non-negative, got {reset_noise_scale!r}")
         self.body = BODIES[body]
+        self.body_name = body
         self.terrain = terrain
         self.target_velocity = np.array([target_forward_velocity, target_lateral_velocity])
         self.min_height = min_height
@@ -119,7 +171,9 @@ class WalkEnv(MuscleEnv):
         self.hip_period = hip_period
         self.hip_amplitude = hip_amplitude
         self.velocity_kernel = velocity_kernel
+        self.start = start
         self.reset_noise_scale = reset_noise_scale
+        self._noise_scale = _DEFAULT_NOISE[(self.body.stride, start)] if reset_noise_scale is None else float(reset_noise_scale)
         self.initial_forward_velocity = initial_forward_velocity
         self.hill_height = hill_height
         self.rough_range = rough_range
@@ -128,6 +182,7 @@ class WalkEnv(MuscleEnv):
         # one (musclebench.models, "shared"); a terrain's heightfield is written at every reset.
         model = self.body.build(terrain, shared=terrain == "flat")
         self._bind(model)
+        self._bind_stride(model, stride_frame)
         # A side view that follows the walker.
         self.default_camera_config = {
             "type": mujoco.mjtCamera.mjCAMERA_TRACKING,
@@ -163,6 +218,53 @@ class WalkEnv(MuscleEnv):
         self._com_height = 0.0
         # qvel per unit of forward speed on the root's translations, for the initial forward push.
         self._root_forward_push = self._root_translation_push(model)
+
+    def _bind_stride(self, model: mujoco.MjModel, stride_frame: int | None) -> None:
+        """Prepare the in-stride starts: MyoSuite's keyframes or the gait cycle's frames."""
+        self._phase0 = 0.0
+        if self.body.stride == "myosuite_keyframe":
+            if stride_frame is not None:
+                raise ValueError(f"WalkEnv(body={self.body_name!r}): stride_frame applies to a gait-cycle start (Legs), "
+                                 "not to MyoSuite's keyframe")
+            self._keyframes = {}
+            for key in (walk_keyframes.DEFAULT_KEY, walk_keyframes.MIRROR_KEY):
+                qpos, qvel = walk_keyframes.myolegs_keyframe(key, model)
+                satisfy_joint_couplings(model, qpos)
+                satisfy_joint_coupling_velocities(model, qpos, qvel)
+                self._keyframes[key] = (qpos, qvel)
+            return
+        self._gait = None
+        self.stride_frame = None
+        if self.start == "stand" and stride_frame is None:
+            return  # the standing start needs no motion file
+        from musclebench.envs.gait import GaitReference
+
+        reference = GaitReference.from_file()
+        if reference.nq < model.nq:
+            raise ValueError(f"the gait cycle has {reference.nq} coordinates per frame, the {self.body_name} model {model.nq}")
+        left, right = self._hip_flexion_qpos
+        # The gait cycle's qpos and qvel (central differences, as FullBody-Gait's reference) of the
+        # model's coordinates: the first nq of the full body's, same names and order.
+        self._gait = (reference.qpos[:, : model.nq].copy(), reference.qvel[:, : model.nq].copy())
+        hip_difference = self._gait[0][:, right] - self._gait[0][:, left]
+        default_frame = int(np.argmax(hip_difference))
+        if stride_frame is None:
+            stride_frame = default_frame
+        elif not 0 <= stride_frame < reference.n_frames:
+            raise ValueError(f"WalkEnv(body={self.body_name!r}): stride_frame must be a frame of the "
+                             f"{reference.n_frames}-frame gait cycle, got {stride_frame!r}")
+        self.stride_frame = int(stride_frame)
+        self._stride_pose = self._gait_pose(model, self.stride_frame)
+
+    def _gait_pose(self, model: mujoco.MjModel, frame: int) -> tuple[np.ndarray, np.ndarray]:
+        """(qpos, qvel) of a gait-cycle frame: couplings satisfied, root moved to the origin of the
+        ground plane, lowest point 2 mm above the floor."""
+        qpos, qvel = self._gait[0][frame].copy(), self._gait[1][frame].copy()
+        qpos[list(self.body.root_horizontal_qpos)] = 0.0
+        satisfy_joint_couplings(model, qpos)
+        satisfy_joint_coupling_velocities(model, qpos, qvel)
+        qpos[self.body.root_height_qpos] += ground.height_to_touch_floor(model, qpos, self.body.root_height_qpos, STANDING_CLEARANCE)
+        return qpos, qvel
 
     def _root_translation_push(self, model: mujoco.MjModel) -> np.ndarray:
         """qvel (nv,) that moves the root forward at 1 m/s (free joint or slide joints).
@@ -225,7 +327,7 @@ class WalkEnv(MuscleEnv):
         ]
 
     def _phase(self) -> float:
-        return (self.step_count / self.hip_period) % 1.0
+        return (self.step_count / self.hip_period + self._phase0) % 1.0
 
     def _after_physics(self) -> None:
         mujoco.mj_subtreeVel(self.model, self.data)
@@ -293,24 +395,65 @@ class WalkEnv(MuscleEnv):
         if self.terrain != "flat":
             terrain_module.write_heightfield(model, self._heights)
             self._upload_heightfield()
-        qpos = self._standing_qpos.copy()
+        qpos, qvel = self._start_state()
         if self.terrain != "flat":
             # Start above the highest terrain near the start; stand_on_ground lowers it below.
             qpos[self.body.root_height_qpos] += max(terrain_module.height_at(self._heights, 0.0, 0.0, radius=0.4), 0.0)
-        joint_qpos = self._non_root_qpos(model)
-        qpos[joint_qpos] += self.np_random.uniform(-self.reset_noise_scale, self.reset_noise_scale, joint_qpos.size)
-        satisfy_joint_couplings(model, qpos)
         data.qpos[:] = qpos
         if self.terrain != "flat":
             # The feet on the terrain under them (2 mm above its highest point below the body).
             ground.stand_on_ground(model, data, self.body.root_height_qpos, self._ground, STANDING_CLEARANCE)
-        data.qvel[:] = 0.0
+        data.qvel[:] = qvel
         if self.initial_forward_velocity:
-            data.qvel[:] = self.initial_forward_velocity * self._root_forward_push
+            data.qvel[:] += self.initial_forward_velocity * self._root_forward_push
         mujoco.mj_kinematics(model, data)
         self._root_quat0[:] = data.xquat[self._root_id]
         self._forward_in_root[:] = data.xmat[self._root_id].reshape(3, 3).T @ self._forward
         self._heading_probe = np.outer(self._lateral, self._forward_in_root).ravel()
+
+    def _start_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """(qpos, qvel) of the start (``start``), noise drawn, couplings satisfied, on flat ground."""
+        model, rng, scale = self.model, self.np_random, self._noise_scale
+        self._phase0 = 0.0
+        if self.start == "stand":
+            qpos = self._standing_qpos.copy()
+            joint_qpos = self._non_root_qpos(model)
+            qpos[joint_qpos] += rng.uniform(-scale, scale, joint_qpos.size)
+            satisfy_joint_couplings(model, qpos)
+            return qpos, np.zeros(model.nv)
+        if self.body.stride == "myosuite_keyframe":
+            if self.start == "stride":
+                qpos, qvel = (a.copy() for a in self._keyframes[walk_keyframes.DEFAULT_KEY])
+                if scale:
+                    joint_qpos = self._non_root_qpos(model)
+                    qpos[joint_qpos] += rng.uniform(-scale, scale, joint_qpos.size)
+            else:  # MyoSuite's "random": key 2 or its mirror, normal noise but on root height and rotation
+                key = walk_keyframes.DEFAULT_KEY if rng.uniform() < 0.5 else walk_keyframes.MIRROR_KEY
+                qpos, qvel = (a.copy() for a in self._keyframes[key])
+                kept = qpos[2:7].copy()
+                qpos += rng.normal(0.0, scale, model.nq)
+                qpos[2:7] = kept
+            satisfy_joint_couplings(model, qpos)
+            satisfy_joint_coupling_velocities(model, qpos, qvel)
+            return qpos, qvel
+        # Gait cycle (Legs).
+        frames = self._gait[0].shape[0]
+        if self.start == "stride":
+            frame = self.stride_frame
+            qpos, qvel = (a.copy() for a in self._stride_pose)
+        else:
+            frame = int(rng.integers(frames))
+            qpos, qvel = self._gait_pose(model, frame)
+            self._phase0 = ((frame - self.stride_frame) % frames) / frames
+        if scale:
+            joint_qpos = self._non_root_qpos(model)
+            qpos[joint_qpos] += rng.uniform(-scale, scale, joint_qpos.size)
+            satisfy_joint_couplings(model, qpos)
+            satisfy_joint_coupling_velocities(model, qpos, qvel)
+            qpos[self.body.root_height_qpos] += ground.height_to_touch_floor(
+                model, qpos, self.body.root_height_qpos, STANDING_CLEARANCE
+            )
+        return qpos, qvel
 
     def _non_root_qpos(self, model: mujoco.MjModel) -> np.ndarray:
         """qpos indices of the hinge joints that are free to perturb.

@@ -23,7 +23,12 @@ class WalkBody:
     plane); the lateral direction is ``forward`` turned 90 degrees to the left.
     ``qpos_observation_start`` is the first joint coordinate observed (2 skips the root's
     horizontal position). ``root_height_qpos`` is the qpos index of the root's vertical
-    position, used to stand the body on the ground at reset.
+    position, used to stand the body on the ground at reset. ``stride`` names where the
+    in-stride start comes from: ``"myosuite_keyframe"`` (MyoSuite's walk keyframes,
+    :mod:`musclebench.envs.walk_keyframes`) or ``"gait_cycle"`` (the first ``nq`` coordinates of
+    the shipped motion-capture gait cycle, :class:`musclebench.envs.gait.GaitReference`).
+    ``root_horizontal_qpos`` are the qpos indices of the root's horizontal position (a start
+    taken from motion capture is moved to the origin along them).
     """
 
     build: Callable[..., mujoco.MjModel]  # (terrain, shared=False): musclebench.models.compiled
@@ -32,6 +37,8 @@ class WalkBody:
     forward: tuple[float, float]
     qpos_observation_start: int
     root_height_qpos: int
+    stride: str
+    root_horizontal_qpos: tuple[int, int]
     # OpenSim's gait2392 names, which MyoLegs and MS-Human-700 both keep.
     pelvis_body: str = "pelvis"
     feet_bodies: tuple[str, str] = ("talus_l", "talus_r")  # (left, right)
@@ -55,6 +62,7 @@ BODIES: dict[str, WalkBody] = {
     "myolegs": WalkBody(
         build=_build_myolegs, root_body="Full Body", torso_body="torso",
         forward=(0.0, -1.0), qpos_observation_start=2, root_height_qpos=2,
+        stride="myosuite_keyframe", root_horizontal_qpos=(0, 1),
     ),
     # MS-Human-700 Legs: the root is three slide joints (pelvis_tz, _ty, _tx: world -y, +z, +x)
     # and three hinges; the body faces +x. All 36 coordinates are observed (36 + 36 + 16 + 400
@@ -62,6 +70,7 @@ BODIES: dict[str, WalkBody] = {
     "legs": WalkBody(
         build=_build_legs, root_body="pelvis", torso_body="sternum",
         forward=(1.0, 0.0), qpos_observation_start=0, root_height_qpos=1,
+        stride="gait_cycle", root_horizontal_qpos=(0, 2),
     ),
 }
 
@@ -85,6 +94,26 @@ def satisfy_joint_couplings(model: mujoco.MjModel, qpos: np.ndarray) -> None:
         driver = model.jnt_qposadr[model.eq_obj2id[e]]
         x = qpos[driver] - model.qpos0[driver]
         qpos[driven] = model.qpos0[driven] + sum(c * x**k for k, c in enumerate(coefficients))
+
+
+def satisfy_joint_coupling_velocities(model: mujoco.MjModel, qpos: np.ndarray, qvel: np.ndarray) -> None:
+    """Set the velocity of every joint driven by a joint equality to the derivative of its
+    polynomial times the driver's velocity (the equality's time derivative), at ``qpos``.
+
+    A start that moves (a stride) otherwise leaves the driven joints still while the knee
+    turns, and the constraint solver jerks them along on the first step.
+    """
+    for e in range(model.neq):
+        if model.eq_type[e] != mujoco.mjtEq.mjEQ_JOINT or not model.eq_active0[e]:
+            continue
+        driven = model.jnt_dofadr[model.eq_obj1id[e]]
+        if model.eq_obj2id[e] < 0:
+            qvel[driven] = 0.0
+            continue
+        driver_qpos = model.jnt_qposadr[model.eq_obj2id[e]]
+        x = qpos[driver_qpos] - model.qpos0[driver_qpos]
+        slope = sum(k * c * x ** (k - 1) for k, c in enumerate(model.eq_data[e, :5]) if k)
+        qvel[driven] = slope * qvel[model.jnt_dofadr[model.eq_obj2id[e]]]
 
 
 STANDING_CLEARANCE = 0.002
