@@ -167,15 +167,26 @@ def _record_videos(spec, env_ids, source, progress: bool) -> list[Path]:
     return videos
 
 
+def submit_hint(steps: int) -> str:
+    """What the run summary says of a result entry: how to put it on a board. The shipped boards
+    take no entry under MIN_BOARD_STEPS steps per seed (a smoke run); a folder of one's own does."""
+    from musclebench.leaderboard import MIN_BOARD_STEPS
+
+    if steps < MIN_BOARD_STEPS:
+        return (f"result entry ({steps:,} steps per seed: the shipped boards take {MIN_BOARD_STEPS:,} or more; "
+                "a boards folder of your own takes it: python -m musclebench.leaderboard --boards DIR submit FILE)")
+    return "result entry (a leaderboard entry: python -m musclebench.leaderboard submit FILE)"
+
+
 def _written_files(spec, report, videos: list[Path]) -> list[tuple[Path, str]]:
     """(path, what it is) of every file this invocation wrote or updated, in the out folder."""
     from harness.protocol import Layout
 
     layout = Layout(spec.out)
     files = []
-    for env_id in report.entries:
+    for env_id, entry in report.entries.items():
         files += [
-            (layout.result(spec.agent, env_id), "result entry (a leaderboard entry: python -m musclebench.leaderboard submit FILE)"),
+            (layout.result(spec.agent, env_id), submit_hint(int(entry["steps"]))),
             (layout.curve_csv(spec.agent, env_id), "learning curve: step, mean, SD and each seed"),
             (layout.figure(env_id), "figure: every agent of this folder on the task, mean ± SD over seeds"),
         ]

@@ -258,11 +258,15 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
     import gymnasium
 
     from harness.metrics import mean_over_episodes
+    from musclebench.envs.base import task_config
 
     # One evaluation env per seed and session, apart from the training envs (the MyoLegs model
     # takes seconds to compile; a fresh env per evaluation point would double a small run).
     eval_env = gymnasium.make(env_id)
     progress["env_model_sha256"] = model_sha256(eval_env)
+    # What the entry records of the env (every constructor option and the episode length) and
+    # hashes beside the model's checksum (docs/harness.md, "The env configuration").
+    progress["env_config"] = task_config(eval_env)
     eval_log = _EvalLog(log_dir)
     bar = _make_bar(spec, env_id, seed, bar_position, agent.num_timesteps)
 

@@ -26,6 +26,7 @@ from musclebench.leaderboard import (
     validate_entry,
     write_yaml_atomic,
 )
+from musclebench.envs.base import config_sha256
 from musclebench.fileio import write_text_atomic
 
 from harness.protocol import DEFAULTS, Layout, RunSpec, seed_final_return
@@ -69,6 +70,9 @@ def model_provenance(env_id: str) -> dict[str, Any]:
       of the compiled model of ``gymnasium.make(env_id)`` saved as MJB bytes
       (``mujoco.mj_saveModel``): the musculoskeletal model plus what the task adds (floor,
       terrain, targets). It depends on the MuJoCo version, recorded beside it.
+    * ``env_config_sha256`` (added by :func:`build_entry`, beside the entry's ``env_config``, the
+      seeds' ``musclebench.envs.base.task_config`` of their evaluation env, which must agree):
+      ``config_sha256`` of that configuration, which ``validate`` recomputes.
     * myo-sim models: the myo-sim version and the sha256 of the model's XML as MuJoCo writes
       it (``MjSpec.to_xml()`` of ``assets.load_myo_sim_spec``).
     * downloaded assets: file count and :func:`musclebench.leaderboard.asset_tree_digest` of
@@ -133,6 +137,11 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], s
     model_hashes = {r["env_model_sha256"] for r in records}
     if len(model_hashes) != 1:
         raise RuntimeError(f"seeds of {spec.agent} on {env_id} ran on different compiled models: {sorted(model_hashes)}")
+    env_config = records[0]["env_config"]
+    config_hashes = {config_sha256(r["env_config"]) for r in records}
+    if len(config_hashes) != 1:
+        raise RuntimeError(f"seeds of {spec.agent} on {env_id} ran on different env configurations: "
+                           + "; ".join(f"seed {r['seed']}: {config_sha256(r['env_config'])[:12]}" for r in records))
     commit, dirty = git_state()
     nodes = sorted({r["hardware"]["node"] for r in records})
     machine = dict(records[0]["hardware"])
@@ -145,6 +154,7 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], s
         "agent_config_hash": records[0]["agent_config_hash"],
         "agent_config": records[0]["agent_config"],
         "env": registry.get(env_id).id,
+        "env_config": env_config,
         "musclebench_version": musclebench.__version__,
         "git_commit": commit,
         "git_dirty": dirty,
@@ -171,7 +181,8 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], s
         "wall_seconds": float(sum(r["wall_seconds"] for r in records)),
         "hardware": machine,
         "date": _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0).isoformat(),
-        "assets": {**model_provenance(env_id), "env_model_sha256": model_hashes.pop()},
+        "assets": {**model_provenance(env_id), "env_model_sha256": model_hashes.pop(),
+                   "env_config_sha256": config_hashes.pop()},
     }
     final_metrics = _point_metrics([r["curve"][-1] for r in records])  # beside final_returns
     if final_metrics:

@@ -206,6 +206,13 @@ def test_result_entry_follows_the_protocol_and_validates(reference_run):
     assert entry["steps_per_second"] > 0 and entry["wall_seconds"] > 0
     assert entry["assets"]["myolegs"]["source"] == "myo-sim"
     assert len(entry["assets"]["env_model_sha256"]) == 64
+    # The env's configuration (every constructor option, the episode length) and its hash beside the
+    # model's: the default here, as gymnasium.make(ENV) builds it.
+    from musclebench.envs.base import config_sha256, default_task_config, task_config
+
+    assert entry["env_config"] == task_config(gymnasium.make(ENV)) == default_task_config(ENV)
+    assert entry["assets"]["env_config_sha256"] == config_sha256(entry["env_config"])
+    assert leaderboard.env_config_status(entry) == ("default", None)
     # The harness passes the run budget as the training length (learning-rate schedule, buffer cap).
     assert entry["agent_config_hash"] == LinearRandomSearch(ENV, seed=0, config_overrides={"total_timesteps": 100}).config_hash
     csv_lines = layout.curve_csv("linear", ENV).read_text().splitlines()
@@ -218,7 +225,7 @@ def test_entry_keeps_each_seeds_score_and_the_walk_metrics(reference_run):
     """Schema 2: every curve point holds the seeds' scores; the task metrics are the evaluation's."""
     out, report = reference_run
     entry = report.entries[ENV]
-    assert entry["schema_version"] == 2
+    assert entry["schema_version"] == 3
     per_seed = curves(out)
     for i, point in enumerate(entry["curve"]):
         assert point["per_seed"] == [float(np.mean(per_seed[s][i]["returns"])) for s in (0, 1)]
@@ -403,6 +410,20 @@ def test_bad_requests_exit_non_zero_and_write_nothing(tmp_path, capsys, argv, me
     assert not out.exists()
 
 
+def test_the_summary_of_a_smoke_run_points_its_submit_at_a_boards_folder_of_ones_own(tmp_path, capsys):
+    code = evaluate.main(["linear", "--out", str(tmp_path), "--steps", "50", "--eval-every", "50",
+                          "--seed-list", "0", "--eval-episodes", "1", "--no-progress"], source=LinearSource())
+    assert code == 0
+    line = next(line for line in capsys.readouterr().out.splitlines() if "result entry" in line)
+    assert "50 steps per seed: the shipped boards take 100,000 or more" in line
+    assert "python -m musclebench.leaderboard --boards DIR submit FILE" in line
+    # and the entry it names is refused by the shipped boards, in one line naming --boards
+    problem = leaderboard.short_run_problem(report_entry := leaderboard.load_yaml(Layout(tmp_path).result("linear", ENV)),
+                                            "leaderboards/MyoLegsWalk.yaml", "entry 1")
+    assert report_entry["steps"] == 50 and "--boards DIR" in str(problem) and "\n" not in str(problem)
+    assert "--boards" not in evaluate.submit_hint(leaderboard.MIN_BOARD_STEPS)
+
+
 def test_out_folder_collision_exits_non_zero_and_overwrites_nothing(reference_run, capsys):
     out, _ = reference_run
     before = {p: p.read_bytes() for p in Path(out).rglob("*") if p.is_file()}
@@ -491,7 +512,7 @@ def test_real_agent_end_to_end(agent, tmp_path):
     assert entry["protocol"]["overlap"] is entry["agent_config"]["overlap"]
     assert entry["protocol"]["sampler_workers"] == 0  # SMALL: n_workers=0, the envs in this process
     assert entry["hardware"]["cpu_bf16_native"] is cpu_info()["bf16_native"]
-    assert entry["schema_version"] == 2 and entry["curve"][-1]["per_seed"] == entry["final_returns"]
+    assert entry["schema_version"] == 3 and entry["curve"][-1]["per_seed"] == entry["final_returns"]
     assert set(entry["task_metrics"]) == {"forward_velocity", "distance", "fall_rate"}
     if agent == "sar":  # half of the 80 steps played, the curve's second half is the training phase
         assert entry["protocol"]["play_steps"] == 40

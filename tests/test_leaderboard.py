@@ -29,6 +29,20 @@ def problems_of(path: Path) -> str:
     return "\n".join(str(p) for p in leaderboard.validate_paths([path]))
 
 
+def recorded(entry, **config_changes):
+    """``entry`` as schema version 3 writes it: with its env's configuration (the default, with
+    ``config_changes``) and that configuration's hash beside the model's."""
+    from musclebench.envs.base import config_sha256, default_task_config
+
+    config = {**default_task_config(entry["env"]), **config_changes}
+    curve = [dict(point) for point in entry["curve"]]
+    for point in curve:  # each seed's score, as version 2 has them (two seeds)
+        point.setdefault("per_seed", [point["mean"] - point["std"], point["mean"] + point["std"]])
+    curve[-1].update(mean=entry["mean"], std=entry["std"], per_seed=list(entry["final_returns"]))
+    return {**entry, "schema_version": 3, "curve": curve, "env_config": config,
+            "assets": {**entry["assets"], "env_config_sha256": config_sha256(config)}}
+
+
 # ---------------------------------------------------------------------------- validation
 
 
@@ -148,9 +162,9 @@ def test_submit_merges_into_the_right_board_and_refuses_duplicates(tmp_path, cap
 def test_render_ranks_entries_within_their_budget_with_figures(tmp_path):
     boards, docs = tmp_path / "leaderboards", tmp_path / "docs"
     boards.mkdir()
-    entries = [make_entry(agent="sac"),
-               make_entry(agent="dynsyn", final_returns=[30.0, 40.0], mean=35.0, std=5.0),
-               make_entry(agent="sar", steps=4000, final_returns=[1.0, 2.0], mean=1.5, std=0.5)]
+    entries = [recorded(make_entry(agent="sac")),
+               recorded(make_entry(agent="dynsyn", final_returns=[30.0, 40.0], mean=35.0, std=5.0)),
+               recorded(make_entry(agent="sar", steps=4000, final_returns=[1.0, 2.0], mean=1.5, std=0.5))]
     board(boards / "MyoLegsWalk.yaml", *entries)
     out = leaderboard.render(boards, docs)
     text = out.read_text()
@@ -240,8 +254,8 @@ def make_v2_entry(**changes):
 
 
 def test_version_2_entry_with_per_seed_curve_validates_and_version_1_still_reads(tmp_path):
-    assert leaderboard.SCHEMA_VERSION == 2
-    path = board(tmp_path / "MyoLegsWalk.yaml", make_entry(), make_v2_entry())
+    assert leaderboard.SCHEMA_VERSION == 3
+    path = board(tmp_path / "MyoLegsWalk.yaml", make_entry(), make_v2_entry(), recorded(make_v2_entry()))
     assert problems_of(path) == ""
 
 
@@ -267,7 +281,7 @@ def _with_point(index, **point_changes):
         (make_entry(task_metrics={}), "task_metrics': is a schema-version-2 field"),
         (make_entry(curve=[{"step": 2000, "mean": 12.0, "std": 2.0, "per_seed": [10.0, 14.0]}]),
          "per_seed and metrics are schema-version-2 fields"),
-        (make_v2_entry(schema_version=3), "schema_version': must be one of [1, 2]"),
+        (make_v2_entry(schema_version=4), "schema_version': must be one of [1, 2, 3]"),
         (make_v2_entry(protocol={**make_v2_entry()["protocol"], "play_steps": 5000}),
          "protocol.play_steps': must be an integer from 0 to steps (4000)"),
         (make_v2_entry(protocol={**make_v2_entry()["protocol"], "resumed_at": [[2000]]}),
@@ -299,7 +313,7 @@ def test_a_play_phase_entry_is_plotted_from_the_end_of_its_play_phase():
 def test_render_shows_task_metrics_and_the_play_phase(tmp_path):
     boards, docs = tmp_path / "leaderboards", tmp_path / "docs"
     boards.mkdir()
-    board(boards / "MyoLegsWalk.yaml", make_v2_entry(agent="sar"))
+    board(boards / "MyoLegsWalk.yaml", recorded(make_v2_entry(agent="sar")))
     text = leaderboard.render(boards, docs).read_text()
     row = next(line for line in text.splitlines() if line.startswith("| 1 |"))
     assert "sar (play 2,000)" in row and "fall 0.25 ± 0.25" in row and "12.00 ± 2.00" in row
@@ -395,8 +409,8 @@ def test_a_hostile_or_oversized_variant_is_refused_in_one_line(tmp_path, capsys,
 
 
 def test_a_variant_is_not_a_duplicate_of_its_agent_and_has_its_own_row(tmp_path):
-    plain = make_entry(agent="dynsyn")
-    variant = make_entry(agent="dynsyn", variant="dynsyn[groups=random]")  # even with the same config hash
+    plain = recorded(make_entry(agent="dynsyn"))
+    variant = recorded(make_entry(agent="dynsyn", variant="dynsyn[groups=random]"))  # even with the same config hash
     assert leaderboard.entry_identity(plain) != leaderboard.entry_identity(variant)
     boards, docs = tmp_path / "boards", tmp_path / "docs"
     boards.mkdir()
@@ -425,3 +439,122 @@ def test_variants_take_their_agents_colour_and_another_line_style(tmp_path, monk
     red, orange = leaderboard.agent_color("dynsyn"), leaderboard.agent_color("deprl")
     assert drawn == [("dynsyn[groups=random]", red, "--"), ("dynsyn", red, "-"), ("dynsyn[n_groups=20]", red, ":"),
                      ("deprl", orange, "-")]
+
+
+# ------------------------------------------------------------------ the env configuration
+
+
+def test_a_recorded_configuration_validates_and_a_tampered_hash_is_refused_in_one_line(tmp_path, capsys):
+    good = recorded(make_v2_entry())
+    assert leaderboard.validate_entry(good) == []
+    tampered = copy.deepcopy(good)
+    tampered["env_config"]["velocity_weight"] = 50.0  # the weight changed, its hash not
+    path = write(tmp_path / "r.yaml", tampered)
+    problems = leaderboard.validate_paths([path])
+    assert len(problems) == 1 and problems[0].field == "assets.env_config_sha256"
+    assert "env_config hashes to" in problems[0].message
+    assert leaderboard.main(["validate", str(path)]) == 1
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and "field 'assets.env_config_sha256'" in err[0]  # one line, then the count
+    forged = copy.deepcopy(good)
+    forged["assets"]["env_config_sha256"] = "0" * 64
+    assert "env_config hashes to" in problems_of(write(tmp_path / "f.yaml", forged))
+    with pytest.raises(leaderboard.ValidationError, match="env_config_sha256"):
+        leaderboard.submit(path, tmp_path / "boards")
+
+
+@pytest.mark.parametrize(("entry", "message"), [
+    ({**recorded(make_v2_entry()), "env_config": None}, "env_config': must be dict"),
+    ({k: v for k, v in recorded(make_v2_entry()).items() if k != "env_config"},
+     "env_config': missing (required in schema version 3"),
+    ({**make_v2_entry(), "env_config": {"velocity_weight": 5.0}}, "env_config': is a schema-version-3 field"),
+    (recorded(make_v2_entry(), **{"bad key": 1.0}), "option name"),
+    ({**recorded(make_v2_entry()), "assets": {"model": "myolegs"}}, "must be the 64 lowercase hex characters"),
+])
+def test_configuration_problems_name_the_field_in_one_line(tmp_path, entry, message):
+    found = problems_of(board(tmp_path / "MyoLegsWalk.yaml", entry))
+    assert message in found and len(found.splitlines()) == 1, found
+
+
+def test_only_default_configurations_rank_together_and_the_others_are_labelled(tmp_path):
+    boards, docs = tmp_path / "boards", tmp_path / "docs"
+    boards.mkdir()
+    default_sac = recorded(make_entry(agent="sac"))
+    default_dynsyn = recorded(make_entry(agent="dynsyn", final_returns=[1.0, 3.0], mean=2.0, std=1.0))
+    heavier = recorded(make_entry(agent="sac", final_returns=[99.0, 101.0], mean=100.0, std=1.0),
+                       velocity_weight=2.0)  # the best return, on another weight
+    unrecorded = make_entry(agent="sar", final_returns=[50.0, 50.0], mean=50.0, std=0.0)
+    assert leaderboard.env_config_status(default_sac) == ("default", None)
+    assert leaderboard.env_config_status(heavier) == ("variant", "velocity_weight=2.0")
+    assert leaderboard.env_config_status(unrecorded) == ("not recorded", None)
+    assert leaderboard.board_label(heavier) == "sac {env: velocity_weight=2.0}"
+    assert leaderboard.entry_identity(heavier) != leaderboard.entry_identity(
+        recorded(make_entry(agent="sac", final_returns=[99.0, 101.0], mean=100.0, std=1.0)))
+    board(boards / "MyoLegsWalk.yaml", unrecorded, heavier, default_dynsyn, default_sac)
+    assert problems_of(boards / "MyoLegsWalk.yaml") == ""
+    text = leaderboard.render(boards, docs).read_text()
+    section = text.split("## MyoLegs-Walk (")[1].split("\n## ")[0]
+    tables = [block for block in section.split("Env configuration: ")[1:]]
+    assert [t.split("\n")[0][:20] for t in tables] == ["the default.", "not the default; it ", "not recorded (entrie"]
+    ranked = [[tuple(c.strip() for c in row.split("|")[1:3]) for row in t.splitlines() if row.startswith("| ")
+               and row[2].isdigit()] for t in tables]
+    assert ranked == [[("1", "sac"), ("2", "dynsyn")], [("1", "sac {env: velocity\\_weight=2.0}")],
+                      [("1", "sar {env: not recorded}")]]
+    # a default that changes in place turns the entries run before it into a variant
+    old_default = recorded(make_entry(agent="sac"), start="stand") if "start" not in \
+        default_sac["env_config"] else recorded(make_entry(agent="sac"), start="an-earlier-start")
+    assert leaderboard.env_config_status(old_default)[0] == "variant"
+    missing = {**default_sac, "env_config": {k: v for k, v in default_sac["env_config"].items() if k != "hip_period"}}
+    assert leaderboard.env_config_status(missing) == ("variant", "hip_period=?")
+
+
+# ------------------------------------------------------------------ smoke runs and the shipped boards
+
+
+@pytest.fixture
+def shipped(tmp_path, monkeypatch):
+    """A copy of the shipped boards folder standing in for it (leaderboards/ of a source tree)."""
+    from musclebench.leaderboard import paths
+
+    root = tmp_path / "source-tree"
+    (root / "leaderboards").mkdir(parents=True)
+    leaderboard.init_boards(root / "leaderboards")
+    monkeypatch.setattr(paths, "REPO_ROOT", root)
+    return root / "leaderboards"
+
+
+def test_the_shipped_boards_are_those_of_the_source_tree():
+    assert leaderboard.is_shipped_boards_dir(REPO_ROOT / "leaderboards")
+    assert leaderboard.is_shipped_boards_dir(REPO_ROOT / "docs" / ".." / "leaderboards")
+    assert not leaderboard.is_shipped_boards_dir(REPO_ROOT / "docs")
+
+
+def test_a_400_step_entry_is_refused_by_the_shipped_boards_and_taken_by_a_boards_folder_of_ones_own(
+        shipped, tmp_path, capsys):
+    smoke = write(tmp_path / "smoke.yaml", recorded(make_entry(steps=400, curve=[{"step": 400, "mean": 12.0, "std": 2.0}])))
+    before = {p: p.read_bytes() for p in shipped.glob("*.yaml")}
+    assert leaderboard.main(["--boards", str(shipped), "submit", str(smoke)]) == 1
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "400 steps per seed is under the 100,000" in err and "--boards DIR" in err
+    assert {p: p.read_bytes() for p in shipped.glob("*.yaml")} == before  # nothing written
+    with pytest.raises(leaderboard.ValidationError, match="under the 100,000"):
+        leaderboard.submit(smoke, shipped)
+    # a folder of the user's own takes it, --boards before or after the command
+    mine = tmp_path / "my-boards"
+    assert leaderboard.main(["--boards", str(mine), "submit", str(smoke)]) == 0
+    assert leaderboard.main(["validate", "--boards", str(mine)]) == 0
+    other = tmp_path / "other-boards"
+    assert leaderboard.main(["submit", str(smoke), "--boards", str(other)]) == 0
+    assert len(leaderboard.load_yaml(other / "MyoLegsWalk.yaml")["entries"]) == 1
+    # validate refuses the same entry put on a shipped board by hand, and takes it as a result file
+    capsys.readouterr()
+    board(shipped / "MyoLegsWalk.yaml", leaderboard.load_yaml(smoke))
+    assert leaderboard.main(["--boards", str(shipped), "validate"]) == 1
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 2 and "MyoLegsWalk.yaml: entry 1" in lines[0] and "--boards DIR" in lines[0]
+    assert leaderboard.validate_paths([smoke]) == []
+    # at the threshold it is a result
+    enough = write(tmp_path / "enough.yaml", recorded(make_entry(
+        steps=leaderboard.MIN_BOARD_STEPS, curve=[{"step": leaderboard.MIN_BOARD_STEPS, "mean": 12.0, "std": 2.0}])))
+    board(shipped / "MyoLegsWalk.yaml")
+    assert leaderboard.main(["--boards", str(shipped), "submit", str(enough)]) == 0

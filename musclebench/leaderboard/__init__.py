@@ -14,6 +14,7 @@ Command line::
 
     python -m musclebench.leaderboard validate [PATH ...]    # boards, result entries, lists of entries
     python -m musclebench.leaderboard submit RESULT.yaml     # validate, merge into the boards, all or nothing
+    python -m musclebench.leaderboard --boards DIR submit RESULT.yaml   # a boards folder of your own
     python -m musclebench.leaderboard render                 # docs/leaderboards.md + figures
     python -m musclebench.leaderboard init                   # one empty board per registry id
 
@@ -35,6 +36,12 @@ Files are read within limits (:data:`MAX_FILE_BYTES`, :data:`MAX_NODES` after al
 file, the entry (numbered from 1 in file order) and the field; agent names, hashes, commits and
 versions are restricted to safe character sets, free text to printable characters, and what is
 rendered is escaped. The trust model of the whole project is in ``docs/trust.md``.
+
+The shipped boards (``leaderboards/`` of the source tree) take no entry under
+:data:`MIN_BOARD_STEPS` steps per seed (``validate`` and ``submit`` refuse it); a boards folder of
+one's own (``--boards DIR``) takes any budget. Every entry of schema version 3 records its env's
+configuration with its hash (``env_config``, ``assets.env_config_sha256``), which ``validate``
+recomputes; a board ranks together only entries on the env's default configuration.
 """
 from __future__ import annotations
 
@@ -50,9 +57,18 @@ from musclebench.leaderboard.figures import (
     line_styles,
     plot_learning_curves,
 )
-from musclebench.leaderboard.paths import REPO_ROOT, board_filename, board_path, default_boards_dir, default_docs_dir
-from musclebench.leaderboard.render import METRIC_LABELS, _md, budget_groups, render  # noqa: F401 (_md: tests)
+from musclebench.leaderboard.paths import (
+    REPO_ROOT,
+    board_filename,
+    board_path,
+    default_boards_dir,
+    default_docs_dir,
+    is_shipped_boards_dir,
+    shipped_boards_dir,
+)
+from musclebench.leaderboard.render import METRIC_LABELS, _md, budget_groups, config_groups, render  # noqa: F401 (_md: tests)
 from musclebench.leaderboard.schema import (
+    ENV_CONFIG_VERSION,
     FIELDS,
     MAX_ABS_NUMBER,
     MAX_NOTES_CHARS,
@@ -65,11 +81,14 @@ from musclebench.leaderboard.schema import (
     Field,
     Problem,
     ValidationError,
+    board_label,
     describe_entry,
     entry_identity,
     entry_label,
+    env_config_hash,
+    env_config_status,
 )
-from musclebench.leaderboard.validate import validate_entry, validate_paths
+from musclebench.leaderboard.validate import short_run_problem, validate_entry, validate_paths
 from musclebench.leaderboard.yamlio import (
     MAX_DEPTH,
     MAX_FILE_BYTES,
@@ -85,6 +104,7 @@ from musclebench.leaderboard.yamlio import (
 __all__ = [
     "AGENT_COLORS",
     "AGENT_PALETTE",
+    "ENV_CONFIG_VERSION",
     "FIELDS",
     "LOCK_NAME",
     "MAX_ABS_NUMBER",
@@ -108,9 +128,11 @@ __all__ = [
     "ValidationError",
     "agent_color",
     "asset_tree_digest",
+    "board_label",
     "board_filename",
     "board_path",
     "budget_groups",
+    "config_groups",
     "default_boards_dir",
     "default_docs_dir",
     "describe_entry",
@@ -118,12 +140,17 @@ __all__ = [
     "entry_identity",
     "entry_label",
     "entry_series",
+    "env_config_hash",
+    "env_config_status",
     "line_styles",
     "init_boards",
+    "is_shipped_boards_dir",
     "load_yaml",
     "main",
     "plot_learning_curves",
     "render",
+    "shipped_boards_dir",
+    "short_run_problem",
     "submit",
     "validate_entry",
     "validate_paths",

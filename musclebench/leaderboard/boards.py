@@ -1,6 +1,7 @@
 """The boards: one ``<Name>.yaml`` per registry id, created empty by :func:`init_boards`,
 extended only by :func:`submit` (validate, check for repeats, write all or nothing) under one
-lock per boards folder."""
+lock per boards folder. The shipped boards (``leaderboards/`` of the source tree) take no entry
+under ``MIN_BOARD_STEPS`` steps per seed; a boards folder of the user's own (``--boards``) takes any."""
 from __future__ import annotations
 
 import contextlib
@@ -11,9 +12,9 @@ from typing import Any
 
 from musclebench import registry
 from musclebench.fileio import LockRefused, exclusive_lock, write_all_atomic
-from musclebench.leaderboard.paths import board_path, default_boards_dir
+from musclebench.leaderboard.paths import board_path, default_boards_dir, is_shipped_boards_dir
 from musclebench.leaderboard.schema import Problem, ValidationError, describe_entry, entry_identity
-from musclebench.leaderboard.validate import _check_entries, _entries_of
+from musclebench.leaderboard.validate import _check_entries, _entries_of, short_run_problem
 from musclebench.leaderboard.yamlio import dump_yaml, load_yaml, write_yaml_atomic
 
 
@@ -59,7 +60,7 @@ def _read_board(path: Path, env_id: str) -> tuple[dict[str, Any], list[Problem]]
         data = load_yaml(path)
     except ValidationError as exc:
         return {}, list(exc.problems)
-    problems = _check_entries(data, str(path), {})
+    problems = _check_entries(data, str(path), {}, shipped=is_shipped_boards_dir(path.parent))
     if not problems and not (isinstance(data, Mapping) and "entries" in data):
         problems.append(Problem(str(path), None, None, "is not a board (expected a mapping with env and entries)"))
     if problems:
@@ -79,8 +80,9 @@ def submit(result_path: str | os.PathLike[str], boards_dir: str | os.PathLike[st
         The board of the last entry.
 
     Raises:
-        ValidationError: an entry is invalid, repeats another, is already on its board, or a
-            board it goes to is invalid. No board is changed then.
+        ValidationError: an entry is invalid, repeats another, is already on its board, trained
+            fewer than ``MIN_BOARD_STEPS`` steps per seed for a shipped board, or a board it goes
+            to is invalid. No board is changed then.
     """
     result_path = str(result_path)
     boards_dir = Path(boards_dir or default_boards_dir())
@@ -91,6 +93,11 @@ def submit(result_path: str | os.PathLike[str], boards_dir: str | os.PathLike[st
         raise ValidationError(problems)
     _, entries, _ = _entries_of(data, result_path)
     numbered = len(entries) > 1
+    if is_shipped_boards_dir(boards_dir):
+        problems = [p for index, entry in enumerate(entries, 1)
+                    if (p := short_run_problem(entry, result_path, describe_entry(entry, index if numbered else None)))]
+        if problems:
+            raise ValidationError(problems)
     by_board: dict[Path, tuple[str, list[tuple[int, dict[str, Any]]]]] = {}
     for index, entry in enumerate(entries, 1):
         env_id = registry.get(entry["env"]).id

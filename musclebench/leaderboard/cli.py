@@ -9,7 +9,7 @@ from pathlib import Path
 from musclebench.leaderboard.boards import init_boards, submit
 from musclebench.leaderboard.paths import default_boards_dir
 from musclebench.leaderboard.render import render
-from musclebench.leaderboard.schema import ValidationError
+from musclebench.leaderboard.schema import MIN_BOARD_STEPS, ValidationError
 from musclebench.leaderboard.validate import validate_paths
 
 DESCRIPTION = "Leaderboards: the schema of a result entry, validation, submission and rendering."
@@ -17,7 +17,9 @@ DESCRIPTION = "Leaderboards: the schema of a result entry, validation, submissio
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m musclebench.leaderboard", description=DESCRIPTION)
-    parser.add_argument("--boards", type=Path, default=None, help="leaderboard folder (default: leaderboards/)")
+    boards_help = ("leaderboard folder (default: leaderboards/, the shipped boards, which take no entry under "
+                   f"{MIN_BOARD_STEPS:,} steps per seed; a folder of your own takes any)")
+    parser.add_argument("--boards", type=Path, default=None, help=boards_help)
     commands = parser.add_subparsers(dest="command", required=True)
     validate_cmd = commands.add_parser("validate", help="check boards or result files")
     validate_cmd.add_argument("paths", nargs="*", type=Path, help="default: every leaderboards/*.yaml")
@@ -25,7 +27,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     submit_cmd.add_argument("result", type=Path, help="a result entry written by python -m agents.evaluate")
     render_cmd = commands.add_parser("render", help="write docs/leaderboards.md and the figures")
     render_cmd.add_argument("--docs", type=Path, default=None, help="docs folder (default: docs/)")
-    commands.add_parser("init", help="create an empty board for every registry id that has none")
+    init_cmd = commands.add_parser("init", help="create an empty board for every registry id that has none")
+    for command in (validate_cmd, submit_cmd, render_cmd, init_cmd):  # also after the command
+        command.add_argument("--boards", type=Path, default=argparse.SUPPRESS, help=boards_help)
     args = parser.parse_args(argv)
     boards_dir = args.boards or default_boards_dir()
     try:

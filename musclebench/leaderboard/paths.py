@@ -16,6 +16,22 @@ def default_boards_dir() -> Path:
     return candidate if candidate.is_dir() else Path.cwd() / "leaderboards"
 
 
+def shipped_boards_dir() -> Path | None:
+    """``leaderboards/`` of the source tree: the boards the project ships (None in an installed
+    package, where every boards folder is the user's own)."""
+    candidate = REPO_ROOT / "leaderboards"
+    return candidate if candidate.is_dir() else None
+
+
+def is_shipped_boards_dir(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` is the shipped boards folder (where ``MIN_BOARD_STEPS`` applies)."""
+    shipped = shipped_boards_dir()
+    try:
+        return shipped is not None and Path(path).resolve() == shipped.resolve()
+    except OSError:
+        return False
+
+
 def default_docs_dir() -> Path:
     candidate = REPO_ROOT / "docs"
     return candidate if candidate.is_dir() else Path.cwd() / "docs"

@@ -1,5 +1,10 @@
-"""The leaderboard page: ``docs/leaderboards.md``, a table per environment and training budget,
-best mean first, and one learning-curve figure per environment with entries."""
+"""The leaderboard page: ``docs/leaderboards.md``, a table per environment, training budget and
+env configuration, best mean first, and one learning-curve figure per environment with entries.
+
+Only entries on the env's default configuration are ranked together; an entry run on another
+configuration (another start, weight, episode length...) is ranked in a table of its own and
+labelled with what it changes, ``sac {env: start=stand}``, and entries from before
+configurations were recorded (schema versions 1 and 2) likewise, ``sac {env: not recorded}``."""
 from __future__ import annotations
 
 import os
@@ -12,7 +17,15 @@ from musclebench import registry
 from musclebench.fileio import write_text_atomic
 from musclebench.leaderboard.figures import entry_series, plot_learning_curves
 from musclebench.leaderboard.paths import default_boards_dir, default_docs_dir
-from musclebench.leaderboard.schema import ValidationError, _single_line, entry_label
+from musclebench.leaderboard.schema import (
+    DEFAULT,
+    NOT_RECORDED,
+    ValidationError,
+    _single_line,
+    board_label,
+    env_config_hash,
+    env_config_status,
+)
 from musclebench.leaderboard.validate import validate_paths
 from musclebench.leaderboard.yamlio import load_yaml
 
@@ -26,6 +39,26 @@ def budget_groups(entries: Sequence[Mapping[str, Any]]) -> list[tuple[int, list[
     entries are only ranked against entries of the same budget."""
     budgets = sorted({int(e["steps"]) for e in entries}, reverse=True)
     return [(b, _sorted_entries([e for e in entries if int(e["steps"]) == b])) for b in budgets]
+
+
+def config_groups(entries: Sequence[Mapping[str, Any]]) -> list[tuple[str, str | None, list[Mapping[str, Any]]]]:
+    """``(status, changed, entries)`` per env configuration among ``entries``, in their order:
+    the default first, then each other recorded configuration, then the unrecorded
+    (:func:`~musclebench.leaderboard.schema.env_config_status`). Entries are ranked only within one."""
+    groups: dict[tuple[int, str], tuple[str, str | None, list[Mapping[str, Any]]]] = {}
+    for entry in entries:
+        status, changed = env_config_status(entry)
+        order = {DEFAULT: 0, NOT_RECORDED: 2}.get(status, 1)
+        key = (order, env_config_hash(entry) or "" if status != DEFAULT else "")
+        groups.setdefault(key, (status, changed, []))[2].append(entry)
+    return [groups[key] for key in sorted(groups)]
+
+
+_CONFIG_LINES = {
+    DEFAULT: "Env configuration: the default.",
+    NOT_RECORDED: "Env configuration: not recorded (entries of schema version 1 or 2, written before results "
+                  "recorded it; ranked only among themselves).",
+}
 
 
 METRIC_LABELS = {"success_rate": "success", "drop_rate": "drop", "forward_velocity": "velocity m/s",
@@ -86,6 +119,10 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
         "its curve starts at the end of it, as in the paper's figures. An ablation of an agent is",
         "named by the config keys it changes, e.g. `dynsyn[groups=random]` (paper Figure 7;",
         "[agents.md](agents.md)): a row of its own, drawn in its agent's colour with another line style.",
+        "Every entry records its env configuration (each constructor option with its value, and the",
+        "episode length); only entries on the env's default configuration are ranked together, the",
+        "others in tables of their own, labelled with the options they change, e.g.",
+        "`sac {env: start=stand}` ([harness.md](harness.md)).",
         "",
     ]
     for env_id, entries in boards.items():
@@ -94,36 +131,47 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
         if not entries:
             lines += ["No results yet.", ""]
             continue
-        for budget, ranked in budget_groups(entries):
-            lines += [
-                f"### {budget:,} steps per seed", "",
-                "| # | agent | return (mean ± SD) | task metrics (final, mean ± SD over seeds) | seeds | "
-                "eval episodes | n_envs | date | commit | config |",
-                "|---|---|---|---|---|---|---|---|---|---|",
-            ]
-            for rank, e in enumerate(ranked, 1):
-                protocol = e["protocol"]
-                commit = str(e["git_commit"])[:10] + ("+dirty" if e.get("git_dirty") else "")
-                agent = _md(entry_label(e))
-                if protocol.get("play_steps"):
-                    agent += f" (play {int(protocol['play_steps']):,})"
-                lines.append(
-                    f"| {rank} | {agent} | {e['mean']:.2f} ± {e['std']:.2f} | {_metrics_cell(e)} | "
-                    f"{len(e['seeds'])} ({', '.join(map(str, e['seeds']))}) | {protocol['eval_episodes']} | "
-                    f"{_md(protocol.get('n_envs', ''))} | {_md(str(e['date'])[:10])} | `{_md(commit)}` | "
-                    f"`{_md(e['agent_config_hash'])}` |"
-                )
-            notes = [f"{rank}. {_md(e['notes'])}" for rank, e in enumerate(ranked, 1) if e.get("notes")]
-            if notes:
-                lines += ["", "Notes: " + " ".join(notes)]
-            lines.append("")
-        ranked = [e for _, group in budget_groups(entries) for e in group]
+        for budget, in_budget in budget_groups(entries):
+            lines += [f"### {budget:,} steps per seed", ""]
+            for status, changed, ranked in config_groups(in_budget):
+                lines += _table(status, changed, ranked)
+        ranked = [e for _, group in budget_groups(entries) for _, _, members in config_groups(group) for e in members]
         figure = figures / f"{entry.name}.png"
-        plot_learning_curves(
-            [entry_series(e, f"{entry_label(e)} ({e['steps']:,} steps, {len(e['seeds'])} seeds)") for e in ranked],
-            figure, title=entry.paper_name)
+        series = []
+        for e in ranked:
+            item = entry_series(e, f"{board_label(e)} ({e['steps']:,} steps, {len(e['seeds'])} seeds)")
+            item["variant"] = item["variant"] or (env_config_status(e)[0] != DEFAULT)  # another line style
+            series.append(item)
+        plot_learning_curves(series, figure, title=entry.paper_name)
         relative = os.path.relpath(figure, docs_dir).replace(os.sep, "/")
         lines += [f"![{entry.paper_name} learning curves]({relative})", ""]
     out = docs_dir / "leaderboards.md"
     write_text_atomic(out, "\n".join(lines).rstrip() + "\n")
     return out
+
+
+def _table(status: str, changed: str | None, ranked: Sequence[Mapping[str, Any]]) -> list[str]:
+    """One ranked table: the entries of one budget and one env configuration."""
+    heading = _CONFIG_LINES.get(status) or (f"Env configuration: not the default; it changes `{_md(changed)}` "
+                                            "(ranked only among entries of this configuration).")
+    lines = [heading, "",
+             "| # | agent | return (mean ± SD) | task metrics (final, mean ± SD over seeds) | seeds | "
+             "eval episodes | n_envs | date | commit | config |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for rank, e in enumerate(ranked, 1):
+        protocol = e["protocol"]
+        commit = str(e["git_commit"])[:10] + ("+dirty" if e.get("git_dirty") else "")
+        agent = _md(board_label(e))
+        if protocol.get("play_steps"):
+            agent += f" (play {int(protocol['play_steps']):,})"
+        lines.append(
+            f"| {rank} | {agent} | {e['mean']:.2f} ± {e['std']:.2f} | {_metrics_cell(e)} | "
+            f"{len(e['seeds'])} ({', '.join(map(str, e['seeds']))}) | {protocol['eval_episodes']} | "
+            f"{_md(protocol.get('n_envs', ''))} | {_md(str(e['date'])[:10])} | `{_md(commit)}` | "
+            f"`{_md(e['agent_config_hash'])}` |"
+        )
+    notes = [f"{rank}. {_md(e['notes'])}" for rank, e in enumerate(ranked, 1) if e.get("notes")]
+    if notes:
+        lines += ["", "Notes: " + " ".join(notes)]
+    lines.append("")
+    return lines

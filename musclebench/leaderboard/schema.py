@@ -7,8 +7,9 @@ Entry fields (``required`` unless marked optional):
 ======================  ==========================================================================
 field                   meaning
 ======================  ==========================================================================
-schema_version          int: :data:`SCHEMA_VERSION` (2) is written; 1 is still read (no per-seed
-                        curve, no task metrics: the boards written before version 2)
+schema_version          int: :data:`SCHEMA_VERSION` (3) is written; 2 and 1 are still read (no env
+                        configuration: entries written before version 3; version 1 also has no
+                        per-seed curve and no task metrics)
 agent                   agent name (``sac``, ``dynsyn``, ``sar``...)
 variant                 optional; the agent's configuration when it is an ablation of the agent,
                         named by the config keys it changes: ``<agent>[key=value,...]``, e.g.
@@ -18,6 +19,10 @@ variant                 optional; the agent's configuration when it is an ablati
 agent_config_hash       first 12 hex chars of sha256 of the agent's canonical JSON config
 agent_config            optional; the resolved config itself
 env                     a registry id, ``musclebench/<Name>-v0``
+env_config              version 3 (required there): the env's configuration, every constructor
+                        option with its value, defaults included, render options aside, and the
+                        episode length ``max_episode_steps`` (``musclebench.envs.base.task_config``);
+                        its hash is ``assets.env_config_sha256``
 musclebench_version     the installed package version
 git_commit              commit of the code that ran; ``git_dirty`` (optional bool) says whether
                         the working tree had uncommitted changes
@@ -43,14 +48,19 @@ wall_seconds            wall-clock seconds spent on the seeds (setup, training, 
                         checkpoints), summed over seeds and over resumed sessions
 hardware                mapping: cpu, cores, memory, gpu, platform, python, torch...
 date                    ISO 8601 date and time the entry was written
-assets                  mapping: provenance of the model files (see ``docs/harness.md``)
+assets                  mapping: provenance of the model files (see ``docs/harness.md``), the
+                        compiled model's ``env_model_sha256`` and, version 3, ``env_config_sha256``:
+                        sha256 of ``env_config``'s canonical JSON (``config_sha256``), which
+                        validation recomputes
 notes                   optional free text (e.g. "harness smoke budget, not a paper result")
 ======================  ==========================================================================
 
 Two entries are the same result (a duplicate) when their :func:`entry_identity` agrees:
-``(agent, variant, agent_config_hash, env, steps, sorted seeds, git_commit)``. Boards and figures
-name an entry by :func:`entry_label` (its variant, else its agent), so a variant is never shown
-as its plain agent.
+``(agent, variant, agent_config_hash, env, env_config_sha256, steps, sorted seeds, git_commit)``.
+Boards and figures name an entry by :func:`entry_label` (its variant, else its agent), so a
+variant is never shown as its plain agent; a board ranks together only the entries whose env
+configuration is the env's default (:func:`env_config_status`) and labels the others with what
+their configuration changes (:func:`board_label`).
 """
 from __future__ import annotations
 
@@ -61,8 +71,9 @@ from typing import Any
 
 from musclebench import registry
 
-SCHEMA_VERSION = 2
-READABLE_SCHEMA_VERSIONS = (1, 2)
+SCHEMA_VERSION = 3
+READABLE_SCHEMA_VERSIONS = (1, 2, 3)
+ENV_CONFIG_VERSION = 3  # the first version that records the env configuration
 
 _NUMBER = (int, float)
 
@@ -82,6 +93,7 @@ FIELDS: tuple[Field, ...] = (
     Field("agent_config_hash", (str,)),
     Field("agent_config", (dict,), required=False),
     Field("env", (str,)),
+    Field("env_config", (dict,), required=False),
     Field("musclebench_version", (str,)),
     Field("git_commit", (str,)),
     Field("git_dirty", (bool,), required=False),
@@ -109,10 +121,11 @@ MAX_STRING_CHARS = 1_000  # any other string of an entry
 MAX_VARIANT_CHARS = 160  # ``agent[key=value,...]``: a legend entry and a table cell, not free text
 MAX_ABS_NUMBER = 1e15  # any number of an entry
 MAX_STEPS = 10**12
-# The shipped boards (leaderboards/) hold results, not smoke runs of the pipeline: every entry
-# trained at least this many steps per seed (tests/test_leaderboard.py checks it). Tests and
-# users exercise the pipeline on boards of their own (--boards).
+# The shipped boards (leaderboards/ of the source tree) hold results, not smoke runs of the
+# pipeline: validate and submit refuse an entry there that trained fewer steps per seed. Tests
+# and users exercise the pipeline on boards of their own (--boards), which take any budget.
 MIN_BOARD_STEPS = 100_000
+MAX_ENV_CONFIG_LABEL_CHARS = 120  # what a board row and a legend show of a non-default configuration
 
 
 # ----------------------------------------------------------------------------- problems
@@ -173,6 +186,7 @@ def entry_identity(entry: Mapping[str, Any]) -> tuple:
         entry.get("variant"),
         entry.get("agent_config_hash"),
         _canonical_env(entry.get("env")),
+        env_config_hash(entry),
         entry.get("steps"),
         seeds,
         entry.get("git_commit"),
@@ -183,6 +197,61 @@ def entry_label(entry: Mapping[str, Any]) -> str:
     """How boards and figures name an entry: its ``variant`` (``dynsyn[groups=random]``), else its agent."""
     variant = entry.get("variant")
     return str(variant) if variant else str(entry.get("agent"))
+
+
+def env_config_hash(entry: Mapping[str, Any]) -> str | None:
+    """The entry's recorded ``assets.env_config_sha256`` (None before schema version 3)."""
+    assets = entry.get("assets")
+    value = assets.get("env_config_sha256") if isinstance(assets, Mapping) else None
+    return value if isinstance(value, str) else None
+
+
+DEFAULT, VARIANT, NOT_RECORDED = "default", "variant", "not recorded"
+
+
+def env_config_status(entry: Mapping[str, Any]) -> tuple[str, str | None]:
+    """Whether an entry ran on its env's default configuration: ``(DEFAULT, None)``,
+    ``(VARIANT, "key=value,...")`` naming what differs from the default (a key the entry lacks
+    as ``key=?``), or ``(NOT_RECORDED, None)`` for an entry from before configurations were
+    recorded (schema version 1 and 2). The default is the current code's
+    (:func:`musclebench.envs.base.default_task_config`): an entry run before a default changed
+    in place becomes a variant."""
+    config = entry.get("env_config")
+    if not isinstance(config, Mapping):
+        return NOT_RECORDED, None
+    from musclebench.envs.base import _canonical, default_task_config
+
+    default = default_task_config(entry["env"])
+    try:
+        ours, theirs = _canonical(dict(config)), _canonical(default)
+    except TypeError:
+        return VARIANT, "unreadable"
+    changed = [f"{key}={_compact(config[key]) if key in config else '?'}"
+               for key in sorted(set(theirs) | set(ours)) if ours.get(key, _MISSING) != theirs.get(key, _MISSING)]
+    if not changed:
+        return DEFAULT, None
+    text = ",".join(changed)
+    return VARIANT, text if len(text) <= MAX_ENV_CONFIG_LABEL_CHARS else text[:MAX_ENV_CONFIG_LABEL_CHARS - 3] + "..."
+
+
+_MISSING = object()
+
+
+def _compact(value: Any) -> str:
+    import json
+
+    return value if isinstance(value, str) else json.dumps(value, separators=(",", ":"))
+
+
+def board_label(entry: Mapping[str, Any]) -> str:
+    """How a board and its figure name an entry: :func:`entry_label`, and for an entry not run on
+    its env's default configuration what that configuration changes, ``sac {env: start=stand}``,
+    or ``sac {env: not recorded}``."""
+    status, changed = env_config_status(entry)
+    label = entry_label(entry)
+    if status == DEFAULT:
+        return label
+    return f"{label} {{env: {changed if status == VARIANT else NOT_RECORDED}}}"
 
 
 def _canonical_env(env: Any) -> Any:

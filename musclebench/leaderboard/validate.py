@@ -2,7 +2,10 @@
 
 A file may be a board (``{env, entries}``), one result entry, or a list of result entries.
 Entries are checked against :data:`~musclebench.leaderboard.schema.FIELDS`, for safe names,
-bounded and finite numbers, consistent means and SDs, and for repeats across all files read.
+bounded and finite numbers, consistent means and SDs, a recorded env configuration whose hash
+is its own (schema version 3), and for repeats across all files read. A board of the shipped
+folder (``leaderboards/`` of the source tree) also refuses entries under
+:data:`~musclebench.leaderboard.schema.MIN_BOARD_STEPS` steps per seed.
 """
 from __future__ import annotations
 
@@ -16,16 +19,18 @@ from pathlib import Path
 from typing import Any
 
 from musclebench import registry
-from musclebench.leaderboard.paths import board_filename
+from musclebench.leaderboard.paths import board_filename, is_shipped_boards_dir
 from musclebench.leaderboard.schema import (
     _FIELD_BY_NAME,
     _PROTOCOL_INTS,
+    ENV_CONFIG_VERSION,
     FIELDS,
     MAX_ABS_NUMBER,
     MAX_NOTES_CHARS,
     MAX_STEPS,
     MAX_STRING_CHARS,
     MAX_VARIANT_CHARS,
+    MIN_BOARD_STEPS,
     READABLE_SCHEMA_VERSIONS,
     SCHEMA_VERSION,
     Problem,
@@ -197,8 +202,9 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
             if isinstance(point, Mapping) and ({"per_seed", "metrics"} & set(point)):
                 problems.append(problem(f"curve[{i}]", "per_seed and metrics are schema-version-2 fields "
                                         "(set schema_version: 2)"))
-    elif version == 2 and not problems:
+    elif version >= 2 and not problems:
         problems += _validate_per_seed(entry, problem)
+    problems += _validate_env_config(entry, version, problem)
     protocol = entry["protocol"]
     play = protocol.get("play_steps")
     if play is not None and (not _is_int(play) or not 0 <= play <= entry["steps"]):
@@ -225,6 +231,45 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
     if n_envs is not None and (not _is_int(n_envs) or n_envs <= 0):
         problems.append(problem("protocol.n_envs", f"must be a positive integer or null, got {_short(n_envs)}"))
     return problems
+
+
+_OPTION_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
+_CONFIG_HASH = re.compile(r"[0-9a-f]{64}")
+
+
+def _validate_env_config(entry: Mapping[str, Any], version: Any, problem) -> list[Problem]:
+    """Version 3: ``env_config`` is a mapping of option names to plain values and
+    ``assets.env_config_sha256`` is its hash; earlier versions hold neither."""
+    from musclebench.envs.base import config_sha256
+
+    config = entry.get("env_config")
+    recorded = entry["assets"].get("env_config_sha256")
+    if version not in READABLE_SCHEMA_VERSIONS:
+        return []  # refused for its version already
+    if not (_is_int(version) and version >= ENV_CONFIG_VERSION):
+        return [problem(name, f"is a schema-version-{ENV_CONFIG_VERSION} field (set schema_version: "
+                              f"{ENV_CONFIG_VERSION})")
+                for name, value in (("env_config", config), ("assets.env_config_sha256", recorded))
+                if value is not None]
+    if config is None:
+        return [problem("env_config", f"missing (required in schema version {ENV_CONFIG_VERSION}: the env's "
+                                      "configuration, musclebench.envs.base.task_config)")]
+    bad = next((k for k in config if not (isinstance(k, str) and _OPTION_NAME.fullmatch(k))), None)
+    if bad is not None:
+        return [problem("env_config", f"option name {_short(bad)} must be 1-64 of A-Z a-z 0-9 _, not starting "
+                                      "with a digit")]
+    try:
+        actual = config_sha256(config)
+    except TypeError as exc:
+        return [problem("env_config", str(exc))]
+    if not isinstance(recorded, str) or not _CONFIG_HASH.fullmatch(recorded):
+        return [problem("assets.env_config_sha256", f"must be the 64 lowercase hex characters of the sha256 of "
+                                                    f"env_config, got {_short(recorded)}")]
+    if recorded != actual:
+        return [problem("assets.env_config_sha256", f"is {recorded[:12]}..., but env_config hashes to "
+                                                    f"{actual[:12]}...: the configuration or its hash was "
+                                                    "changed after the harness wrote them")]
+    return []
 
 
 def _resumed_problem(resumed: Any, n_seeds: int, steps: int) -> str | None:
@@ -368,7 +413,8 @@ def validate_paths(paths: Sequence[str | os.PathLike[str]]) -> list[Problem]:
     """Every problem in the given boards or result files, duplicates across all of them included.
 
     A file may be a board (``{env, entries}``), one result entry, or a list of result entries
-    (what :func:`submit` accepts). Entries are numbered from 1 in file order.
+    (what :func:`submit` accepts). Entries are numbered from 1 in file order. A board in the
+    shipped boards folder also refuses entries under ``MIN_BOARD_STEPS`` steps per seed.
     """
     problems: list[Problem] = []
     seen: dict[tuple, str] = {}
@@ -379,14 +425,25 @@ def validate_paths(paths: Sequence[str | os.PathLike[str]]) -> list[Problem]:
         except ValidationError as exc:
             problems += exc.problems
             continue
-        problems += _check_entries(data, path, seen)
+        problems += _check_entries(data, path, seen, shipped=is_shipped_boards_dir(Path(path).parent))
     return problems
 
 
-def _check_entries(data: Any, path: str, seen: dict[tuple, str]) -> list[Problem]:
-    """Problems of one parsed file; records the identities of its valid entries in ``seen``."""
+def short_run_problem(entry: Mapping[str, Any], path: str, where: str) -> Problem | None:
+    """The refusal of an entry under ``MIN_BOARD_STEPS`` steps per seed by a shipped board."""
+    if entry["steps"] >= MIN_BOARD_STEPS:
+        return None
+    return Problem(path, where, "steps", f"{entry['steps']:,} steps per seed is under the {MIN_BOARD_STEPS:,} the "
+                   "shipped boards (leaderboards/) take; put smoke and short runs on a boards folder of your own: "
+                   "python -m musclebench.leaderboard --boards DIR submit FILE")
+
+
+def _check_entries(data: Any, path: str, seen: dict[tuple, str], *, shipped: bool = False) -> list[Problem]:
+    """Problems of one parsed file; records the identities of its valid entries in ``seen``.
+    ``shipped``: the file is a board of the shipped folder (no entries under MIN_BOARD_STEPS)."""
     env, entries, problems = _entries_of(data, path)
     numbered = env is not None or isinstance(data, list)
+    board = isinstance(data, Mapping) and "entries" in data
     for index, entry in enumerate(entries, 1):
         entry_problems = validate_entry(entry, path=path, index=index if numbered else None, env=env)
         problems += entry_problems
@@ -394,9 +451,11 @@ def _check_entries(data: Any, path: str, seen: dict[tuple, str]) -> list[Problem
             continue
         identity = entry_identity(entry)
         where = describe_entry(entry, index if numbered else None)
+        if shipped and board and (short := short_run_problem(entry, path, where)) is not None:
+            problems.append(short)
         if identity in seen:
             problems.append(Problem(path, where, None, f"duplicate of {seen[identity]} (same agent, variant, "
-                                    "agent_config_hash, env, steps, seeds and git_commit)"))
+                                    "agent_config_hash, env, env configuration, steps, seeds and git_commit)"))
         else:
             seen[identity] = f"{path}: {where}"
     return problems
