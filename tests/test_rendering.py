@@ -1,0 +1,79 @@
+"""Rendering without a display: ``human`` is refused with a Python error, ``check_env`` passes on every id."""
+from __future__ import annotations
+
+import subprocess
+import sys
+import warnings
+
+import gymnasium
+import pytest
+
+from musclebench import registry
+from musclebench.envs.rendering import human_render_problem
+
+IDS = [entry.id for entry in registry.entries()]
+
+
+@pytest.mark.parametrize(
+    ("environ", "platform", "expected"),
+    [
+        ({"MUJOCO_GL": "egl", "DISPLAY": ":0"}, "linux", "MUJOCO_GL=egl"),
+        ({"MUJOCO_GL": "OSMesa"}, "darwin", "MUJOCO_GL=osmesa"),
+        ({}, "linux", "no display"),
+        ({"DISPLAY": ":0"}, "linux", None),
+        ({"WAYLAND_DISPLAY": "wayland-0", "MUJOCO_GL": "glfw"}, "linux", None),
+        ({}, "darwin", None),
+    ],
+)
+def test_a_window_is_judged_possible_only_with_a_display_and_a_windowing_backend(environ, platform, expected):
+    problem = human_render_problem(environ, platform)
+    assert (problem is None) if expected is None else (expected in problem)
+
+
+@pytest.mark.parametrize("backend", ["egl", None])
+def test_human_rendering_without_a_display_raises_and_the_interpreter_lives(backend):
+    """In a child process without DISPLAY: GLFW's abort (exit 134) would end it; a ValueError must not."""
+    code = (
+        "import gymnasium, musclebench\n"
+        "try:\n"
+        "    env = gymnasium.make('musclebench/MyoHandReorient100-v0', render_mode='human')\n"
+        "    env.reset(seed=0); env.render()\n"
+        "except ValueError as error:\n"
+        "    print('refused:', error)\n"
+        "print('alive')\n"
+    )
+    environ = {k: v for k, v in __import__("os").environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "MUJOCO_GL")}
+    if backend is not None:
+        environ["MUJOCO_GL"] = backend
+    if sys.platform != "linux" and backend is None:
+        pytest.skip("a missing DISPLAY means no display only on Linux")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=environ, timeout=300)
+    assert run.returncode == 0, f"rc {run.returncode}: {run.stderr[-1500:]}"
+    refused = [line for line in run.stdout.splitlines() if line.startswith("refused:")]
+    assert refused and "rgb_array" in refused[0] and "MUJOCO_GL" in refused[0]
+    assert run.stdout.rstrip().endswith("alive")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("env_id", IDS)
+def test_gymnasiums_check_env_with_its_render_check_passes(env_id, monkeypatch):
+    from gymnasium.utils.env_checker import check_env
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    env = gymnasium.make(env_id)
+    try:
+        probe = gymnasium.make(env_id, render_mode="rgb_array", width=32, height=24)
+        try:
+            probe.reset(seed=0)
+            probe.render()
+        except Exception as error:  # no offscreen GL here: the render check cannot run
+            pytest.skip(f"no offscreen GL backend (set MUJOCO_GL=egl or osmesa): {error}")
+        finally:
+            probe.close()
+        assert "human" not in env.metadata["render_modes"]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # unbounded observation boxes: Gymnasium's advice, not an error
+            check_env(env.unwrapped, skip_render_check=False)
+    finally:
+        env.close()
