@@ -305,7 +305,7 @@ def test_myolegs_walks_start_from_myosuite_walk_keyframe(env_id):
         assert data.qvel[1] == pytest.approx(-1.5)  # forward is world -y
         # The root: MyoSuite's quaternion composed with +90 degrees about z (nearly the identity).
         expected = np.zeros(4)
-        mujoco.mju_mulQuat(expected, key_qpos[3:7], walk_keyframes.root_yaw_quaternion())
+        mujoco.mju_mulQuat(expected, key_qpos[3:7] / np.linalg.norm(key_qpos[3:7]), walk_keyframes.root_yaw_quaternion())
         np.testing.assert_allclose(data.qpos[3:7], expected, atol=1e-12)
         assert base._phase() == 0.0
         if base.terrain == "flat":

@@ -11,8 +11,8 @@ The numbers are copied as MyoSuite stores them, in its model's coordinates. Its 
 order and qpos/dof addresses are those of the myo-sim MyoLegs model musclebench builds (29
 joints, nq 35, nv 34: :data:`JOINT_NAMES`), except for the root frame: MyoSuite's root body
 carries a -90 degree yaw that myo-sim's ``Full Body`` root has built into its legs, so the root
-quaternion is composed with +90 degrees about z (:data:`ROOT_YAW`) to put every leg body where
-MyoSuite has it (``tests/test_myosuite_parity.py`` checks the leg bodies to 1 mm).
+quaternion is composed with +90 degrees (MyoSuite's 1.57 rad, :data:`ROOT_YAW`) about z to put
+every leg body where MyoSuite has it (``tests/test_myosuite_parity.py`` checks the leg bodies).
 
 The keys carry key 0's values for the joints that MuJoCo's joint equalities drive from the knee
 angle (the knee translations and rotations, the patella): at key 2's right knee of 1.227 rad
@@ -22,8 +22,6 @@ keyframe; the walk env sets the driven joints from their equalities
 (:func:`musclebench.envs.walk_bodies.satisfy_joint_couplings`).
 """
 from __future__ import annotations
-
-import math
 
 import mujoco
 import numpy as np
@@ -40,8 +38,13 @@ MIRROR_KEY = 3
 RANDOM_NOISE_SD = 0.02
 """SD of the normal noise of MyoSuite's ``reset_type="random"`` (all coordinates but root height and rotation)."""
 
-ROOT_YAW = math.pi / 2
-"""Rotation (rad, about world z) composed with MyoSuite's root quaternion for musclebench's root frame."""
+ROOT_YAW = 1.57
+"""Rotation (rad, about world z) composed with MyoSuite's root quaternion for musclebench's root frame.
+
+MyoSuite's model turns its legs by ``euler="0 0 1.57"`` inside the root (and its keyframes'
+root yaw is -1.57 rad): its number, not pi/2, puts musclebench's leg bodies where MyoSuite's
+are to float precision (pi/2 leaves them 0.5 mm off, 0.8 mrad of yaw). The composed root
+quaternion of the keyframes is then the identity to 1e-7."""
 
 JOINT_NAMES = (
     "root",
@@ -132,7 +135,8 @@ def to_myosuite_frame(qpos: np.ndarray, qvel: np.ndarray | None = None) -> None:
 
 def myolegs_keyframe(index: int = DEFAULT_KEY, model: mujoco.MjModel | None = None) -> tuple[np.ndarray, np.ndarray]:
     """``(qpos, qvel)`` of MyoSuite's keyframe ``index`` in musclebench's root frame (raw: the
-    driven knee joints as the keyframe stores them).
+    driven knee joints as the keyframe stores them), the root quaternion normalized as MuJoCo
+    compiles it.
 
     With ``model``, checks that its joints are MyoSuite's, in MyoSuite's order.
     """
@@ -146,6 +150,7 @@ def myolegs_keyframe(index: int = DEFAULT_KEY, model: mujoco.MjModel | None = No
                 f"(nq {model.nq}, nv {model.nv}; {names[:3]}...): the keyframe does not apply"
             )
     qpos = np.array(KEY_QPOS[index], dtype=float)
+    qpos[3:7] /= np.linalg.norm(qpos[3:7])  # as MuJoCo's compiler normalizes a keyframe's quaternion
     qvel = np.array(KEY_QVEL[index], dtype=float)
     to_musclebench_frame(qpos, qvel)
     return qpos, qvel
