@@ -48,6 +48,7 @@ import numpy as np
 # Re-exported: these names have always been importable from the base.
 from musclebench.envs.actions import SATURATION, SIGMOID_CENTER, SIGMOID_STEEPNESS, action_problem, normalize_action
 from musclebench.envs.observation import ObservationBlock, ObservationBuffer, ObservationLayout
+from musclebench.envs.options import check_render_options, check_reset_options
 from musclebench.envs.rendering import human_render_error, human_render_problem
 from musclebench.envs.rewards import ACTION_REGULARIZATION, DONE, RewardSum, RewardTerm, weights_from_keywords
 
@@ -94,6 +95,8 @@ class MuscleEnv(gymnasium.Env):
     }
     reward_terms: ClassVar[tuple[RewardTerm, ...]] = ()
     default_camera_config: ClassVar[dict[str, Any]] = {"distance": 3.0, "elevation": -15.0, "azimuth": 90.0}
+    reset_options: ClassVar[dict[str, str]] = {}
+    """The keys ``reset(options=...)`` accepts, each with what it does; any other is refused."""
 
     def __init__(
         self,
@@ -118,6 +121,7 @@ class MuscleEnv(gymnasium.Env):
             if render_mode == "human":
                 raise ValueError(human_render_error(type(self).__name__, human_problem))
             self.metadata = {**self.metadata, "render_modes": [m for m in self.metadata["render_modes"] if m != "human"]}
+        check_render_options(type(self).__name__, model, width, height, camera_name)
         self.model = model
         self.data = mujoco.MjData(model)
         self.frame_skip = int(round(CONTROL_DT / model.opt.timestep))
@@ -407,6 +411,7 @@ class MuscleEnv(gymnasium.Env):
         return self._observation.copy(), reward, terminated, False, info
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        check_reset_options(self._env_name(), options, self.reset_options)
         super().reset(seed=seed)
         mujoco.mj_resetData(self.model, self.data)
         self.step_count = 0

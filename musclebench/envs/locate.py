@@ -7,7 +7,7 @@ import mujoco
 import numpy as np
 
 from musclebench.envs.base import MuscleEnv, ObservationBlock
-from musclebench.envs.rewards import RewardTerm, action_regularization_term, done_term
+from musclebench.envs.rewards import RewardTerm, action_regularization_term, checked_weight, done_term
 from musclebench.models import ms_human
 
 OBJECT_BODY = "waterbottle"
@@ -151,8 +151,8 @@ class LocateEnv(MuscleEnv):
                 raise ValueError(f"{name}_low must not exceed {name}_high, got {low.tolist()} and {high.tolist()}")
         if reset_noise_scale < 0:
             raise ValueError(f"reset_noise_scale must be non-negative, got {reset_noise_scale}")
-        self.position_weight = float(position_weight)
-        self.orientation_weight = float(orientation_weight)
+        self.position_weight = checked_weight("LocateEnv", "position_weight", position_weight)
+        self.orientation_weight = checked_weight("LocateEnv", "orientation_weight", orientation_weight)
         self.min_object_height = min_object_height
         self.reset_noise_scale = reset_noise_scale
 

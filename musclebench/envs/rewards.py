@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import dataclasses
 import keyword
+import math
+import numbers
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
@@ -63,13 +65,38 @@ def done_term(default_weight: float, when: str = "the episode terminates (fall o
     return RewardTerm(DONE, -1.0, default_weight, f"1 when {when}")
 
 
+MAX_WEIGHT = 1e6
+"""The largest magnitude a reward weight may have. The paper's weights (Table A.2) are at most
+100; a weight of 1e300 turns every reward into ``inf`` after a few steps, which the instability
+guard would take for a diverged simulation and end every episode at its first step."""
+
+
+def checked_weight(owner: str, keyword: str, value: Any) -> float:
+    """``value`` as a float, or an error naming the env (``owner``) and the keyword: a weight is
+    a real number (not a bool, not text), finite and of magnitude at most :data:`MAX_WEIGHT`.
+
+    Raises:
+        TypeError: not a real number.
+        ValueError: NaN, infinite, or beyond the bound.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{owner}(): {keyword} must be a number, got {value!r} ({type(value).__name__})")
+    weight = float(value)
+    if not math.isfinite(weight) or abs(weight) > MAX_WEIGHT:
+        raise ValueError(f"{owner}(): {keyword} must be a finite number of magnitude at most {MAX_WEIGHT:g}, "
+                         f"got {value!r}")
+    return weight
+
+
 def weights_from_keywords(
     terms: Sequence[RewardTerm], given: Mapping[str, float], owner: str, other_options: str = ""
 ) -> dict[str, float]:
     """Term name -> weight: ``given[<name>_weight]`` where passed, else the term's default.
 
     A keyword that names no term is a ``TypeError`` (as for any unexpected keyword argument)
-    that lists the weights there are (and ``other_options``, the caller's other keywords).
+    that lists the weights there are (and ``other_options``, the caller's other keywords). A
+    weight that is not a finite number within :data:`MAX_WEIGHT` is refused naming the keyword
+    and ``owner`` (:func:`checked_weight`).
     """
     keywords = {term.keyword for term in terms}
     unknown = sorted(set(given) - keywords)
@@ -78,7 +105,8 @@ def weights_from_keywords(
             f"{owner}() got unexpected keyword argument(s) {unknown}; its reward weights are "
             f"{sorted(keywords)}{other_options}"
         )
-    return {term.name: float(given.get(term.keyword, term.default_weight)) for term in terms}
+    return {term.name: checked_weight(owner, term.keyword, given.get(term.keyword, term.default_weight))
+            for term in terms}
 
 
 def _keyword_writer(owner: str, slots: Sequence[tuple[str, int]], values: np.ndarray, calls: list[int]) -> Callable[..., None]:
