@@ -9,7 +9,7 @@ import pytest
 
 import benchmark_scripts
 from leaderboard_helpers import reference_entry as fake_entry
-from musclebench import leaderboard
+from musclebench import leaderboard, registry
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 ENV = "musclebench/MyoHandReorient100-v0"
@@ -75,19 +75,41 @@ def test_the_same_agent_twice_is_refused(outs, capsys):
 
 # ------------------------------------------------------------------ docs/results.md and its sources
 REFERENCE = REPO_ROOT / "docs" / "results" / "reference"
+# The walks' results of the earlier revision, when they started standing still: off the boards,
+# kept with their own tables (docs/results/standing_start/README.md), quoted by docs/results.md.
+STANDING_START = REPO_ROOT / "docs" / "results" / "standing_start"
+# Each folder of kept result files and the tables results_report writes from it.
+KEPT = {REFERENCE: REPO_ROOT / "docs" / "results" / "tables.json", STANDING_START: STANDING_START / "tables.json"}
 
 
-def test_the_reference_tables_regenerate_from_the_harness_files(tmp_path):
-    """docs/results/tables.{md,json} are what results_report writes from the kept result files."""
+@pytest.mark.parametrize("folder", list(KEPT), ids=lambda f: f.name)
+def test_the_reference_tables_regenerate_from_the_harness_files(tmp_path, folder):
+    """docs/results/tables.{md,json} (and the standing-start folder's own) are what results_report
+    writes from the kept result files."""
     markdown, figures = tmp_path / "tables.md", tmp_path / "figures"
-    assert report.main([str(REFERENCE), "--markdown", str(markdown), "--figures", str(figures)]) == 0
-    committed = json.loads((REPO_ROOT / "docs" / "results" / "tables.json").read_text())
+    assert report.main([str(folder), "--markdown", str(markdown), "--figures", str(figures)]) == 0
+    committed = json.loads(KEPT[folder].read_text())
     regenerated = json.loads((tmp_path / "tables.json").read_text())
+    assert sorted(committed) == sorted(regenerated)
     for env_id, rows in committed.items():
         assert [{k: v for k, v in r.items() if k != "source"} for r in rows] == \
                [{k: v for k, v in r.items() if k != "source"} for r in regenerated[env_id]]
-    for path in sorted((REFERENCE / "results").glob("*.yaml")):  # each kept entry is a valid board entry
+        assert all(r["source"].startswith(f"docs/results/{folder.name}/results/") for r in rows)
+    for path in sorted((folder / "results").glob("*.yaml")):  # each kept entry is a valid board entry
         assert leaderboard.validate_paths([path]) == []
+
+
+def test_the_standing_start_walks_left_the_boards_and_the_others_stayed():
+    kept = {folder: [leaderboard.load_yaml(p) for p in sorted((folder / "results").glob("*.yaml"))] for folder in KEPT}
+    assert {registry.get(e["env"]).name for e in kept[STANDING_START]} == {"LegsWalk", "MyoLegsWalk"}
+    assert all("Walk" not in e["env"] for e in kept[REFERENCE])
+    for entry in kept[STANDING_START]:  # the earlier revision's: before the env configuration was recorded
+        assert entry["schema_version"] < leaderboard.ENV_CONFIG_VERSION
+        board = leaderboard.load_yaml(leaderboard.board_path(entry["env"], REPO_ROOT / "leaderboards"))
+        assert not any(leaderboard.entry_identity(b) == leaderboard.entry_identity(entry) for b in board["entries"])
+    for entry in kept[REFERENCE]:  # the others are still on their boards
+        board = leaderboard.load_yaml(leaderboard.board_path(entry["env"], REPO_ROOT / "leaderboards"))
+        assert any(b == entry for b in board["entries"])
 
 
 def _quotable(committed: dict) -> set[str]:
@@ -103,7 +125,7 @@ def _quotable(committed: dict) -> set[str]:
             if r.get("steps_to_sac_final") is not None:
                 values.add(f"{r['steps_to_sac_final']:,}")
             values.add(f"{r['steps']:,}")
-    for csv_path in sorted((REFERENCE / "curves").glob("*.csv")):
+    for csv_path in sorted(p for folder in KEPT for p in (folder / "curves").glob("*.csv")):
         for line in csv_path.read_text().splitlines()[1:]:
             step, mean, std = line.split(",")[:3]
             values.add(f"{float(mean):.2f} ± {float(std):.2f}")
@@ -121,7 +143,7 @@ def _quotable(committed: dict) -> set[str]:
 
 
 def _breakdowns() -> list[dict]:
-    return [json.loads(p.read_text()) for p in sorted((REFERENCE / "reward_breakdown").glob("*.json"))]
+    return [json.loads(p.read_text()) for folder in KEPT for p in sorted((folder / "reward_breakdown").glob("*.json"))]
 
 
 def test_every_reward_breakdown_reproduces_its_entry_and_adds_up():
@@ -129,11 +151,13 @@ def test_every_reward_breakdown_reproduces_its_entry_and_adds_up():
     gave that seed's final return, with terms that add up to every episode's return."""
     from musclebench import leaderboard
 
-    records = _breakdowns()
-    assert {(r["agent"], r["env"]) for r in records} == {
-        (e["agent"], e["env"]) for e in map(leaderboard.load_yaml, sorted((REFERENCE / "results").glob("*.yaml")))}
-    for record in records:
-        entry = leaderboard.load_yaml(REFERENCE / "results" / record["entry"])
+    for folder in KEPT:
+        records = [json.loads(p.read_text()) for p in sorted((folder / "reward_breakdown").glob("*.json"))]
+        assert {(r["agent"], r["env"]) for r in records} == {
+            (e["agent"], e["env"]) for e in map(leaderboard.load_yaml, sorted((folder / "results").glob("*.yaml")))}
+    for record, folder in [(json.loads(p.read_text()), folder) for folder in KEPT
+                           for p in sorted((folder / "reward_breakdown").glob("*.json"))]:
+        entry = leaderboard.load_yaml(folder / "results" / record["entry"])
         assert record["matches_entry"] and record["entry_commit"] == entry["git_commit"]
         assert record["mean_return"] == pytest.approx(entry["final_returns"][entry["seeds"].index(record["seed"])])
         assert record["seed"] == entry["seeds"][int(np.argmax(entry["final_returns"]))]
@@ -145,9 +169,9 @@ def test_every_reward_breakdown_reproduces_its_entry_and_adds_up():
 def test_every_number_on_the_results_page_is_quoted_from_the_harness_files():
     import re
 
-    committed = json.loads((REPO_ROOT / "docs" / "results" / "tables.json").read_text())
+    committed = {env: rows for path in KEPT.values() for env, rows in json.loads(path.read_text()).items()}
     page = (REPO_ROOT / "docs" / "results.md").read_text()
-    tables = (REPO_ROOT / "docs" / "results" / "tables.md").read_text()
+    tables = "\n".join(path.with_suffix(".md").read_text() for path in KEPT.values())
     for line in page.splitlines():  # the page's table rows are the generated ones, verbatim
         if line.startswith("| ") and line.split("|")[1].strip() in {r["agent"] for rows in committed.values() for r in rows}:
             assert line in tables.splitlines(), f"docs/results.md row not in tables.md: {line}"
