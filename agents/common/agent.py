@@ -201,6 +201,9 @@ class Agent:
         policy_kwargs = {
             "net_arch": {"pi": list(config.net_arch), "qf": list(config.net_arch)},
             "activation_fn": ACTIVATIONS[activation],
+            # one fused kernel per optimizer step instead of a dozen ops per tensor
+            # (agents.common.update); the moments stay float32
+            "optimizer_kwargs": {"fused": True},
             **policy_kwargs,
         }
         ent_coef = config.ent_coef
@@ -236,6 +239,7 @@ class Agent:
         model.schedule_horizon = horizon
         model.overlap = bool(config.overlap)
         apply_precision(model.policy, precision)
+        model.precision = precision
         self.precision = precision
         return venv, model
 

@@ -1,6 +1,8 @@
-"""SB3's SAC loop with the run's learning-rate horizon and gradient updates overlapped with sampling.
+"""SB3's SAC loop with the run's learning-rate horizon, gradient updates overlapped with sampling,
+and the leaner update of :mod:`agents.common.update`.
 
-See ``docs/agents.md`` ("Training speed") for what ``overlap`` changes and what it keeps.
+See ``docs/agents.md`` ("Training speed", "The learner's update") for what ``overlap`` and the
+update change and what they keep.
 """
 from __future__ import annotations
 
@@ -8,6 +10,7 @@ import functools
 
 from stable_baselines3 import SAC
 
+from agents.common.update import sac_update
 from agents.common.vec_env import OverlapVecEnv
 
 
@@ -43,10 +46,19 @@ class MuscleSAC(SAC):
       (both are set after step k and before k + 1 is stored). The queue is flushed at the end
       of every ``learn`` call and before a checkpoint, so neither ever leaves updates behind.
       ``overlap = False`` is SB3's order exactly.
+    * ``train``: SB3's losses and draws in :func:`agents.common.update.sac_update`, with the
+      critics detached in the actor loss, fused Adam and a float32 replay fetch.
     """
 
     schedule_horizon: int = 0
     overlap: bool = False
+    precision: str = "fp32"  # "bf16": one autocast region per loss in the update (agents.common.update)
+
+    def train(self, gradient_steps: int, batch_size: int = 64) -> None:
+        """SB3's SAC update, leaner (:func:`agents.common.update.sac_update`); SB3's own with gSDE."""
+        if self.use_sde:
+            return super().train(gradient_steps, batch_size)
+        sac_update(self, gradient_steps, batch_size)
 
     def _update_current_progress_remaining(self, num_timesteps: int, total_timesteps: int) -> None:
         horizon = self.schedule_horizon or total_timesteps

@@ -71,6 +71,10 @@ def resolve_precision(requested: str) -> str:
 
 
 def _autocast_forward(self, *args, **kwargs):
+    if th.is_autocast_enabled("cpu") and th.get_autocast_dtype("cpu") == th.bfloat16:
+        # inside the update's region of one loss (agents.common.update): the weights' casts are
+        # cached there, so each is cast once per region, not at every module call
+        return self._fp32_class.forward(self, *args, **kwargs).float()
     with th.autocast("cpu", dtype=th.bfloat16):
         out = self._fp32_class.forward(self, *args, **kwargs)
     return out.float()

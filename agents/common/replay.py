@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
+import torch as th
 from stable_baselines3.common.buffers import ReplayBuffer
 from stable_baselines3.common.type_aliases import ReplayBufferSamples
 
@@ -145,6 +146,52 @@ class CompactReplayBuffer(ReplayBuffer):
             self._normalize_reward(self.rewards[batch_inds, env_indices].reshape(-1, 1), env),
         )
         return ReplayBufferSamples(*tuple(map(self.to_torch, data)))
+
+    def _draw_rows(self, batch_size: int) -> np.ndarray:
+        """SB3's ``ReplayBuffer.sample`` draw of rows with ``optimize_memory_usage`` (never slot ``pos``)."""
+        if self.full:
+            return (np.random.randint(1, self.buffer_size, size=batch_size) + self.pos) % self.buffer_size
+        return np.random.randint(0, self.pos, size=batch_size)
+
+    def sample_steps(self, batch_size: int, steps: int, env=None) -> list[tuple]:
+        """``steps`` batches as float32 tensors ``(observations, actions, next_observations, dones,
+        rewards, None)``, the transitions SB3's ``steps`` calls of ``sample(batch_size, env)`` draw.
+
+        The random draws are those calls' (rows, then envs, per batch, from numpy's global
+        generator); the rows of all batches are gathered at once, and ``env``'s observation
+        normalization is applied in float32 with a mean and inverse standard deviation computed
+        once (SB3 normalizes each batch in float64 on a deep copy: the results differ by float32
+        rounding). Rewards are normalized likewise where ``env`` normalizes them.
+        """
+        draws = []
+        for _ in range(steps):
+            rows = self._draw_rows(batch_size)
+            draws.append((rows, np.random.randint(0, high=self.n_envs, size=(batch_size,))))
+        rows = np.concatenate([r for r, _ in draws])
+        envs = np.concatenate([e for _, e in draws])
+        observations = self.observations[rows, envs]
+        next_observations = self.observations[(rows + 1) % self.buffer_size, envs]
+        self._restore_final_observations(next_observations, rows, envs)
+        observations, next_observations = th.from_numpy(observations), th.from_numpy(next_observations)
+        if observations.dtype != th.float32:
+            observations, next_observations = observations.float(), next_observations.float()
+        if env is not None and env.norm_obs:
+            rms = env.obs_rms
+            mean = th.from_numpy(np.asarray(rms.mean, dtype=np.float32))
+            inverse_sd = th.from_numpy((1.0 / np.sqrt(rms.var + env.epsilon)).astype(np.float32))
+            for obs in (observations, next_observations):
+                obs.sub_(mean).mul_(inverse_sd).clamp_(-env.clip_obs, env.clip_obs)
+        actions = th.from_numpy(self.actions[rows, envs]).float()
+        dones = th.from_numpy((self.dones[rows, envs] * (1 - self.timeouts[rows, envs])).astype(np.float32))
+        rewards = self.rewards[rows, envs].astype(np.float32)
+        if env is not None and env.norm_reward:
+            scale = np.float32(1.0 / np.sqrt(env.ret_rms.var + env.epsilon))
+            rewards = np.clip(rewards * scale, -env.clip_reward, env.clip_reward).astype(np.float32)
+        rewards = th.from_numpy(rewards)
+        return [(observations[k * batch_size:(k + 1) * batch_size], actions[k * batch_size:(k + 1) * batch_size],
+                 next_observations[k * batch_size:(k + 1) * batch_size],
+                 dones[k * batch_size:(k + 1) * batch_size].reshape(-1, 1),
+                 rewards[k * batch_size:(k + 1) * batch_size].reshape(-1, 1), None) for k in range(steps)]
 
     # ------------------------------------------------------------------ persistence
     # Every stored array, and how it is cut into chunk files (docs/agents.md, "Checkpoints"):

@@ -31,6 +31,7 @@ from stable_baselines3.common.torch_layers import create_mlp
 from stable_baselines3.sac.policies import LOG_STD_MAX, LOG_STD_MIN, Actor, SACPolicy
 from torch import nn
 
+from agents.common.update import squashed_gaussian_sample
 from synergy.grouping import group_of_muscle as muscle_groups, partition
 
 
@@ -135,7 +136,8 @@ class DynSynActor(Actor):
 
     def action_log_prob(self, obs) -> tuple[th.Tensor, th.Tensor]:
         mean, log_std, weight_mean = self._heads(obs)
-        group_action, log_prob = self.action_dist.log_prob_from_params(mean, log_std)
+        # SB3's squashed-Gaussian sample and log-probability, bit for bit, in closed form
+        group_action, log_prob = squashed_gaussian_sample(mean, log_std)
         return self.expand(group_action, self._weights(weight_mean, False)), log_prob
 
 
