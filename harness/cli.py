@@ -5,11 +5,11 @@ goes through the whole path (train, evaluate, write, plot)::
 
     python -m agents.evaluate dynsyn
     # = --env musclebench/MyoLegsWalk-v0 --steps 2000 --seeds 2 --n-envs 4
-    #   --eval-every 1000 --eval-episodes 2 --out results
+    #   --eval-every 1000 --eval-episodes 2 --out musclebench-runs
 
 The default is a smoke run: 2000 training steps per seed, where the paper trains 3e6 (the
 summary and the figure's title say so). Outputs in ``--out``, all listed by the summary:
-``results/<agent>__<Env>.yaml`` (a leaderboard entry, see ``musclebench.leaderboard``),
+``<out>/results/<agent>__<Env>.yaml`` (a leaderboard entry, see ``musclebench.leaderboard``),
 ``curves/<agent>__<Env>.csv``, ``figures/<Env>.png`` (every agent in the folder, mean ± SD
 across seeds), ``runs/<agent>/<Env>/seed_<k>/`` (checkpoint, curve so far, TensorBoard logs)
 and, with ``--video``, ``videos/``. Exit status: 0 on success,
@@ -247,7 +247,9 @@ def main(argv: Sequence[str] | None = None, *, source=None) -> int:
         if kind:
             paper = f" of the paper's {budget:,}" if budget else ""
             print(f"  this is a {kind}: {int(entry['steps']):,}{paper} training steps per seed, so the return says "
-                  "little about the agent" + (f"; --steps {budget} runs the paper's budget" if budget else ""))
+                  "little about the agent")
+            if budget:
+                print(paper_protocol_hint(spec.agent, env_id, budget, float(entry["steps_per_second"]), int(entry["steps"])))
     files = _written_files(spec, report, videos)
     if files:
         print(f"files written in {spec.out}/ (--out):")
@@ -267,6 +269,29 @@ def main(argv: Sequence[str] | None = None, *, source=None) -> int:
         print(f"{len(report.failures)} seed(s) failed ({described}); {hint}", file=sys.stderr)
         return 1
     return 0
+
+
+PACE_MIN_STEPS = 20_000
+"""Steps a run needs before its pace says anything about a long one (start-up and evaluations dominate below)."""
+
+
+def paper_protocol_hint(agent: str, env_id: str, budget: int, steps_per_second: float, steps: int | None = None) -> str:
+    """The command of the paper's protocol for this (agent, env), with the time it would take at this run's pace.
+
+    The protocol is the reference set's (docs/harness.md): the config's envs (80, Table A.3),
+    30 evaluation points, 5 episodes each, 3 seeds. Only ``--steps`` changed would keep the smoke
+    run's 4 envs and its evaluation every 1,000 steps.
+    """
+    every = max(budget // 30, 1)
+    command = (f"python -m agents.evaluate {agent} --env {env_id} --steps {budget} --n-envs 0 "
+               f"--eval-every {every} --eval-episodes 5 --seeds 3")
+    pace = ("; a run this short times mostly its start-up, so see docs/figures/training/bench_training.md "
+            "for measured paper-config rates")
+    if steps_per_second > 0 and (steps is None or steps >= PACE_MIN_STEPS):
+        hours = budget / steps_per_second / 3600
+        pace = (f"; at this run's {steps_per_second:.0f} steps/s that is about {hours:.1f} h per seed "
+                "(the config's 80 envs run faster than a smoke run's 4)")
+    return f"  the paper's protocol (--n-envs 0: the config's 80 envs): {command}{pace}"
 
 
 if __name__ == "__main__":

@@ -185,8 +185,15 @@ def _failure(env_id: str, seed: int, exc: BaseException) -> SeedFailure:
 def _run_local(spec, tasks, source):
     records, failures = {}, []
     for position, (env_id, seed) in enumerate(tasks):
+        if not spec.progress_bar:  # no bar: say what runs, so minutes of silence do not read as a hang
+            print(f"start: {spec.agent} on {env_id} seed {seed} ({position + 1} of {len(tasks)}): "
+                  f"{spec.steps:,} steps, evaluation every {spec.eval_every:,}", file=sys.stderr, flush=True)
         try:
             records[(env_id, seed)] = _run_one(spec, env_id, seed, source, 0)
+            if not spec.progress_bar:
+                final = records[(env_id, seed)]["curve"][-1]
+                print(f"done: {spec.agent} on {env_id} seed {seed}: step {final['step']}, "
+                      f"return {sum(final['returns']) / len(final['returns']):.2f}", file=sys.stderr, flush=True)
         except KeyboardInterrupt:
             raise
         except Exception as exc:  # noqa: BLE001 - one seed's failure must not lose the others

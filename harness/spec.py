@@ -17,7 +17,7 @@ DEFAULTS = {
     "n_envs": 4,
     "eval_every": 1000,
     "eval_episodes": 2,
-    "out": "results",
+    "out": "musclebench-runs",  # not "results": entries go to <out>/results/, which must not read results/results/
 }
 """The smoke run: 2000 training steps per seed where the paper trains 3e6 (``docs/harness.md``)."""
 

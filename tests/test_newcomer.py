@@ -142,3 +142,27 @@ def test_video_recording_shows_its_progress(tmp_path, capsys, monkeypatch):
     listed = _listed_files(captured.out, tmp_path)
     videos = [path for path, what in listed.items() if what == "video of the final policy"]
     assert len(videos) == 1 and (tmp_path / videos[0]).stat().st_size > 1000
+
+
+def test_the_smoke_runs_hint_is_the_papers_whole_protocol_not_only_its_steps():
+    hint = evaluate.paper_protocol_hint("sac", ENV, 3_000_000, 18.0, steps=400)
+    command = hint[hint.index("python -m"):].split(";")[0]
+    args = command.split()
+    assert args[:3] == ["python", "-m", "agents.evaluate"]
+    parsed = evaluate.build_parser().parse_args(args[3:])
+    assert (parsed.steps, parsed.n_envs, parsed.eval_every, parsed.eval_episodes, parsed.seeds) == (3_000_000, 0, 100_000, 5, 3)
+    assert "h per seed" not in hint, "a 400-step run's pace is its start-up: no estimate from it"
+    timed = evaluate.paper_protocol_hint("sac", ENV, 3_000_000, 1000.0, steps=evaluate.PACE_MIN_STEPS)
+    assert "about 0.8 h per seed" in timed
+
+
+def test_without_progress_bars_each_seed_says_when_it_starts_and_ends(tmp_path, capsys):
+    assert evaluate.main(["linear", "--out", str(tmp_path / "out"), *TINY], source=LinearSource()) == 0
+    err = capsys.readouterr().err
+    assert f"start: linear on {ENV} seed 0 (1 of 1): 50 steps, evaluation every 50" in err
+    assert f"done: linear on {ENV} seed 0: step 50" in err
+
+
+def test_the_default_output_folder_does_not_nest_results_in_results():
+    out = evaluate.build_parser().parse_args(["sac"]).out
+    assert out.name != "results", "entries go to <out>/results/: the default must not read results/results/"
