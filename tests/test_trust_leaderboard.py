@@ -124,11 +124,23 @@ HOSTILE = {
                              "entry 2 ", "notes", "control character"),
     "python object tag": (lambda: replaced("agent: sac", "agent: !!python/object/apply:os.system ['true']"),
                           None, None, "!!python/object"),
+    # PyYAML keeps the last of two equal keys: this entry read as agent 'evil'
+    "duplicate agent key": (lambda: replaced("agent: sac\n", "agent: sac\nagent: evil\n"),
+                            "entry 2", "agent", "given twice"),
+    "duplicate key in a curve point": (lambda: replaced("- step: 2000\n", "- step: 2000\n  step: 1\n"),
+                                       "entry 2", "curve[0].step", "given twice"),
+    # YAML 1.1 sexagesimal: read by PyYAML as 48,250,962,367 steps
+    "sexagesimal steps": (lambda: replaced("steps: 2000", "steps: 1:2:3:4:5:6:7"), "entry 2", "steps",
+                          "must be int, got str (1:2:3:4:5:6:7)"),
+    "underscored steps": (lambda: replaced("steps: 2000", "steps: 2_000"), "entry 2", "steps", "must be int, got str (2_000)"),
+    "curve point beyond the budget": (lambda: replaced("- step: 2000\n", "- step: 2000000\n"),
+                                      "entry 2", "curve[0].step", "beyond the entry's budget: at most 2000"),
 }
 
 # refused by the bounded composer, before the constructor sees the document
 REFUSED_WHILE_COMPOSING = ("billion laughs", "invalid date", "deep nesting", "5000-digit integer",
-                           "huge integers in final_returns", "400-digit steps")
+                           "huge integers in final_returns", "400-digit steps", "duplicate agent key",
+                           "duplicate key in a curve point")
 
 
 @pytest.mark.parametrize("case", list(HOSTILE))
@@ -301,3 +313,47 @@ def test_concurrent_submits_lose_nothing(tmp_path):
     assert sorted(seeds) == list(range(PROCESSES * SUBMITS)), f"{PROCESSES * SUBMITS - len(set(seeds))} lost"
     assert leaderboard.validate_paths(sorted(boards.glob("*.yaml"))) == []
     assert elapsed < 60  # a few seconds on two cores
+
+
+# ------------------------------------------------------------------ YAML 1.2 numbers, one key once
+
+
+@pytest.mark.parametrize("text, value", [
+    ("1:2:3:4:5:6:7", "1:2:3:4:5:6:7"), ("1:20.5", "1:20.5"), ("2_000", "2_000"), ("0b101", "0b101"),
+    ("012", 12), ("0o17", 15), ("0x1F", 31), ("-3", -3), ("1e5", 1e5), ("1.0e+20", 1e20), (".inf", float("inf")),
+])
+def test_numbers_are_read_as_yaml_1_2_core_schema_numbers(tmp_path, text, value):
+    path = tmp_path / "x.yaml"
+    path.write_text(f"value: {text}\n")
+    read = yamlio.load_yaml(path)["value"]
+    assert read == value and type(read) is type(value)
+
+
+def test_text_that_either_yaml_version_reads_as_a_number_is_written_quoted(tmp_path):
+    """A commit id such as ``1234567e8`` is text; written plain, YAML 1.2 would read a float."""
+    data = {"git_commit": "1234567e8", "a": "0o17", "b": "1_000", "c": "012", "n": 12, "x": 0.5}
+    path = yamlio.write_yaml_atomic(tmp_path / "x.yaml", data)
+    assert yamlio.load_yaml(path) == data and yaml.safe_load(path.read_text()) == data
+
+
+def test_a_curve_may_pass_the_budget_by_less_than_one_vectorized_step(tmp_path):
+    entry = leaderboard_helpers.make_entry()  # protocol n_envs 4, steps 2000
+    assert entry["protocol"]["n_envs"] == 4 and entry["steps"] == 2000
+    entry["curve"][-1]["step"] = 2003
+    assert leaderboard.validate_entry(entry) == []
+    entry["curve"][-1]["step"] = 2004
+    problems = leaderboard.validate_entry(entry)
+    assert len(problems) == 1 and "beyond the entry's budget: at most 2003" in str(problems[0])
+
+
+def test_an_entry_with_a_duplicate_agent_key_does_not_validate_or_submit(tmp_path):
+    boards = tmp_path / "leaderboards"
+    leaderboard.init_boards(boards)
+    before = {p.name: p.read_bytes() for p in boards.glob("*.yaml")}
+    result = tmp_path / "result.yaml"
+    result.write_text(dump(make_entry()).replace("agent: sac\n", "agent: sac\nagent: evil\n", 1))
+    problems = leaderboard.validate_paths([result])
+    assert len(problems) == 1 and problems[0].field == "agent" and "given twice" in str(problems[0])
+    with pytest.raises(leaderboard.ValidationError, match="given twice"):
+        leaderboard.submit(result, boards)
+    assert {p.name: p.read_bytes() for p in boards.glob("*.yaml")} == before

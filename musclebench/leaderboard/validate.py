@@ -193,7 +193,7 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
             problems.append(problem("std", f"is {entry['std']}, but the SD (ddof=0) of final_returns is {std}"))
     if entry["std"] < 0:
         problems.append(problem("std", f"must be >= 0, got {entry['std']}"))
-    problems += _validate_curve(entry["curve"], problem)
+    problems += _validate_curve(entry["curve"], problem, _curve_step_limit(entry))
     if version == 1:
         for name in ("task_metrics",):
             if name in entry:
@@ -350,7 +350,18 @@ def _validate_per_seed(entry: Mapping[str, Any], problem) -> list[Problem]:
     return problems
 
 
-def _validate_curve(curve: list, problem) -> list[Problem]:
+def _curve_step_limit(entry: Mapping[str, Any]) -> int:
+    """The last step a curve point may have: the budget, passed by less than one step of every
+    env (an agent stepping ``n_envs`` envs at once stops at the first count at or past it)."""
+    n_envs = 1
+    for source in (entry.get("protocol"), entry.get("agent_config")):
+        if isinstance(source, Mapping) and _is_int(source.get("n_envs")) and source["n_envs"] > 0:
+            n_envs = source["n_envs"]
+            break
+    return entry["steps"] + n_envs - 1
+
+
+def _validate_curve(curve: list, problem, last_step: int) -> list[Problem]:
     problems = []
     if not curve:
         return [problem("curve", "must hold at least one evaluation point")]
@@ -364,6 +375,9 @@ def _validate_curve(curve: list, problem) -> list[Problem]:
             problems.append(problem(f"{name}.step", f"must be a non-negative integer, got {_short(point['step'])}"))
         elif point["step"] <= previous:
             problems.append(problem(f"{name}.step", f"must increase, got {point['step']} after {previous}"))
+        elif point["step"] > last_step:
+            problems.append(problem(f"{name}.step", f"{point['step']} is beyond the entry's budget: at most "
+                                    f"{last_step} (steps, plus n_envs - 1 for the last vectorized step)"))
         else:
             previous = point["step"]
         for key in ("mean", "std"):

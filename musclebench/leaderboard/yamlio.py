@@ -3,12 +3,16 @@
 Files are read within limits (:data:`MAX_FILE_BYTES`, :data:`MAX_NODES` after alias expansion,
 :data:`MAX_DEPTH`, scalar lengths) and every failure is one :class:`Problem` naming the file,
 the entry (numbered from 1 in file order) and the field. No Python object tag is ever
-constructed.
+constructed. A key given twice in one mapping is refused (PyYAML keeps the last silently, so
+``agent: sac`` ... ``agent: evil`` would read as ``evil``), and numbers are YAML 1.2's (core
+schema): ``1:2:3`` is text, not the YAML 1.1 sexagesimal 3723, ``012`` is twelve and ``1_000``
+is text.
 """
 from __future__ import annotations
 
 import datetime as _dt
 import os
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -32,6 +36,36 @@ MAX_SCALAR_CHARS = 10_000
 _INT_TAG = "tag:yaml.org,2002:int"
 _FLOAT_TAG = "tag:yaml.org,2002:float"
 _TIMESTAMP_TAG = "tag:yaml.org,2002:timestamp"
+
+
+class _Resolver12(yaml.resolver.Resolver):
+    """PyYAML's resolver with YAML 1.2's integers and floats (core schema) in place of YAML
+    1.1's: no sexagesimal ``1:2:3``, no ``_`` separators, no ``0b``; ``0o17`` is octal and
+    ``012`` decimal; ``1e5`` is a float (YAML 1.1 wanted a dot)."""
+
+
+_Resolver12.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_INT_TAG, _FLOAT_TAG)]
+    for first, resolvers in yaml.resolver.Resolver.yaml_implicit_resolvers.items()
+}
+_Resolver12.add_implicit_resolver(_INT_TAG, re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$"),
+                                  list("-+0123456789"))
+_Resolver12.add_implicit_resolver(
+    _FLOAT_TAG,
+    re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"),
+    list("-+0123456789."))
+
+
+def _construct_int12(loader: Any, node: Any) -> int:
+    """A YAML 1.2 integer: decimal (leading zeros and all), ``0o`` octal or ``0x`` hex."""
+    value = str(loader.construct_scalar(node))
+    if value.startswith("0o"):
+        return int(value[2:], 8)
+    if value.startswith("0x"):
+        return int(value[2:], 16)
+    if not re.fullmatch(r"[-+]?[0-9]+", value):
+        raise ValueError(f"not a YAML 1.2 integer: {_short(value)}")
+    return int(value, 10)
 
 
 class _LimitExceeded(Exception):
@@ -78,6 +112,8 @@ class _BoundedComposer(yaml.composer.Composer):
         start = self._expanded
         node = super().compose_node(parent, index)
         self._count(1, event.start_mark)
+        if isinstance(node, yaml.MappingNode):
+            self._check_keys(node)
         if event.anchor is not None:
             self._anchor_sizes[event.anchor] = self._expanded - start
         if isinstance(node, yaml.ScalarNode):
@@ -85,6 +121,19 @@ class _BoundedComposer(yaml.composer.Composer):
         if label is not None:
             self._labels.pop()
         return node
+
+    def _check_keys(self, node: Any) -> None:
+        """A key given twice in one mapping is refused: PyYAML would keep the last silently."""
+        seen: dict[tuple[str, str], Any] = {}
+        for key, _ in node.value:
+            if not isinstance(key, yaml.ScalarNode) or key.tag == "tag:yaml.org,2002:merge":
+                continue
+            first = seen.setdefault((key.tag, key.value), key)
+            if first is not key:
+                raise _LimitExceeded([*self._labels, _short(str(key.value), 40)],
+                                     f"the key {_short(str(key.value), 40)!r} is given twice (first on line "
+                                     f"{first.start_mark.line + 1}); a duplicate would silently replace it",
+                                     key.start_mark)
 
     def _check_scalar(self, node: Any) -> None:
         value, tag = node.value, node.tag
@@ -104,22 +153,25 @@ class _BoundedComposer(yaml.composer.Composer):
 if getattr(yaml, "__with_libyaml__", False):
     from yaml._yaml import CParser as _Parser  # events from libyaml, composed in Python
 
-    class _BoundedLoader(_BoundedComposer, _Parser, yaml.constructor.SafeConstructor, yaml.resolver.Resolver):
+    class _BoundedLoader(_BoundedComposer, _Parser, yaml.constructor.SafeConstructor, _Resolver12):
         def __init__(self, stream: str) -> None:
             _Parser.__init__(self, stream)
             _BoundedComposer.__init__(self)
             yaml.constructor.SafeConstructor.__init__(self)
-            yaml.resolver.Resolver.__init__(self)
+            _Resolver12.__init__(self)
 else:  # pragma: no cover - PyYAML without libyaml
     class _BoundedLoader(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser,  # type: ignore[no-redef]
-                         _BoundedComposer, yaml.constructor.SafeConstructor, yaml.resolver.Resolver):
+                         _BoundedComposer, yaml.constructor.SafeConstructor, _Resolver12):
         def __init__(self, stream: str) -> None:
             yaml.reader.Reader.__init__(self, stream)
             yaml.scanner.Scanner.__init__(self)
             yaml.parser.Parser.__init__(self)
             _BoundedComposer.__init__(self)
             yaml.constructor.SafeConstructor.__init__(self)
-            yaml.resolver.Resolver.__init__(self)
+            _Resolver12.__init__(self)
+
+
+_BoundedLoader.add_constructor(_INT_TAG, _construct_int12)
 
 
 def _where(labels: Sequence[Any]) -> tuple[str | None, str | None]:
@@ -177,7 +229,16 @@ def load_yaml(path: str | os.PathLike[str]) -> Any:
         loader.dispose()
 
 
-_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml's emitter writes the same text, faster
+class _Dumper(getattr(yaml, "CSafeDumper", yaml.SafeDumper)):  # type: ignore[misc]  # libyaml's emitter: faster
+    """The safe dumper quoting every text that YAML 1.1 *or* 1.2 would read as a number (``1e5``,
+    ``0o17``, ``1_000``), so that what is written reads back the same under either."""
+
+
+for _first, _resolvers in _Resolver12.yaml_implicit_resolvers.items():
+    for _tag, _regexp in _resolvers:
+        if _tag in (_INT_TAG, _FLOAT_TAG):
+            _Dumper.add_implicit_resolver(_tag, _regexp, [_first])
+_DUMPER = _Dumper
 
 
 def dump_yaml(data: Any) -> str:
