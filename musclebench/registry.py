@@ -22,6 +22,17 @@ VERSION_POLICY = (
 
 FIRST_VERSION = "First version (unreleased)."
 
+MYOLEGS_STRIDE_START = (
+    " Changed in place before the first release: the walk starts as MyoSuite's does, from its walk "
+    "keyframe 2 (the right leg in mid-swing, 1.5 m/s forward; `start=\"stride\"`); it started standing "
+    "still (the standing pose, U(±0.01) rad on the joints), which is now `start=\"stand\"`."
+)
+LEGS_STRIDE_START = (
+    " Changed in place before the first release: the walk starts in a stride, from a frame of the shipped "
+    "gait cycle with its velocities (`start=\"stride\"`); it started standing still (the standing pose, "
+    "U(±0.01) rad on the joints), which is now `start=\"stand\"`."
+)
+
 
 @dataclasses.dataclass(frozen=True)
 class EnvironmentEntry:
@@ -71,6 +82,7 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
         observation_size=403,
         max_episode_steps=1000,
         kwargs={"body": "myolegs"},
+        history=(("v0", FIRST_VERSION + MYOLEGS_STRIDE_START),),
     ),
     EnvironmentEntry(
         name="MyoLegsWalkHilly",
@@ -84,7 +96,7 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
         standard="MyoLegsWalk",
         history=(("v0", FIRST_VERSION + " Changed in place before the first release: the body starts with "
                   "its feet 2 mm above the terrain under them (it was raised by the highest terrain cell "
-                  "within 0.4 m of the start, leaving the feet 5 cm in the air)."),),
+                  "within 0.4 m of the start, leaving the feet 5 cm in the air)." + MYOLEGS_STRIDE_START),),
     ),
     EnvironmentEntry(
         name="MyoLegsWalkRough",
@@ -98,7 +110,7 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
         standard="MyoLegsWalk",
         history=(("v0", FIRST_VERSION + " Changed in place before the first release: the body starts with "
                   "its feet 2 mm above the terrain under them (it was raised by the highest bump within "
-                  "0.4 m of the start, up to 6 cm)."),),
+                  "0.4 m of the start, up to 6 cm)." + MYOLEGS_STRIDE_START),),
     ),
     EnvironmentEntry(
         name="MyoHandReorient100",
@@ -119,6 +131,7 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
         observation_size=488,
         max_episode_steps=1000,
         kwargs={"body": "legs", "action_regularization_weight": 0.0},
+        history=(("v0", FIRST_VERSION + LEGS_STRIDE_START),),
     ),
     EnvironmentEntry(
         name="LegsWalkFast",
@@ -130,6 +143,7 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
         max_episode_steps=1000,
         kwargs={"body": "legs", "action_regularization_weight": 0.0, "target_forward_velocity": 3.0},
         standard="LegsWalk",
+        history=(("v0", FIRST_VERSION + LEGS_STRIDE_START),),
     ),
     EnvironmentEntry(
         name="LegsWalkDiagnal",  # the paper's spelling
@@ -142,6 +156,7 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
         kwargs={"body": "legs", "action_regularization_weight": 0.0, "target_lateral_velocity": 1.2},
         aliases=("LegsWalkDiagonal",),
         standard="LegsWalk",
+        history=(("v0", FIRST_VERSION + LEGS_STRIDE_START),),
     ),
     EnvironmentEntry(
         name="ArmLocate",

@@ -98,8 +98,8 @@ class WalkEnv(MuscleEnv):
     Every start sets the joints that a joint equality drives (the knee translations and
     rotations, the patella) from their driver, positions and velocities: MyoSuite's keyframes
     carry its standing keyframe's values there, which violate the equalities at the stride's
-    knee angle. Root frame: MyoSuite's root quaternion is composed with +90 degrees about z
-    (``musclebench.envs.walk_keyframes``). Height: on flat ground the MyoLegs keyframe keeps its
+    knee angle. Root frame: MyoSuite's root quaternion is composed with +90 degrees (its
+    1.57 rad) about z (``musclebench.envs.walk_keyframes``). Height: on flat ground the MyoLegs keyframe keeps its
     1.0 m root (its lowest point 2.4 cm up, as upstream); the gait-cycle start and the standing
     pose are moved vertically until their lowest point is 2 mm above the floor, and the
     gait-cycle start to the origin of the ground plane. On a terrain any start is moved
