@@ -53,11 +53,40 @@ def _seed_list(text: str) -> list[int]:
     return seeds
 
 
-def _override(text: str) -> tuple[str, object]:
-    key, sep, value = text.partition("=")
-    if not sep or not key:
-        raise argparse.ArgumentTypeError(f"--set expects KEY=VALUE, got {text!r}")
-    return key.strip(), yaml.safe_load(value)
+def _key_value(flag: str):
+    def parse(text: str) -> tuple[str, object]:
+        key, sep, value = text.partition("=")
+        if not sep or not key.strip():
+            raise argparse.ArgumentTypeError(f"{flag} expects KEY=VALUE, got {text!r}")
+        try:
+            return key.strip(), yaml.safe_load(value)
+        except yaml.YAMLError as exc:
+            problem = str(exc).splitlines()[0]
+            raise argparse.ArgumentTypeError(f"{flag} {key.strip()}: the value {value!r} is not YAML ({problem})") from None
+    return parse
+
+
+_override = _key_value("--set")
+_env_option = _key_value("--env-set")
+
+
+def _check_env_options(env_ids: Sequence[str], options: dict) -> str | None:
+    """The error of an --env-set option an env does not take (or a value it refuses), else None.
+
+    Each env is built once with the options: the constructor checks names and values, so a seed
+    cannot fail on them after the run has started."""
+    if not options:
+        return None
+    import gymnasium
+
+    import musclebench  # noqa: F401  (registers the ids)
+
+    for env_id in env_ids:
+        try:
+            gymnasium.make(env_id, **options).close()
+        except (TypeError, ValueError, KeyError) as exc:
+            return f"--env-set on {env_id}: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
+    return None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -80,6 +109,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="episodes per evaluation, on the fixed seeds 10000.. (default %(default)s)")
     parser.add_argument("--n-envs", type=int, default=DEFAULTS["n_envs"],
                         help="parallel training envs (default %(default)s; 0: the agent's config value, 80 as the paper)")
+    parser.add_argument("--env-set", type=_env_option, action="append", default=[], metavar="KEY=VALUE",
+                        help="env constructor option for training and evaluation (value parsed as YAML; "
+                             "e.g. start=stand), repeatable; recorded in the entry's env_config")
     parser.add_argument("--set", type=_override, action="append", default=[], metavar="KEY=VALUE",
                         help="agent config override (value parsed as YAML), repeatable")
     parser.add_argument("--out", type=Path, default=Path(DEFAULTS["out"]),
@@ -207,7 +239,8 @@ def main(argv: Sequence[str] | None = None, *, source=None) -> int:
     env_ids = tuple(args.env or DEFAULTS["env"])
     overrides = dict(args.set)
     source = source or RegistrySource()
-    problem = _check_overrides(source, args.agent, env_ids, overrides)
+    env_options = dict(args.env_set)
+    problem = _check_overrides(source, args.agent, env_ids, overrides) or _check_env_options(env_ids, env_options)
     if problem:
         print(f"error: {problem} (nothing was run or written)", file=sys.stderr)
         return 2
@@ -221,6 +254,7 @@ def main(argv: Sequence[str] | None = None, *, source=None) -> int:
         out=args.out,
         n_envs=args.n_envs or None,
         config_overrides=overrides,
+        env_options=env_options,
         backend=args.backend,
         address=args.address,
         resume=args.resume,

@@ -246,6 +246,8 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
         # The run's budget is the training length: the learning-rate schedule spans it and the
         # replay buffer holds at most that many transitions (both recorded in the config hash).
         overrides = budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides, source)
+        if spec.env_options:  # the training envs take the options the evaluation env takes
+            overrides = {**overrides, "env_options": dict(spec.env_options)}
         agent = source.make(spec.agent, env_id, seed=seed, config_overrides=overrides,
                             n_envs=spec.n_envs, log_dir=log_dir)
         progress = {
@@ -262,7 +264,7 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
 
     # One evaluation env per seed and session, apart from the training envs (the MyoLegs model
     # takes seconds to compile; a fresh env per evaluation point would double a small run).
-    eval_env = gymnasium.make(env_id)
+    eval_env = gymnasium.make(env_id, **spec.env_options)
     progress["env_model_sha256"] = model_sha256(eval_env)
     # What the entry records of the env (every constructor option and the episode length) and
     # hashes beside the model's checksum (docs/harness.md, "The env configuration").

@@ -266,9 +266,9 @@ def record_video(spec: RunSpec, env_id: str, source: Any, *, max_steps: int = 50
     checkpoint = layout.seed_dir(spec.agent, env_id, spec.seeds[0]) / CHECKPOINT_DIR
     try:
         try:
-            env = gymnasium.make(env_id, render_mode="rgb_array", width=320, height=240)
+            env = gymnasium.make(env_id, render_mode="rgb_array", width=320, height=240, **spec.env_options)
         except TypeError:  # an env without a frame-size argument renders at its own size
-            env = gymnasium.make(env_id, render_mode="rgb_array")
+            env = gymnasium.make(env_id, render_mode="rgb_array", **spec.env_options)
         observation, _ = env.reset(seed=spec.eval_seeds[0])
         first = env.render()
     except Exception as exc:  # noqa: BLE001 - GL problems surface as many exception types

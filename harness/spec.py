@@ -45,6 +45,9 @@ class RunSpec:
     out: Path
     n_envs: int | None = None
     config_overrides: dict[str, Any] = dataclasses.field(default_factory=dict)
+    # Constructor options of the env (--env-set), for training and evaluation alike; {} is the
+    # env's defaults. They reach the agent as its config key ``env_options`` (docs/agent_api.md).
+    env_options: dict[str, Any] = dataclasses.field(default_factory=dict)
     backend: str = "local"
     address: str | None = None
     resume: bool = False
@@ -68,6 +71,8 @@ class RunSpec:
             "eval_seeds": self.eval_seeds,
             "n_envs": self.n_envs,
             "config_overrides": self.config_overrides,
+            # Only when set: a run folder written before envs took options resumes as it was.
+            **({"env_options": self.env_options} if self.env_options else {}),
         }
 
 

@@ -31,19 +31,21 @@ from agents.common.vec_env import BatchedSubprocVecEnv, OverlapVecEnv, usable_co
 ACTIVATIONS = {"relu": th.nn.ReLU, "tanh": th.nn.Tanh, "elu": th.nn.ELU}
 
 
-def make_env(env_id: str, wrappers: tuple = ()) -> gym.Env:
-    """One training env: ``gymnasium.make`` (which imports ``module:`` prefixes), SB3's Monitor, extra wrappers."""
+def make_env(env_id: str, wrappers: tuple = (), env_options: dict | None = None) -> gym.Env:
+    """One training env: ``gymnasium.make`` (which imports ``module:`` prefixes) with the config's
+    ``env_options``, SB3's Monitor, extra wrappers."""
     import musclebench  # noqa: F401  registers the ids in worker processes
 
-    env = Monitor(gym.make(env_id))
+    env = Monitor(gym.make(env_id, **dict(env_options or {})))
     for wrapper in wrappers:
         env = wrapper(env)
     return env
 
 
-def make_vec_env(env_id: str, n_envs: int, n_workers: int | None, wrappers: tuple = ()) -> VecEnv:
+def make_vec_env(env_id: str, n_envs: int, n_workers: int | None, wrappers: tuple = (),
+                 env_options: dict | None = None) -> VecEnv:
     """``n_workers == 0``: all envs in this process (SB3 DummyVecEnv); otherwise worker processes."""
-    env_fns = [functools.partial(make_env, env_id, wrappers) for _ in range(n_envs)]
+    env_fns = [functools.partial(make_env, env_id, wrappers, env_options) for _ in range(n_envs)]
     if n_workers == 0:
         return DummyVecEnv(env_fns)
     return BatchedSubprocVecEnv(env_fns, n_workers=n_workers)
@@ -105,7 +107,7 @@ class Agent:
         self.config_hash = config_hash(config)
         spec = gym.spec(env_id) if ":" not in env_id else None
         if spec is None:
-            probe = gym.make(env_id)
+            probe = gym.make(env_id, **config.env_options)
             spec = probe.spec
             probe.close()
         self.max_episode_steps = spec.max_episode_steps if spec is not None else None
@@ -184,7 +186,7 @@ class Agent:
         if config.torch_threads:
             th.set_num_threads(int(config.torch_threads))
         precision = resolve_precision(str(config.precision))
-        venv = make_vec_env(self.env_id, config.n_envs, self.sampler_workers(config))
+        venv = make_vec_env(self.env_id, config.n_envs, self.sampler_workers(config), env_options=config.env_options)
         if action_wrapper is not None:
             venv = action_wrapper(venv)
         venv = VecNormalize(

@@ -92,6 +92,10 @@ class SACConfig:
     overlap: bool
     precision: str
     torch_threads: int
+    # Constructor options of the training envs (gymnasium.make(env_id, **env_options)), e.g.
+    # {start: stand}; {} is the env's defaults. The harness sets it from --env-set and builds its
+    # evaluation env with the same options (docs/harness.md).
+    env_options: dict
 
     CHOICES: ClassVar[dict[str, tuple[str, ...]]] = {
         "learning_rate_schedule": ("linear", "constant"),
@@ -105,7 +109,7 @@ class SACConfig:
                                                "n_workers")
     AT_MOST_ONE: ClassVar[tuple[str, ...]] = ("gamma", "tau")
     # Keys an older checkpoint may lack, with the value it meant (a subclass adds its own).
-    FILL_MISSING: ClassVar[dict[str, Any]] = {}
+    FILL_MISSING: ClassVar[dict[str, Any]] = {"env_options": {}}  # checkpoints before env options: the defaults
 
     def __post_init__(self) -> None:
         hints = typing.get_type_hints(type(self))
@@ -126,6 +130,8 @@ class SACConfig:
         for key in self.AT_MOST_ONE:
             if getattr(self, key) > 1:
                 raise ValueError(f"config key {key!r} must be <= 1, got {getattr(self, key)!r}")
+        if not all(isinstance(key, str) for key in self.env_options):
+            raise TypeError(f"config key 'env_options' must map option names to values, got {self.env_options!r}")
         for key in ("ent_coef", "target_entropy"):
             value = getattr(self, key)
             if isinstance(value, str) and not (value == "auto" or (key == "ent_coef" and value.startswith("auto_"))):
@@ -142,15 +148,22 @@ class SACConfig:
         unknown = sorted(set(values) - set(known))
         if unknown:
             raise KeyError(f"unknown config keys for agent {agent!r}: {unknown}; known keys: {sorted(known)}")
-        values = {**cls.FILL_MISSING, **values}
+        values = {**SACConfig.FILL_MISSING, **cls.FILL_MISSING, **values}
         missing = [key for key in known if key not in values]
         if missing:
             raise KeyError(f"config of agent {agent!r} lacks keys {missing} (agents/configs/*.yaml)")
         return cls(**{key: copy.deepcopy(values[key]) for key in known})
 
     def as_dict(self) -> dict[str, Any]:
-        """The plain values, as recorded in checkpoints and result entries and hashed."""
-        return {field.name: copy.deepcopy(getattr(self, field.name)) for field in dataclasses.fields(self)}
+        """The plain values, as recorded in checkpoints and result entries and hashed.
+
+        ``env_options`` is left out when empty (the env's defaults), so a config's hash is what it
+        was before envs took options; ``from_mapping`` fills it back.
+        """
+        values = {field.name: copy.deepcopy(getattr(self, field.name)) for field in dataclasses.fields(self)}
+        if not values["env_options"]:
+            del values["env_options"]
+        return values
 
     def replace(self, **changes: Any) -> SACConfig:
         return dataclasses.replace(self, **changes)

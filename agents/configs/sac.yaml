@@ -41,6 +41,7 @@ default:
   # torch intra-op threads in the learner. The sampler's worker processes already use the cores;
   # on a 2-core machine torch's default (one thread per core) made each update ~8x slower.
   torch_threads: 1
+  env_options: {}                # constructor options of the envs (e.g. {start: stand}); {} = the env's defaults
 envs:
   FullBodyGait:
     net_arch: [512, 300]

@@ -88,7 +88,7 @@ class ActivationInfo(gym.Wrapper):
 def collect_activations(agent: Agent, model, vec_normalize, config: SARConfig) -> tuple[np.ndarray, dict[str, Any]]:
     """Steps 2 of the module docstring; returns (activations (samples, n_muscles), statistics)."""
     n_envs = min(int(config.n_envs), int(config.preview_episodes) + int(config.collection_episodes))
-    venv = make_vec_env(agent.env_id, n_envs, config.n_workers, wrappers=(ActivationInfo,))
+    venv = make_vec_env(agent.env_id, n_envs, config.n_workers, wrappers=(ActivationInfo,), env_options=config.env_options)
     try:
         venv.seed(agent.seed + 1_000_003)
         observation = venv.reset()
