@@ -36,15 +36,15 @@ def same(a: list[float], b: list[float]) -> bool:
     return len(a) == len(b) and all(x == y or (math.isnan(x) and math.isnan(y)) for x, y in zip(a, b))
 
 
-def compare_info(live, recorded, where: str) -> None:
+def compare_info(live, recorded, where: str, same_machine: bool = SAME_MACHINE) -> None:
     assert sorted(live) == sorted(recorded), f"{where}: info keys changed"
     for key, value in recorded.items():
         here = live[key]
         if isinstance(value, dict):
-            compare_info(here, value, f"{where}.{key}")
+            compare_info(here, value, f"{where}.{key}", same_machine)
         elif isinstance(value, list):
             assert len(here) == len(value), f"{where}.{key}: length changed"
-            if SAME_MACHINE:
+            if same_machine:
                 assert same(here, value), f"{where}.{key} changed"
             else:
                 assert all(close(a, b, 1e-4) for a, b in zip(here, value)), f"{where}.{key} changed"
@@ -52,14 +52,14 @@ def compare_info(live, recorded, where: str) -> None:
             assert here == value, f"{where}.{key} changed"
 
 
-def compare_records(live: list[dict], recorded: list[dict], where: str) -> None:
+def compare_records(live: list[dict], recorded: list[dict], where: str, same_machine: bool = SAME_MACHINE) -> None:
     assert len(live) == len(recorded), f"{where}: episode boundaries changed"
     for step, (now, before) in enumerate(zip(live, recorded)):
         at = f"{where} step {step}"
         assert now.get("reset") == before.get("reset"), f"{at}: reset changed"
         for flag in ("terminated", "truncated"):
             assert now.get(flag) == before.get(flag), f"{at}: {flag} changed"
-        if SAME_MACHINE:
+        if same_machine:
             assert now["obs"] == before["obs"], f"{at}: observation changed"
             assert now.get("reward") == before.get("reward"), f"{at}: reward changed"
         else:
@@ -67,7 +67,7 @@ def compare_records(live: list[dict], recorded: list[dict], where: str) -> None:
                 if key in before:
                     assert close(now[key], before[key], 1e-4), f"{at}: {key} {now[key]} != {before[key]}"
         if "info" in before:
-            compare_info(now["info"], before["info"], at)
+            compare_info(now["info"], before["info"], at, same_machine)
 
 
 @pytest.mark.parametrize(
@@ -77,7 +77,9 @@ def compare_records(live: list[dict], recorded: list[dict], where: str) -> None:
 def test_env_trajectory_unchanged(entry):
     recorded = RECORDED["envs"][entry.id]
     live = behaviour_record.record_env(entry.id, seed=recorded["seed"], steps=recorded["steps"])
-    compare_records(live["records"], recorded["records"], entry.id)
+    # An env recorded again after an intended change (the walks' stride start) keeps its own machine.
+    same_machine = behaviour_record.machine() == recorded.get("machine", RECORDED["machine"])
+    compare_records(live["records"], recorded["records"], entry.id, same_machine)
 
 
 def compare_fingerprints(live: dict, recorded: dict, where: str) -> None:
