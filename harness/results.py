@@ -137,6 +137,10 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], s
     model_hashes = {r["env_model_sha256"] for r in records}
     if len(model_hashes) != 1:
         raise RuntimeError(f"seeds of {spec.agent} on {env_id} ran on different compiled models: {sorted(model_hashes)}")
+    unrecorded = [r["seed"] for r in records if not isinstance(r.get("env_config"), dict)]
+    if unrecorded:  # a seed finished before the harness recorded the env configuration
+        raise RuntimeError(f"seed(s) {unrecorded} of {spec.agent} on {env_id} hold no env configuration in their "
+                           "progress.json (written by an earlier harness); run them again in another --out")
     env_config = records[0]["env_config"]
     config_hashes = {config_sha256(r["env_config"]) for r in records}
     if len(config_hashes) != 1:
