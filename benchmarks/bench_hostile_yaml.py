@@ -56,7 +56,9 @@ def _cases(entry: dict, n_entries: int) -> dict[str, str]:
         "nesting 500 deep": second("hardware: " + "{a: " * 500 + "1" + "}" * 500 + "\n" + one),
         "a 5000-digit integer": second("steps: " + "9" * 5000 + "\n" + one),
         "50 MiB of notes": "notes: '" + "x" * (50 << 20) + "'\n",
-        "a Python object tag": second("agent: !!python/object/apply:os.system ['true']\n" + one),
+        # in place of the entry's agent: a key given twice would be refused before the tag is seen
+        "a Python object tag": second("agent: !!python/object/apply:os.system ['true']\n" + "\n".join(
+            line for line in one.splitlines() if not line.startswith("agent:"))),
     }
 
 
