@@ -95,6 +95,9 @@ def prepare(spec: RunSpec, source: Any) -> RunSpec:
         raise HarnessError(f"a seed is listed twice: {list(spec.seeds)}")
     if spec.n_envs is not None and spec.n_envs <= 0:
         raise HarnessError(f"--n-envs must be positive, got {spec.n_envs}")
+    problem = _recordable_problem(spec)
+    if problem:  # what the result entry could not record: refused before the work, not after it
+        raise HarnessError(f"{problem}; nothing was run or written")
     for env_id in spec.env_ids:  # a play phase that does not fit the budget, before anything runs
         budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides, source)
     if spec.backend not in ("local", "ray"):
@@ -125,6 +128,27 @@ def prepare(spec: RunSpec, source: Any) -> RunSpec:
                 raise HarnessError(f"--resume: --steps {spec.steps} is below the run's budget "
                                    f"{previous['steps']}; a budget can only grow")
     return spec
+
+
+MAX_SEED = 2**31 - 1
+"""The largest seed: NumPy's legacy seeding takes at most 2**32 - 1, and the seeds derived from a
+run's seed (one per env, per evaluation) must stay below it."""
+
+
+def _recordable_problem(spec: RunSpec) -> str | None:
+    """Why the run's result entry could not be written (the leaderboard schema's bounds on
+    steps, seeds and notes), or None."""
+    from musclebench.leaderboard.schema import MAX_NOTES_CHARS, MAX_STEPS
+    from musclebench.leaderboard.validate import _text_problem
+
+    if not 0 < spec.steps <= MAX_STEPS:
+        return f"--steps must be positive and at most {MAX_STEPS:.0e} (what a result entry records), got {spec.steps}"
+    bad = [seed for seed in spec.seeds if not 0 <= seed <= MAX_SEED]
+    if bad:
+        return f"seeds must be integers from 0 to {MAX_SEED}, got {bad[:3]}"
+    if spec.notes is not None and (problem := _text_problem(spec.notes, MAX_NOTES_CHARS)):
+        return f"--notes {problem}"
+    return None
 
 
 # -------------------------------------------------------------------------------- running
