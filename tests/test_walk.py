@@ -6,6 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
+import benchmark_scripts  # tests/benchmark_scripts.py
 import musclebench  # noqa: F401  (registers the ids)
 from musclebench.envs import walk_keyframes
 from musclebench.envs.walk import STANDING_CLEARANCE, STARTS, WalkEnv
@@ -239,10 +240,8 @@ def test_feet_stand_on_the_ground_at_reset_on_every_terrain(terrain_name):
     env.close()
 
 
-@pytest.mark.parametrize("start", STARTS)
-@pytest.mark.parametrize("env_id", ["musclebench/MyoLegsWalk-v0", "musclebench/LegsWalk-v0"])
-def test_reset_pose_satisfies_the_knee_couplings(env_id, start):
-    """Positions and velocities: the driven knee joints follow their driver at reset, whatever the start."""
+def _assert_couplings_at_reset(env_id: str, start: str) -> None:
+    """Positions and velocities: the driven knee joints follow their driver at reset."""
     env = gymnasium.make(env_id, start=start)
     env.reset(seed=5)
     model, data = env.unwrapped.model, env.unwrapped.data
@@ -256,6 +255,17 @@ def test_reset_pose_satisfies_the_knee_couplings(env_id, start):
     assert np.abs(data.efc_pos[joint_rows]).max() < 1e-9
     assert np.abs(data.efc_vel[joint_rows]).max() < 1e-9
     env.close()
+
+
+@pytest.mark.parametrize("env_id", ["musclebench/MyoLegsWalk-v0", "musclebench/LegsWalk-v0"])
+def test_reset_pose_satisfies_the_knee_couplings(env_id):
+    _assert_couplings_at_reset(env_id, "stride")  # the default start
+
+
+@pytest.mark.parametrize("start", [s for s in STARTS if s != "stride"])
+@pytest.mark.parametrize("env_id", ["musclebench/MyoLegsWalk-v0", "musclebench/LegsWalk-v0"])
+def test_every_start_satisfies_the_knee_couplings(env_id, start):
+    _assert_couplings_at_reset(env_id, start)
 
 
 # ---------------------------------------------------------------------------- starts
@@ -418,3 +428,18 @@ def test_legs_random_start_draws_a_frame_and_starts_the_phase_with_it():
         assert env._phase() == pytest.approx((expected + 0.01) % 1.0)
     assert len(phases) >= 4
     env.close()
+
+
+def test_standing_pays_more_than_a_replayed_human_gait():
+    """benchmarks/standing_optimum.py: the walk reward's standing optimum (docs/decisions.md)."""
+    script = benchmark_scripts.load("standing_optimum")
+    from musclebench.envs.gait import GaitReference
+
+    env = gymnasium.make("musclebench/LegsWalk-v0").unwrapped
+    reference = GaitReference.from_file()
+    standing = script.standing_held(env, 100)
+    replays = [script.gait_replay(env, reference, frame, 100) for frame in range(0, reference.n_frames, 29)]
+    stride = script.start_reward("musclebench/LegsWalk-v0", "stride")
+    env.close()
+    assert standing > max(replays) > 0.0
+    assert stride > script.start_reward("musclebench/LegsWalk-v0", "stand")  # the stride's hips meet phase 0
