@@ -10,6 +10,10 @@ commit before the change by::
 
     python tests/behaviour_record.py --out tests/data/behaviour_before_recut.json
 
+An intended change of the agents' numerics records the agents alone again (``--agents-only``:
+the env records stay; each agent entry keeps the ``machine`` it was recorded on, which the test
+uses for its bit-for-bit comparison).
+
 Floats are compared bit for bit when the CPU and the numeric libraries are those of the
 recording (digests), and otherwise through summaries with a tolerance: another CPU's SIMD paths
 (numpy's ``exp``, MuJoCo's solver) may round differently, which is not a change of behaviour.
@@ -149,12 +153,24 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--agents", default="sac,dynsyn,sar")
+    parser.add_argument("--agents-only", action="store_true",
+                        help="record the agents again into the existing --out, keeping its env records; each "
+                             "agent entry keeps the machine it was recorded on")
     args = parser.parse_args(argv)
     warnings.filterwarnings("ignore", category=DeprecationWarning)
     from musclebench.registry import ENVIRONMENTS
 
+    names = [name for name in args.agents.split(",") if name]
+    if args.agents_only:
+        if not args.out.is_file():
+            raise SystemExit(f"--agents-only updates an existing recording; {args.out} does not exist")
+        data = json.loads(args.out.read_text())
+        data["agents"].update({name: {**record_agent(name), "machine": machine()} for name in names})
+        args.out.write_text(json.dumps(data, indent=None, separators=(",", ":")) + "\n")
+        print(f"wrote {args.out}: {len(data['agents'])} agents recorded again")
+        return
     env_ids = [entry.id for entry in ENVIRONMENTS]
-    data = record_all(env_ids, [name for name in args.agents.split(",") if name])
+    data = record_all(env_ids, names)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(data, indent=None, separators=(",", ":")) + "\n")
     print(f"wrote {args.out}: {len(data['envs'])} envs, {len(data['agents'])} agents")

@@ -4,9 +4,11 @@
 commit before the re-cut, except SAR's agent record: it was taken again when SAR's synergy fit
 was pinned to one BLAS thread (docs/decisions.md, "SAR's fit on one BLAS thread"), the one
 intended change of behaviour since; before it, SAR's record held only with the BLAS threads of
-the recording (the 2-core default), not under ``OMP_NUM_THREADS=1``. On the machine kind of the recording (same SIMD flags, numpy and
-MuJoCo) every observation and weight must match bit for bit; elsewhere, within a tolerance that
-only rounding explains.
+the recording (the 2-core default), not under ``OMP_NUM_THREADS=1``; and every agent's record when
+the SAC update's replay fetch moved to float32 and Adam to its fused kernel (docs/agents.md, "The
+learner's update"), each taken on its own machine kind (the entry's ``machine``). On the machine kind of
+the recording (same SIMD flags, numpy and MuJoCo) every observation and weight must match bit
+for bit; elsewhere, within a tolerance that only rounding explains.
 """
 from __future__ import annotations
 
@@ -82,22 +84,22 @@ def test_env_trajectory_unchanged(entry):
     compare_records(live["records"], recorded["records"], entry.id, same_machine)
 
 
-def compare_fingerprints(live: dict, recorded: dict, where: str) -> None:
+def compare_fingerprints(live: dict, recorded: dict, where: str, same_machine: bool = True) -> None:
     assert sorted(live) == sorted(recorded), f"{where}: keys changed"
     for key, value in recorded.items():
         here = live[key]
         if isinstance(value, dict):
-            if "digest" in value and SAME_MACHINE:
+            if "digest" in value and same_machine:
                 assert here["digest"] == value["digest"], f"{where}.{key} changed"
             else:
-                compare_fingerprints(here, value, f"{where}.{key}")
+                compare_fingerprints(here, value, f"{where}.{key}", same_machine)
         elif key == "digest":
             continue  # another machine: the sums below carry the comparison
         elif isinstance(value, float):
             # 2,000 steps of SGD amplify rounding differences between CPUs; bit equality is the
             # real check, on the recording's machine kind.
-            assert SAME_MACHINE or close(here, value, 5e-2), f"{where}.{key}: {here} != {value}"
-            if SAME_MACHINE:
+            assert same_machine or close(here, value, 5e-2), f"{where}.{key}: {here} != {value}"
+            if same_machine:
                 assert here == value, f"{where}.{key}: {here} != {value}"
         else:
             assert here == value, f"{where}.{key}: {here} != {value}"
@@ -108,4 +110,6 @@ def test_agent_first_training_steps_unchanged(name):
     recorded = RECORDED["agents"][name]
     live = behaviour_record.record_agent(name, env_id=recorded["env"], steps=recorded["steps"], seed=recorded["seed"])
     assert live["overrides"] == recorded["overrides"]
-    compare_fingerprints(live["fingerprint"], recorded["fingerprint"], name)
+    # An agent recorded again after an intended change of numerics keeps its own machine.
+    same_machine = behaviour_record.machine() == recorded.get("machine", RECORDED["machine"])
+    compare_fingerprints(live["fingerprint"], recorded["fingerprint"], name, same_machine)
