@@ -13,6 +13,7 @@ system with ``with_learning`` off stays at rest with zero excitations.
 """
 from __future__ import annotations
 
+import functools
 import json
 
 import gymnasium as gym
@@ -24,6 +25,7 @@ import yaml
 import musclebench  # noqa: F401  registers the ids
 from musclebench import registry as env_registry
 
+import benchmark_scripts  # tests/benchmark_scripts.py
 from agents import toy_task
 from agents.common.checkpoint import CheckpointError
 from agents.common.replay import CompactReplayBuffer
@@ -33,8 +35,9 @@ from agents.sac import SACAgent
 
 TOY = toy_task.ENV_ID
 TOY_SENSORS = list(range(4, 10))  # the toy task has no muscle lengths: its six activations
+# dep_warmup_steps 100: a prefill of 25 vectorized steps of 4 envs (the toy task's default is Tonic's 1e4)
 TOY_CONFIG = dict(net_arch=[64, 64], gradient_steps=1, n_workers=0, buffer_size=20_000, learning_starts=100,
-                  torch_threads=1, dep_sensors=TOY_SENSORS)
+                  torch_threads=1, dep_sensors=TOY_SENSORS, dep_warmup_steps=100)
 
 
 def ostrich_dep(n_env: int, **changes) -> DEP:
@@ -77,7 +80,12 @@ def test_dep_self_organizes_an_oscillation_of_a_joint(seed):
         assert np.dot(centred[:-1], centred[1:]) / np.dot(centred, centred) > 0.5
         assert np.corrcoef(y[:, e, 0], y[:, e, 1])[0, 1] < -0.9  # antagonists in antiphase
         assert theta[:, e].max() > 1.0 and theta[:, e].min() < -1.0
-    np.testing.assert_allclose(np.linalg.norm(dep.C_norm, axis=2), dep.kappa, rtol=1e-9)
+    # upstream's "independent": column k of C scaled by kappa / |row k|
+    C = dep.correlation()
+    np.testing.assert_allclose(dep.C_norm, C * (dep.kappa / np.linalg.norm(C, axis=2))[:, None, :], rtol=1e-9)
+    rows = ostrich_dep(n_env=2, normalization="independent_rows")
+    joint(rows, 3000, seed)
+    np.testing.assert_allclose(np.linalg.norm(rows.C_norm, axis=2), rows.kappa, rtol=1e-9)
 
     still = ostrich_dep(n_env=2, with_learning=False)
     y, theta = joint(still, 1000, seed)
@@ -100,7 +108,9 @@ def reference_dep(sensors: np.ndarray, p: dict) -> np.ndarray:
                 chi = smoothed[-s] - smoothed[-s - 1]
                 v = smoothed[-s - td] - smoothed[-s - 1 - td]
                 C += np.outer(-chi, v)
-            if p["normalization"] == "independent":
+            if p["normalization"] == "independent":  # column k by kappa / |row k|
+                C_norm = C * (kappa / (np.linalg.norm(C, axis=1) + reg))[None, :]
+            elif p["normalization"] == "independent_rows":  # row j by kappa / |row j|
                 C_norm = C * (kappa / (np.linalg.norm(C, axis=1) + reg))[:, None]
             elif p["normalization"] == "global":
                 C_norm = C * kappa / (np.linalg.norm(C) + reg)
@@ -118,6 +128,7 @@ def reference_dep(sensors: np.ndarray, p: dict) -> np.ndarray:
     dict(kappa=1169.7, tau=40, time_dist=5, s4avg=2, sensor_delay=1, normalization="independent", q_norm="l2"),
     dict(kappa=3.0, tau=8, time_dist=0, s4avg=1, sensor_delay=3, normalization="global", q_norm="max"),
     dict(kappa=0.7, tau=5, time_dist=2, s4avg=3, sensor_delay=2, normalization="none", q_norm="none"),
+    dict(kappa=2.0, tau=12, time_dist=1, s4avg=2, sensor_delay=1, normalization="independent_rows", q_norm="l2"),
 ])
 def test_dep_computes_what_its_docstring_says(params):
     params = dict(params, buffer_size=60, bias_rate=0.01, regularization=32)
@@ -130,6 +141,123 @@ def test_dep_computes_what_its_docstring_says(params):
     for e in range(n_env):
         np.testing.assert_allclose(ours[:, e], reference_dep(sensors[:, e], params), rtol=1e-9, atol=1e-9)
     assert np.abs(ours[-50:]).max() > 0.01  # the controller did act
+
+
+# ---------------------------------------------------------------------------------------- upstream's equations
+REAL = ("musclebench/MyoLegsWalk-v0", "musclebench/OstrichRun-v0")
+
+
+def dep_params(env_id: str, **changes) -> dict:
+    """The DEP keyword arguments of ``deprl``'s resolved config on ``env_id``."""
+    c = load_config("deprl", env_id)
+    params = dict(kappa=c.dep_kappa, tau=c.dep_tau, time_dist=c.dep_time_dist, buffer_size=c.dep_buffer_size,
+                  bias_rate=c.dep_bias_rate, s4avg=c.dep_s4avg, sensor_delay=c.dep_sensor_delay,
+                  regularization=c.dep_regularization, normalization=c.dep_normalization, q_norm=c.dep_q_norm,
+                  with_learning=c.dep_with_learning)
+    return {**params, **changes}
+
+
+def upstream_loop(lengths: np.ndarray, p: dict) -> np.ndarray:
+    """DEP as the deprl package (0.3.2) defines it, written from its equations, for ONE env's raw
+    muscle lengths (steps, n); returns the excitations (steps, n). Not this project's code: a
+    history of (smoothed sensors, action) pairs, newest last, read backwards as upstream reads its
+    buffer, and the normalization through the linear response R = C M^T.
+
+    * input: upstream's wrapper scales each length by the extremes seen so far, starting from
+      max 0 and min 100: x = 2 ((l - min) / (max - min + 0.1) - 0.5);
+    * smoothing: xs = x at the first step, else xs += (x - xs) / s4avg when s4avg > 1, else x;
+    * learning, when the history holds more than 2 + time_dist entries: C = sum over
+      s = 2 .. min(t - time_dist, tau) - 1 of (M chi_s) v_s^T with chi_s = xs[-s] - xs[-s-1],
+      v_s = xs[-s-time_dist] - xs[-s-1-time_dist], M = -I; factor_k = kappa / (|R_k| + reg);
+      C_norm[j, k] = C[j, k] factor_k; the bias h -= clip(bias_rate y_prev, -0.05, 0.05) + 0.001 h
+      with y_prev the action stored one entry back;
+    * action: q = C_norm xs, q = q / (|q| + reg), y = clip(tanh(kappa q + h), -1, 1).
+    """
+    assert p["sensor_delay"] == 1 and p["q_norm"] == "l2" and p["normalization"] == "independent"
+    kappa, tau, td, reg = p["kappa"], p["tau"], p["time_dist"], 10.0 ** -p["regularization"]
+    steps, n = lengths.shape
+    M = -np.eye(n)
+    high, low = np.zeros(n), np.full(n, 100.0)
+    C_norm, h = np.zeros((n, n)), np.zeros(n)
+    history: list[list] = []  # [smoothed sensors, action], at most buffer_size entries
+    xs = None
+    out = np.zeros((steps, n))
+    for t in range(steps):
+        raw = lengths[t]
+        if not np.isnan(raw).any():
+            high, low = np.maximum(raw, high), np.minimum(raw, low)
+        x = ((raw - low) / (high - low + 0.1) - 0.5) * 2.0
+        xs = x.copy() if (t == 0 or p["s4avg"] <= 1) else xs + (x - xs) / p["s4avg"]
+        history.append([xs.copy(), None])
+        del history[:-p["buffer_size"]]
+        if p["with_learning"] and len(history) > 2 + td:
+            C = np.zeros((n, n))
+            for s_ in range(2, min(t - td, tau)):
+                chi = history[-s_][0] - history[-s_ - 1][0]
+                v = history[-s_ - td][0] - history[-s_ - 1 - td][0]
+                mu = M @ chi
+                C += mu[:, None] * v[None, :]  # C_jk += mu_j v_k
+            R = C @ M.T
+            factor = kappa / (np.sqrt(np.sum(R ** 2, axis=1)) + reg)  # factor_k from row k of R
+            C_norm = C * factor[None, :]  # C_norm_jk = C_jk factor_k
+            y_prev = history[-2][1]
+            h = h - (np.clip(y_prev * p["bias_rate"], -0.05, 0.05) + h * 0.001)
+        q = C_norm @ xs
+        q = q / (np.sqrt(np.sum(q ** 2)) + reg)
+        y = np.clip(np.tanh(q * kappa + h), -1.0, 1.0)
+        history[-1][1] = y
+        out[t] = y
+    return out
+
+
+def recorded_lengths(env_id: str, steps: int, n_env: int = 2) -> np.ndarray:
+    """Muscle-length frames (steps, n_env, n) of ``n_env`` real envs (seeds 0, 1...) driven in a
+    closed loop by this project's DEP with the env's default parameters; episodes that end are
+    reset and go on (the controller is not reset, as in training)."""
+    envs = [gym.make(env_id) for _ in range(n_env)]
+    try:
+        block = envs[0].unwrapped.observation_layout.slices["muscle_length"]
+        observations = [env.reset(seed=seed)[0] for seed, env in enumerate(envs)]
+        dep = DEP(n_env, block.stop - block.start, **dep_params(env_id))
+        frames = []
+        for _ in range(steps):
+            lengths = np.stack([o[block] for o in observations]).astype(np.float64)
+            frames.append(lengths)
+            excitation = dep.step(lengths)
+            for e, env in enumerate(envs):
+                observation, _, terminated, truncated, _ = env.step(excitation[e].astype(np.float32))
+                observations[e] = env.reset()[0] if terminated or truncated else observation
+        return np.array(frames)
+    finally:
+        for env in envs:
+            env.close()
+
+
+@functools.lru_cache(maxsize=None)
+def frames_of(env_id: str) -> np.ndarray:
+    return recorded_lengths(env_id, 300)
+
+
+@pytest.mark.parametrize("env_id", REAL)
+def test_default_normalization_reproduces_upstream_on_recorded_frames(env_id, shared_assets):
+    """Fed the same 300 recorded frames of a real body, the controller with the env's default
+    parameters computes upstream's excitations; the row reading of "Independent" does not."""
+    lengths = frames_of(env_id)
+    steps, n_env, n = lengths.shape
+    params = dep_params(env_id)
+    assert params["normalization"] == "independent"
+    dep = DEP(n_env, n, **params)
+    ours = np.array([dep.step(f) for f in lengths])
+    for e in range(n_env):
+        expected = upstream_loop(lengths[:, e], params)
+        np.testing.assert_allclose(ours[:, e], expected, rtol=0, atol=1e-7, err_msg=f"{env_id} env {e}")
+    learning = slice(params["time_dist"] + 3, None)  # from the first step with a learned C
+    assert ours[learning].std() > 0.1  # the frames exercise the controller
+    rows = DEP(n_env, n, **{**params, "normalization": "independent_rows"})
+    by_rows = np.array([rows.step(f) for f in lengths])
+    differs = np.abs(by_rows[learning] - ours[learning]) > 1e-3
+    print(f"{env_id}: the row normalization differs from upstream's on {differs.mean():.1%} of excitations")
+    assert differs.mean() > 0.02, f"row normalization differs on only {differs.mean():.1%} of excitations"
 
 
 def test_dep_state_is_plain_arrays_and_restores_exactly():
@@ -235,7 +363,7 @@ def test_with_probability_one_every_action_is_deps_and_stored(overlap):
 
 
 def test_with_probability_zero_no_dep_action_is_executed():
-    agent = make(0.0, dep_warmup=False)
+    agent = make(0.0, dep_warmup_steps=0)
     try:
         log = record(agent)
         agent.learn(400)
@@ -245,18 +373,39 @@ def test_with_probability_zero_no_dep_action_is_executed():
     for step, entry in zip(log, actions, strict=True):
         assert not step["mask"].any()
         np.testing.assert_array_equal(entry, step["policy"])
-    # with the default dep_warmup, DEP drives every env until learning_starts (100 steps: 25 vec steps)
-    agent = make(0.0)
+
+
+@pytest.mark.parametrize("warmup", [100, 102])
+def test_the_prefill_drives_every_env_with_dep_and_training_starts_after_it(warmup):
+    """dep_warmup_steps W: DEP drives every env while num_timesteps < W (ceil(W / 4) vectorized
+    steps of 4 envs), its C learning from the start; the replay stores DEP's actions; the first
+    gradient update comes after the prefill even when learning_starts is smaller."""
+    agent = make(0.0, learning_starts=40, dep_warmup_steps=warmup)
+    n_prefill = -(-warmup // 4)
     try:
+        assert agent.model.learning_starts == warmup == agent.training_starts
         log = record(agent)
-        agent.learn(200)
+        agent.learn(4 * (n_prefill - 1))
+        assert agent.model._n_updates == 0
+        agent.learn(4)  # the prefill's last step: an update may follow it (SB3: num_timesteps > learning_starts)
+        assert agent.model._n_updates == (0 if warmup % 4 == 0 else 1)
+        prefill_C = agent.dep_switch.dep.C_norm.copy()
+        agent.learn(4 * 10)
+        assert agent.model._n_updates > 0
+        actions = agent.model.replay_buffer.actions[: agent.model.replay_buffer.pos]
     finally:
         agent.close()
-    assert [bool(s["mask"].all()) for s in log] == [True] * 25 + [False] * 25
+    assert [bool(s["mask"].all()) for s in log] == [True] * n_prefill + [False] * 10
+    assert not any(s["mask"].any() for s in log[n_prefill:])
+    for step, entry in zip(log[:n_prefill], actions, strict=False):
+        np.testing.assert_array_equal(entry, step["dep"].astype(np.float32))  # DEP's, stored
+    assert np.abs(prefill_C).max() > 0  # C learned during the prefill
+    dep_actions = np.array([s["dep"] for s in log[:n_prefill]])
+    assert dep_actions[10:].std(axis=0).mean() > 0.05  # not one constant action
 
 
 def test_interventions_follow_the_schedule_inside_the_agent():
-    agent = make(0.05, seed=2, dep_warmup=False, intervention_length=4)
+    agent = make(0.05, seed=2, dep_warmup_steps=0, intervention_length=4)
     try:
         log = record(agent)
         agent.learn(8000)
@@ -270,6 +419,83 @@ def test_interventions_follow_the_schedule_inside_the_agent():
     for s in log:
         np.testing.assert_array_equal(s["executed"][~s["mask"]], s["policy"][~s["mask"]])
         np.testing.assert_array_equal(s["executed"][s["mask"]], s["dep"][s["mask"]].astype(np.float32))
+
+
+# ---------------------------------------------------------------------------------------- real bodies
+@pytest.mark.slow
+def test_a_fresh_run_on_myolegs_stores_dep_oscillations_first(shared_assets):
+    """A fresh deprl run on MyoLegs-Walk (its default config: a 2e5-step prefill) stores DEP's
+    actions first: they vary and change smoothly (lag-1 autocorrelation well above that of the
+    policy's actions, stored by the same run without the prefill). benchmarks/deprl_prefill.py
+    measures the same at the default 80 envs."""
+    prefill = benchmark_scripts.load("deprl_prefill")
+    small = {"n_workers": 0, "net_arch": [64, 64], "gradient_steps": 1, "batch_size": 64, "buffer_size": 5000}
+    dep = prefill.measure("musclebench/MyoLegsWalk-v0", 150, n_envs=2, overrides=small)
+    policy = prefill.measure("musclebench/MyoLegsWalk-v0", 150, n_envs=2, overrides={**small, "dep_warmup_steps": 0})
+    print(f"prefill: {dep}\nno prefill: {policy}")
+    assert dep["dep_warmup_steps"] == 200_000 and dep["dep_share"] == 1.0 and dep["gradient_updates"] == 0
+    assert dep["constant_series"] == 0
+    assert dep["sd"] >= 0.05 and dep["lag1"] >= 0.6
+    assert policy["dep_share"] < 0.05 and policy["gradient_updates"] > 0  # interventions only
+    assert dep["lag1"] > policy["lag1"] + 0.3
+
+
+# The bodies' fall checks off: an episode runs to its time limit, so that a body DEP does not move
+# comes to rest instead of falling and being reset (which moves the joints by itself).
+NO_FALLS = {"musclebench/MyoLegsWalk-v0": dict(min_height=-np.inf, min_height_above_feet=-np.inf, max_rotation=np.inf),
+            "musclebench/OstrichRun-v0": dict(min_head_height=-np.inf, min_pelvis_height=-np.inf,
+                                              torso_angle_range=(-np.inf, np.inf))}
+
+
+def dep_rollout(env_id: str, steps: int, **changes) -> dict[str, np.ndarray]:
+    """DEP alone (the env's default parameters, with ``changes``) drives one real env, its fall
+    checks off, for ``steps`` steps (an episode that ends is reset, the controller goes on).
+    Per quarter of the rollout: ``joint_rms``, the RMS of the hinge joints' velocities (rad/s), and
+    ``length_sd``, the median over muscles of the muscle length's SD (m); ``excitations`` (steps, n)."""
+    import mujoco
+
+    env = gym.make(env_id, **NO_FALLS[env_id])
+    try:
+        model, data = env.unwrapped.model, env.unwrapped.data
+        hinges = [j for j in range(model.njnt) if int(model.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_HINGE)]
+        dofs = np.array([model.jnt_dofadr[j] for j in hinges], dtype=np.int64)
+        block = env.unwrapped.observation_layout.slices["muscle_length"]
+        dep = DEP(1, block.stop - block.start, **dep_params(env_id, **changes))
+        observation, _ = env.reset(seed=0)
+        velocities, lengths, excitations = [], [], []
+        for _ in range(steps):
+            excitation = dep.step(observation[block][None])[0]
+            observation, _, terminated, truncated, _ = env.step(excitation.astype(np.float32))
+            velocities.append(data.qvel[dofs].copy())
+            lengths.append(observation[block].copy())
+            excitations.append(excitation)
+            if terminated or truncated:
+                observation, _ = env.reset()
+    finally:
+        env.close()
+    return {"joint_rms": np.array([np.sqrt((q ** 2).mean()) for q in np.array_split(np.array(velocities), 4)]),
+            "length_sd": np.array([np.median(q.std(axis=0)) for q in np.array_split(np.array(lengths), 4)]),
+            "excitations": np.array(excitations)}
+
+
+@pytest.mark.parametrize("env_id", REAL)
+def test_dep_alone_keeps_the_joints_of_a_real_body_moving(env_id, shared_assets):
+    """DEP-only rollouts of 1,000 steps with the default parameters, falls not ending episodes:
+    in every quarter the hinge joints move (RMS velocity above 1 rad/s) and the muscles change
+    length (median SD above 5 mm), at least ten times more than the body moves by itself, under
+    DEP without learning (C = 0: one constant excitation), once it has come to rest; and the
+    excitations vary and oscillate smoothly (mean lag-1 autocorrelation >= 0.6) to the end."""
+    moving = dep_rollout(env_id, 1000)
+    still = dep_rollout(env_id, 1000, with_learning=False)
+    print(f"{env_id}: hinge velocity RMS per quarter {np.round(moving['joint_rms'], 3)} rad/s, without "
+          f"learning {np.round(still['joint_rms'], 3)}; muscle length SD {np.round(1e3 * moving['length_sd'], 1)} mm, "
+          f"without learning {np.round(1e3 * still['length_sd'], 2)}")
+    assert np.all(still["excitations"] == still["excitations"][0])
+    assert moving["joint_rms"].min() > max(1.0, 10 * still["joint_rms"][-1])
+    assert moving["length_sd"].min() > max(0.005, 10 * still["length_sd"][-1])
+    late = moving["excitations"][500:]
+    assert late.std(axis=0).mean() >= 0.05
+    assert benchmark_scripts.load("deprl_prefill").action_stats(late[:, None, :])["lag1"] >= 0.6
 
 
 # ---------------------------------------------------------------------------------------- n-step replay

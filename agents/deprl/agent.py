@@ -6,10 +6,16 @@ it runs one DEP controller per env (:mod:`agents.deprl.dep`) on the muscle lengt
 raw observation (the env's ``observation_layout`` block ``dep_sensors``), asks the
 :class:`agents.deprl.dep.InterventionSchedule` which envs DEP drives, and replaces those envs'
 policy actions by DEP's. The replay buffer stores the executed actions (:class:`DepSAC`), with
-n-step returns (``n_step``; :mod:`agents.deprl.replay`). During SB3's warm-up
-(``learning_starts``), DEP drives every env (``dep_warmup``), as upstream fills the buffer before
-its first batch. DEP's learning step for the next vectorized step runs right after the actions
-went to the sampler's workers, while they step.
+n-step returns (``n_step``; :mod:`agents.deprl.replay`).
+
+The prefill (``dep_warmup_steps``, upstream's ``steps_before_batches``): while fewer than
+``dep_warmup_steps`` environment steps (summed over the envs) have been taken, DEP drives every
+env, its controller learning from the first step, and the replay stores DEP's executed actions;
+SAC's first gradient update comes after it (SB3's ``learning_starts`` is raised to
+``dep_warmup_steps`` when that is larger), as in the ``deprl`` package (0.3.2), whose agent acts
+with DEP alone and whose replay gives no batch before ``steps_before_batches``. DEP's learning
+step for the next vectorized step runs right after the actions went to the sampler's workers,
+while they step.
 
 ``predict`` is the policy's (evaluation never uses DEP). Checkpoints hold the controllers' and
 the schedule's state as plain arrays (:meth:`DepRLAgent._extra_state`).
@@ -85,12 +91,12 @@ class DepSAC(MuscleSAC):
     """MuscleSAC whose replay buffer receives the executed actions (DEP's where DEP drove)."""
 
     dep_switch: DepSwitchVecWrapper | None = None
-    dep_warmup: bool = True  # DEP drives every env while num_timesteps < learning_starts
+    dep_warmup_steps: int = 0  # the prefill: DEP drives every env while num_timesteps < this
 
     def _sample_action(self, learning_starts, action_noise=None, n_envs=1):
         actions = super()._sample_action(learning_starts, action_noise, n_envs)
         if self.dep_switch is not None:
-            self.dep_switch.warmup = bool(self.dep_warmup) and self.num_timesteps < learning_starts
+            self.dep_switch.warmup = self.num_timesteps < self.dep_warmup_steps
         return actions
 
     def _store_transition(self, replay_buffer, buffer_action, new_obs, reward, dones, infos) -> None:
@@ -115,7 +121,7 @@ class DepRLConfig(SACConfig):
     dep_q_norm: str
     dep_with_learning: bool
     dep_sensors: str | list[int]
-    dep_warmup: bool
+    dep_warmup_steps: int
     intervention_proba: float
     intervention_length: int
     test_episode_every: int
@@ -130,7 +136,7 @@ class DepRLConfig(SACConfig):
             raise ValueError(f"config key 'dep_q_norm' must be one of {', '.join(Q_NORMS)}; got {self.dep_q_norm!r}")
         if not 0.0 <= self.intervention_proba <= 1.0:
             raise ValueError(f"config key 'intervention_proba' must lie in [0, 1], got {self.intervention_proba!r}")
-        for key, low in (("dep_kappa", 0), ("dep_bias_rate", 0), ("test_episode_every", 0)):
+        for key, low in (("dep_kappa", 0), ("dep_bias_rate", 0), ("test_episode_every", 0), ("dep_warmup_steps", 0)):
             if getattr(self, key) < low or (key == "dep_kappa" and self.dep_kappa == 0):
                 raise ValueError(f"config key {key!r} must be {'>' if key == 'dep_kappa' else '>='} 0, "
                                  f"got {getattr(self, key)!r}")
@@ -194,10 +200,16 @@ class DepRLAgent(Agent):
     def _replay_buffer(self, config) -> tuple[type, dict[str, Any]]:
         return NStepCompactReplayBuffer, {"n_steps": int(config.n_step), "gamma": float(config.gamma)}
 
+    @property
+    def training_starts(self) -> int:
+        """SB3's ``learning_starts`` of the model: the first gradient update comes after the prefill."""
+        return max(int(self.config.learning_starts), int(self.config.dep_warmup_steps))
+
     def _build(self) -> None:
         super()._build()
         self.model.dep_switch = self.dep_switch
-        self.model.dep_warmup = bool(self.config.dep_warmup)
+        self.model.dep_warmup_steps = int(self.config.dep_warmup_steps)
+        self.model.learning_starts = self.training_starts
 
     def _extra_state(self) -> dict[str, Any]:
         return {"dep": self.dep_switch.dep.state(), "schedule": self.dep_switch.schedule.state()}

@@ -16,9 +16,14 @@ At control step ``t``, with the raw sensors ``l_t`` (muscle lengths):
 
        C_t = sum_{k=1}^{K} (M v_{t-k}) v_{t-k-time_dist}^T,     K = min(t - time_dist, tau) - 2,
 
-   normalized (``normalization``): ``independent`` scales each motor's row of ``R = C M^T`` to
-   norm ``kappa`` (``C_norm_i = kappa C_i / (|R_i| + reg)``), ``global`` the whole matrix of an
-   environment, ``none`` leaves it; ``reg = 10 ** -regularization``. The bias follows the
+   normalized (``normalization``) with the row norms ``|R_k|`` of the linear response
+   ``R = C M^T`` (here ``|C_k|``): ``independent``, the ``deprl`` package's (0.3.2, every
+   released version), scales each *column* ``k`` of ``C`` by ``kappa / (|R_k| + reg)``, the norm
+   of the row with the same index (``C_norm_jk = kappa C_jk / (|R_k| + reg)``);
+   ``independent_rows`` scales each motor's row to norm ``kappa``
+   (``C_norm_jk = kappa C_jk / (|R_j| + reg)``, this project's earlier reading of "Independent",
+   kept as a named option; docs/decisions.md); ``global`` the whole matrix of an environment by
+   ``kappa / (|R| + reg)``; ``none`` leaves it; ``reg = 10 ** -regularization``. The bias follows the
    previous excitation: ``h -= clip(bias_rate y_{t-1}, -0.05, 0.05) + 0.001 h``;
 3. the excitation ``q = C_norm xs_{t - sensor_delay + 1}``, normalized per environment
    (``q_norm``: ``l2`` divides by ``|q|_2 + reg``, ``max`` by ``max |q_i| + reg``, ``none`` not),
@@ -38,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-NORMALIZATIONS = ("independent", "global", "none")
+NORMALIZATIONS = ("independent", "independent_rows", "global", "none")
 Q_NORMS = ("l2", "max", "none")
 # The bias step is clipped and the bias decays (the DEP-RL controller's fixed constants).
 BIAS_STEP_LIMIT = 0.05
@@ -179,9 +184,11 @@ class DEP:
 
     def _normalized_C(self) -> np.ndarray:
         C = self.correlation()
-        if self.normalization == "independent":
-            rows = np.linalg.norm(C, axis=2)  # |R_i| with R = C M^T = -C
-            return C * (self.kappa / (rows + self.reg))[:, :, None]
+        if self.normalization in ("independent", "independent_rows"):
+            factor = self.kappa / (np.linalg.norm(C, axis=2) + self.reg)  # kappa / |R_k|, R = C M^T = -C
+            if self.normalization == "independent":
+                return C * factor[:, None, :]  # column k scaled by row k's factor (deprl 0.3.2)
+            return C * factor[:, :, None]  # each row to norm kappa
         if self.normalization == "global":
             norms = np.linalg.norm(C.reshape(self.n_env, -1), axis=1)
             return C * (self.kappa / (norms + self.reg))[:, None, None]
