@@ -1,12 +1,19 @@
-"""Run, or resume, the reference results of issue 12 through ``python -m agents.evaluate``.
+"""Run, or resume, the reference results through ``python -m agents.evaluate``.
 
-The set (seeds 0, 1, 2; the paper's configuration, Tables A.3/A.4: ``--n-envs 0`` = the
-config's 80 envs)::
+The set at the paper's budgets (Figure 6: four agents at 3e6 steps; seeds 0, 1, 2; the paper's
+configuration, Tables A.3/A.4: ``--n-envs 0`` = the config's 80 envs; the walks from their
+default stride start)::
 
-    env                   agents             steps per seed  evaluation
-    MyoHand-Reorient100   sac, dynsyn, sar   1e6             every 5e4 steps, 10 episodes
-    MyoLegs-Walk          sac, dynsyn, sar   1e6             every 1e5 steps, 5 episodes
-    Legs-Walk             sac, dynsyn        3e6             every 1e5 steps, 5 episodes
+    env                   agents                     steps per seed  evaluation
+    Legs-Walk             sac, dynsyn, sar, deprl    3e6             every 1e5 steps, 5 episodes
+    MyoLegs-Walk          sac, dynsyn, sar, deprl    3e6             every 1e5 steps, 5 episodes
+    Arm-Locate            sac, dynsyn, sar, deprl    3e6             every 1e5 steps, 10 episodes
+    MyoHand-Reorient100   deprl                      1e6             every 5e4 steps, 10 episodes
+
+The first set (MyoHand-Reorient100 and MyoLegs-Walk at 1e6 with sac, dynsyn and sar, Legs-Walk
+at 3e6 with sac and dynsyn; the walks from the standing start of the earlier revision) is kept
+in ``docs/results/reference`` and ``docs/results/standing_start``; its MyoHand-Reorient100
+entries stand beside the new deprl one.
 
 One ``agents.evaluate`` process per (env, agent), one after another, in that order, all in
 one out folder. A finished (env, agent) result is skipped; an unfinished one continues from
@@ -65,7 +72,7 @@ class Run:
 
     @property
     def notes(self) -> str:
-        text = "reference set (issue 12): paper configuration, Tables A.3/A.4"
+        text = "reference set at the paper's budgets: paper configuration, Tables A.3/A.4"
         if self.agent == "dynsyn":
             text += ("; the weight bound opens at weight_start = 1e6 steps, so up to 1e6 steps DynSyn acts "
                      "through its group actions only")
@@ -78,10 +85,13 @@ def _runs(env: str, agents: Sequence[str], steps: int, eval_every: int, eval_epi
     return [Run(env, agent, steps, eval_every, eval_episodes) for agent in agents]
 
 
+FOUR_AGENTS = ("sac", "dynsyn", "sar", "deprl")
+
 REFERENCE_SET: tuple[Run, ...] = (
-    *_runs("musclebench/MyoHandReorient100-v0", ("sac", "dynsyn", "sar"), 1_000_000, 50_000, 10),
-    *_runs("musclebench/MyoLegsWalk-v0", ("sac", "dynsyn", "sar"), 1_000_000, 100_000, 5),
-    *_runs("musclebench/LegsWalk-v0", ("sac", "dynsyn"), 3_000_000, 100_000, 5),
+    *_runs("musclebench/LegsWalk-v0", FOUR_AGENTS, 3_000_000, 100_000, 5),
+    *_runs("musclebench/MyoLegsWalk-v0", FOUR_AGENTS, 3_000_000, 100_000, 5),
+    *_runs("musclebench/ArmLocate-v0", FOUR_AGENTS, 3_000_000, 100_000, 10),
+    *_runs("musclebench/MyoHandReorient100-v0", ("deprl",), 1_000_000, 50_000, 10),
 )
 
 

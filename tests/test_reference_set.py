@@ -16,17 +16,20 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 ref = benchmark_scripts.load("reference_set")
 
 
-def test_the_set_is_the_issues_table():
+def test_the_set_is_the_papers_budgets_with_four_agents():
     table = {(r.env, r.agent): (r.steps, r.eval_every, r.eval_episodes) for r in ref.REFERENCE_SET}
-    hand, legs, ms = "musclebench/MyoHandReorient100-v0", "musclebench/MyoLegsWalk-v0", "musclebench/LegsWalk-v0"
+    hand, myolegs, legs, arm = ("musclebench/MyoHandReorient100-v0", "musclebench/MyoLegsWalk-v0",
+                                "musclebench/LegsWalk-v0", "musclebench/ArmLocate-v0")
+    four = ("sac", "dynsyn", "sar", "deprl")
     assert table == {
-        **{(hand, a): (1_000_000, 50_000, 10) for a in ("sac", "dynsyn", "sar")},
-        **{(legs, a): (1_000_000, 100_000, 5) for a in ("sac", "dynsyn", "sar")},
-        **{(ms, a): (3_000_000, 100_000, 5) for a in ("sac", "dynsyn")},
+        **{(legs, a): (3_000_000, 100_000, 5) for a in four},
+        **{(myolegs, a): (3_000_000, 100_000, 5) for a in four},
+        **{(arm, a): (3_000_000, 100_000, 10) for a in four},
+        (hand, "deprl"): (1_000_000, 50_000, 10),
     }
     assert ref.SEEDS == (0, 1, 2)
-    # Legs-Walk, the costliest, runs last
-    assert [r.env for r in ref.REFERENCE_SET][-2:] == [ms, ms]
+    # in the set's order: Legs-Walk, MyoLegs-Walk, Arm-Locate, then DEP-RL on MyoHand
+    assert list(dict.fromkeys(r.env for r in ref.REFERENCE_SET)) == [legs, myolegs, arm, hand]
 
 
 def test_commands_go_through_agents_evaluate_at_the_paper_configuration(tmp_path):
@@ -34,35 +37,35 @@ def test_commands_go_through_agents_evaluate_at_the_paper_configuration(tmp_path
     argv = ref.command(run, tmp_path, "python", resume=True)
     assert argv[:4] == ["python", "-m", "agents.evaluate", "sar"]
     options = dict(zip(argv[4::2], argv[5::2]))
-    assert options["--env"] == "musclebench/MyoLegsWalk-v0" and options["--steps"] == "1000000"
+    assert options["--env"] == "musclebench/MyoLegsWalk-v0" and options["--steps"] == "3000000"
     assert options["--seed-list"] == "0,1,2" and options["--n-envs"] == "0"
     assert options["--eval-every"] == "100000" and options["--eval-episodes"] == "5"
     assert "--resume" in argv and "--set" not in argv  # the configs as they are, nothing overridden
     # the commands parse, and --n-envs 0 means the config's envs
     parsed = __import__("agents.evaluate", fromlist=["build_parser"]).build_parser().parse_args(argv[3:])
-    assert parsed.n_envs == 0 and parsed.resume and parsed.steps == 1_000_000
+    assert parsed.n_envs == 0 and parsed.resume and parsed.steps == 3_000_000
 
 
 def test_only_filters_and_refuses_what_matches_nothing():
-    assert [r.name for r in ref.select(["*/sar"])] == ["MyoHandReorient100/sar", "MyoLegsWalk/sar"]
-    assert [r.name for r in ref.select(["LegsWalk/*", "MyoHandReorient100/sac"])] == [
-        "MyoHandReorient100/sac", "LegsWalk/sac", "LegsWalk/dynsyn"]
+    assert [r.name for r in ref.select(["*/sar"])] == ["LegsWalk/sar", "MyoLegsWalk/sar", "ArmLocate/sar"]
+    assert [r.name for r in ref.select(["MyoHandReorient100/deprl", "LegsWalk/*"])] == [
+        "LegsWalk/sac", "LegsWalk/dynsyn", "LegsWalk/sar", "LegsWalk/deprl", "MyoHandReorient100/deprl"]
     with pytest.raises(ref.RequestError, match="matches no run"):
-        ref.select(["LegsWalk/sar"])
+        ref.select(["MyoHandReorient100/sar"])
     with pytest.raises(ref.RequestError, match="ENV/AGENT"):
         ref.select(["sac"])
 
 
 def test_states_new_started_done(tmp_path):
-    run = ref.select(["MyoHandReorient100/sac"])[0]
+    run = ref.select(["MyoHandReorient100/deprl"])[0]
     assert ref.status(tmp_path, run) == "new"
-    (tmp_path / "runs" / "sac" / "MyoHandReorient100" / "seed_0").mkdir(parents=True)
+    (tmp_path / "runs" / "deprl" / "MyoHandReorient100" / "seed_0").mkdir(parents=True)
     assert ref.status(tmp_path, run) == "started"
-    (tmp_path / "runs" / "sac" / "MyoHandReorient100" / "seed_0" / "progress.json").write_text(
+    (tmp_path / "runs" / "deprl" / "MyoHandReorient100" / "seed_0" / "progress.json").write_text(
         json.dumps({"curve": [{"step": 50_000, "returns": [1.0, 3.0]}]}))
     assert ref.seed_progress(tmp_path, run)[0] == "seed 0: step 50,000 of 1,000,000 (5 %), return 2.00"
     assert ref.hours_left(tmp_path, run) is None  # no seed has trained: no pace to go by
-    (tmp_path / "runs" / "sac" / "MyoHandReorient100" / "seed_0" / "progress.json").write_text(json.dumps(
+    (tmp_path / "runs" / "deprl" / "MyoHandReorient100" / "seed_0" / "progress.json").write_text(json.dumps(
         {"curve": [{"step": 0, "returns": [0.0]}, {"step": 50_000, "returns": [1.0, 3.0]}],
          "wall_seconds": 180.0, "trained_steps": 50_000}))
     # 2.95e6 steps left of three seeds at the recorded 180 s per 5e4 steps
@@ -76,7 +79,7 @@ def test_states_new_started_done(tmp_path):
     assert hours == pytest.approx(2_950_000 / 50_000 / 60, rel=0.01) and basis == "at this session's pace"
     # no step since the watch began: the recorded pace again
     assert ref.hours_left(tmp_path, run, since=(time.monotonic() - 60.0, 50_000))[1] == "at the recorded pace"
-    result = tmp_path / "results" / "sac__MyoHandReorient100.yaml"
+    result = tmp_path / "results" / "deprl__MyoHandReorient100.yaml"
     leaderboard.write_yaml_atomic(result, {"steps": 20_000, "seeds": [0, 1, 2]})
     assert ref.status(tmp_path, run) == "started"  # another budget's result is not this run's
     leaderboard.write_yaml_atomic(result, {"steps": 1_000_000, "seeds": [0, 1, 2]})
@@ -209,7 +212,7 @@ def test_train_again_sets_a_seed_and_the_result_aside_and_trains_it_from_step_0(
     ref.write_state(out, "c" * 40)
     seeds = {k: _seed_folder(out, "sar", "MyoLegsWalk", k) for k in ref.SEEDS}
     result = out / "results" / "sar__MyoLegsWalk.yaml"
-    leaderboard.write_yaml_atomic(result, {"steps": 1_000_000, "seeds": [0, 1, 2]})
+    leaderboard.write_yaml_atomic(result, {"steps": 3_000_000, "seeds": [0, 1, 2]})
     curve = out / "curves" / "sar__MyoLegsWalk.csv"
     curve.parent.mkdir(parents=True)
     curve.write_text("step,mean\n")
@@ -241,8 +244,8 @@ def test_train_again_sets_a_seed_and_the_result_aside_and_trains_it_from_step_0(
 @pytest.mark.parametrize(("extra", "message"), [
     (["--train-again", "MyoLegsWalk/sar/0"], "pass --resume too"),
     (["--resume", "--train-again", "MyoLegsWalk/sar/7"], "ENV/AGENT/SEED with a seed of [0, 1, 2]"),
-    (["--resume", "--train-again", "LegsWalk/sar/0"], "names no run of the set"),
-    (["--resume", "--train-again", "MyoHandReorient100/sac/0"], "which --only leaves out"),
+    (["--resume", "--train-again", "MyoHandReorient100/sar/0"], "names no run of the set"),
+    (["--resume", "--train-again", "LegsWalk/sac/0"], "which --only leaves out"),
     (["--resume", "--train-again", "MyoLegsWalk/sar/1"], "does not exist; nothing to train again"),
     (["--resume", "--train-again", "MyoLegsWalk/sar/0"], "is held by another process"),
 ])
