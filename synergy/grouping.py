@@ -322,3 +322,33 @@ def random_grouping(n_muscles: int, n_groups: int, seed: int, *, muscles: Sequen
     params = {"kind": "random", "seed": int(seed), "groups": int(n_groups), "method": RANDOM_METHOD}
     return Grouping(env=env, model=model, muscles=names, groups=groups, medoids=[g[0] for g in groups],
                     loss=float("nan"), params=params)
+
+
+SIZE_MATCHED_METHOD = (
+    "numpy PCG64(seed): permutation of the muscles, cut in order into consecutive runs of the given "
+    "group sizes (largest first)"
+)
+
+
+def size_matched_groups(sizes: Sequence[int], seed: int) -> list[list[int]]:
+    """A random partition of ``range(sum(sizes))`` into groups of exactly ``sizes`` (canonical).
+
+    The size-matched reading of the paper's random grouping (Section 5, Figure 7b): the group
+    sizes of a DynSyn grouping kept, the members drawn at random, so that the ablation compares
+    membership alone. A pure function of the multiset of sizes and the seed
+    (:data:`SIZE_MATCHED_METHOD`): a permutation of the muscles cut, in order, into runs of the
+    sizes sorted largest first.
+    """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise TypeError(f"size-matched random grouping: seed must be an integer, got {seed!r}")
+    if seed < 0:
+        raise ValueError(f"size-matched random grouping: seed must be >= 0, got {seed}")
+    sizes = list(sizes)
+    if not sizes or any(isinstance(s, bool) or not isinstance(s, (int, np.integer)) or s < 1 for s in sizes):
+        raise ValueError(f"size-matched random grouping: sizes must be integers >= 1, got {_short(sizes)}")
+    sizes = sorted((int(s) for s in sizes), reverse=True)
+    n_muscles = sum(sizes)
+    order = np.random.Generator(np.random.PCG64(int(seed))).permutation(n_muscles)
+    bounds = np.cumsum([0, *sizes])
+    groups = [sorted(order[a:b].tolist()) for a, b in zip(bounds[:-1], bounds[1:])]
+    return partition(groups, n_muscles)

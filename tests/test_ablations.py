@@ -19,7 +19,7 @@ import musclebench  # noqa: F401  registers the ids
 from musclebench import leaderboard, registry
 from synergy import Grouping, load_default, store
 from synergy.generate import generate, generate_sweep
-from synergy.grouping import partition, random_grouping, random_groups
+from synergy.grouping import partition, random_grouping, random_groups, size_matched_groups
 
 sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parent))
 from test_synergy import toy_provider  # noqa: E402
@@ -71,6 +71,53 @@ def test_random_grouping_is_reproducible_from_its_seed_and_differs_for_another()
 def test_random_grouping_refuses_bad_arguments(args, message):
     with pytest.raises((ValueError, TypeError), match=message):
         random_groups(*args)
+
+
+# ------------------------------------------------------------------ the size-matched random grouping
+def sizes(groups) -> list[int]:
+    return sorted((len(g) for g in groups), reverse=True)
+
+
+def test_size_matched_grouping_has_exactly_the_given_sizes_with_random_members():
+    legs = load_default(LEGS).groups
+    assert sizes(legs)[:3] == [12, 12, 8]  # DynSyn's Legs grouping: two groups of 12, one of 8...
+    for seed in (0, 1, 2):
+        groups = size_matched_groups(sizes(legs), seed)
+        assert partition(groups, 100) == groups and sizes(groups) == sizes(legs)
+        assert groups != legs
+    assert size_matched_groups(sizes(legs), 3) == size_matched_groups(sizes(legs)[::-1], 3)  # sizes as a multiset
+    assert size_matched_groups(sizes(legs), 3) != size_matched_groups(sizes(legs), 4)
+    # a pure function of (sizes, seed): the same in a fresh interpreter
+    code = "from synergy.grouping import size_matched_groups; print(size_matched_groups([12, 12, 8] + [1] * 68, 7))"
+    other = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
+    assert other.stdout.strip() == str(size_matched_groups([12, 12, 8] + [1] * 68, 7))
+    # unlike the count-matched draw, whose groups are 1 + Binomial(60, 1/40) in size
+    assert max(sizes(random_groups(100, 40, 0))) < 12
+    # random membership: muscles the DynSyn grouping puts together are mostly apart
+    together = sum(len(g) * (len(g) - 1) for g in legs)
+    kept = sum(len(set(a) & set(b)) * (len(set(a) & set(b)) - 1) for a in legs
+               for b in size_matched_groups(sizes(legs), 0))
+    assert kept < 0.5 * together
+
+
+@pytest.mark.parametrize("args, message", [
+    (([3, 0], 0), "sizes must be integers >= 1"), (([], 0), "sizes must be integers >= 1"),
+    (([2.0, 1], 0), "sizes must be integers >= 1"), (([2, 1], -1), "seed must be >= 0"),
+    (([2, 1], 1.5), "seed must be an integer"),
+])
+def test_size_matched_grouping_refuses_bad_arguments(args, message):
+    with pytest.raises((ValueError, TypeError), match=message):
+        size_matched_groups(*args)
+
+
+def test_size_matched_groups_resolve_from_the_dynsyn_grouping_and_the_seed():
+    legs = load_default(LEGS).groups
+    assert resolve_groups("random_sized", LEGS, seed=5) == size_matched_groups(sizes(legs), 5)
+    assert resolve_groups("random_sized", LEGS, groups_seed=2, seed=5) == size_matched_groups(sizes(legs), 2)
+    k20 = store.grouping_for(LEGS, 20, say=None)[0].groups  # a shipped sweep file: Algorithm 1's 20 groups
+    assert resolve_groups("random_sized", LEGS, n_groups=20, seed=0) == size_matched_groups(sizes(k20), 0)
+    with pytest.raises(ValueError, match="random_sized takes its group sizes"):
+        resolve_groups("random_sized", toy_task.ENV_ID, n_muscles=6)
 
 
 # ------------------------------------------------------------------------ groupings for K groups
@@ -134,7 +181,9 @@ def test_the_representation_keys_are_checked_when_the_config_is_loaded():
         ({"n_groups": 0}, "'n_groups' must be at least 1"),
         ({"n_groups": 101}, "'n_groups' must be between 1 and the number of muscles (100)"),
         ({"n_groups": "20"}, "'n_groups' must be int | None"),
-        ({"groups_seed": 3}, "'groups_seed' applies to groups: random only"),
+        ({"groups_seed": 3}, "'groups_seed' applies to groups: random or random_sized only"),
+        ({"groups": "random_sized", "groups_seed": -1}, "'groups_seed' must be >= 0"),
+        ({"groups": "random_sized", "generation_steps": 500}, "'generation_steps' applies to a generated grouping"),
         ({"groups": "random", "groups_seed": -1}, "'groups_seed' must be >= 0"),
         ({"groups": [[0]], "n_groups": 3}, "a groups list or file has its own number of groups"),
         ({"groups": "random", "generation_steps": 500}, "'generation_steps' applies to a generated grouping"),
@@ -151,6 +200,9 @@ def test_variant_labels_name_the_representation_keys_a_run_changes():
     assert DynSynAgent.variant(LEGS) is None
     assert DynSynAgent.variant(LEGS, {"learning_rate": 1e-4, "n_envs": 4}) is None  # not a representation key
     assert DynSynAgent.variant(LEGS, {"groups": "random"}) == "dynsyn[groups=random]"
+    assert DynSynAgent.variant(LEGS, {"groups": "random_sized"}) == "dynsyn[groups=random_sized]"
+    assert (DynSynAgent.variant(LEGS, {"groups": "random_sized", "groups_seed": 0})
+            == "dynsyn[groups=random_sized,groups_seed=0]")
     assert DynSynAgent.variant(LEGS, {"n_groups": 20}) == "dynsyn[n_groups=20]"
     assert (DynSynAgent.variant(LEGS, {"groups_seed": 3, "groups": "random", "n_groups": 20})
             == "dynsyn[groups=random,n_groups=20,groups_seed=3]")
@@ -268,3 +320,45 @@ def test_a_variant_runs_through_the_harness_and_the_board_names_it(tmp_path, sha
     own = next(v for k, v in labels.items() if k.startswith("dynsyn ("))
     assert variant[0] == own[0] == leaderboard.agent_color("dynsyn")  # the agent's colour
     assert own[1] == "-" and variant[1] != "-"  # the plain agent solid, the variant another style
+
+
+@pytest.mark.slow
+def test_both_random_groupings_run_through_the_harness_each_with_its_own_label(tmp_path, shared_assets):
+    """groups=random and groups=random_sized: each a harness run with its own variant label,
+    the size-matched partition rebuilt from its entry, and one board with a row for each."""
+    from harness import cli as evaluate
+    from harness.protocol import Layout
+
+    from agents.registry import load_agent
+
+    entries = {}
+    for kind in ("random", "random_sized"):
+        out = tmp_path / kind
+        argv = ["dynsyn", "--env", MYOLEGS, "--out", str(out), "--steps", "60", "--eval-every", "60", "--seeds", "1",
+                "--n-envs", "2", "--eval-episodes", "1", "--no-progress", "--set", "learning_starts=20",
+                "--set", "batch_size=32", "--set", "buffer_size=1000", "--set", "n_workers=0",
+                "--set", f"groups={kind}"]
+        assert evaluate.main(argv) == 0
+        result = Layout(out).result("dynsyn", MYOLEGS)
+        assert leaderboard.validate_paths([result]) == []
+        entries[kind] = entry = yaml.safe_load(result.read_text())
+        assert entry["variant"] == f"dynsyn[groups={kind}]" and entry["agent_config"]["groups"] == kind
+        seed = entry["seeds"][0]
+        agent = load_agent(Layout(out).seed_dir("dynsyn", MYOLEGS, seed) / "checkpoint")
+        try:
+            if kind == "random_sized":  # rebuilt from the entry: the shipped grouping's sizes, the seed
+                expected = size_matched_groups(sizes(load_default(MYOLEGS).groups), seed)
+            else:
+                expected = random_groups(registry.get(MYOLEGS).n_muscles, load_default(MYOLEGS).n_groups, seed)
+            assert agent.groups == expected
+        finally:
+            agent.close()
+    boards, docs = tmp_path / "boards", tmp_path / "docs"
+    boards.mkdir()
+    (boards / "MyoLegsWalk.yaml").write_text(
+        leaderboard.dump_yaml({"env": MYOLEGS, "entries": [entries["random"], entries["random_sized"]]}))
+    text = leaderboard.render(boards, docs).read_text()
+    rows = [line for line in text.splitlines() if line.startswith("| 1 |") or line.startswith("| 2 |")]
+    assert len(rows) == 2
+    assert any("| dynsyn\\[groups=random\\] |" in row for row in rows)
+    assert any("| dynsyn\\[groups=random\\_sized\\] |" in row for row in rows), rows  # markdown-escaped

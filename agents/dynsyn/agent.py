@@ -13,7 +13,8 @@ kappa, which is what upstream evaluates with).
 The representation (``groups``, ``n_groups``, ``groups_seed``, ``generation_steps``; see
 :func:`resolve_groups`) is the shipped grouping by default; the paper's ablations (Section 5,
 Figure 7) are configurations of it: ``groups: random`` (a seeded random partition into the same
-number of groups) and ``n_groups: K`` (Algorithm 1's grouping into K groups). A run whose
+number of groups), ``groups: random_sized`` (a seeded random assignment of the muscles into groups
+of exactly the DynSyn grouping's sizes) and ``n_groups: K`` (Algorithm 1's grouping into K groups). A run whose
 representation keys differ from the defaults is a *variant*, named by :meth:`DynSynAgent.variant`
 (e.g. ``dynsyn[groups=random]``), which the harness records in the result entry.
 """
@@ -27,7 +28,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from synergy import Grouping, load_default
-from synergy.grouping import random_groups
+from synergy.grouping import random_groups, size_matched_groups
 
 from agents.common.agent import Agent, CallEveryStep
 from agents.common.config import SACConfig
@@ -69,6 +70,9 @@ class DynSynConfig(SACConfig):
 
 
 RANDOM = "random"  # the value of ``groups`` that asks for a random partition (a file named so: ./random)
+# the value that asks for a random assignment into groups of the DynSyn grouping's sizes (a file: ./random_sized)
+RANDOM_SIZED = "random_sized"
+RANDOM_KINDS = (RANDOM, RANDOM_SIZED)
 
 
 def check_representation(groups: Any, n_groups: int | None, groups_seed: int | None, generation_steps: int | None,
@@ -76,21 +80,23 @@ def check_representation(groups: Any, n_groups: int | None, groups_seed: int | N
     """``ValueError`` (one line, naming the key) unless the representation keys make sense together.
 
     ``n_groups`` must be from 1 to the number of muscles (when known); it applies to the shipped
-    representation (Algorithm 1 for K groups) or to ``groups: random``, not to a given list or
-    file, which has its own count. ``groups_seed`` applies to ``groups: random`` only;
-    ``generation_steps`` (Algorithm 1's N_s) only to a generated grouping.
+    representation (Algorithm 1 for K groups), to ``groups: random`` and to ``groups:
+    random_sized`` (the sizes of Algorithm 1's K groups), not to a given list or file, which has
+    its own count. ``groups_seed`` applies to the random groupings only; ``generation_steps``
+    (Algorithm 1's N_s) only to a generated grouping.
     """
-    given = groups is not None and groups != RANDOM
+    given = groups is not None and groups not in RANDOM_KINDS
     if n_groups is not None:
         if n_groups < 1 or (n_muscles is not None and n_groups > n_muscles):
             bound = f"between 1 and the number of muscles ({n_muscles})" if n_muscles is not None else "at least 1"
             raise ValueError(f"config key 'n_groups' must be {bound}, got {n_groups!r}")
         if given:
-            raise ValueError("config key 'n_groups' applies to the shipped representation or to groups: random; "
-                             "a groups list or file has its own number of groups (set n_groups: null)")
+            raise ValueError("config key 'n_groups' applies to the shipped representation or to groups: random "
+                             "or random_sized; a groups list or file has its own number of groups (set n_groups: null)")
     if groups_seed is not None:
-        if groups != RANDOM:
-            raise ValueError("config key 'groups_seed' applies to groups: random only (set groups_seed: null)")
+        if groups not in RANDOM_KINDS:
+            raise ValueError("config key 'groups_seed' applies to groups: random or random_sized only "
+                             "(set groups_seed: null)")
         if groups_seed < 0:
             raise ValueError(f"config key 'groups_seed' must be >= 0, got {groups_seed!r}")
     if generation_steps is not None:
@@ -114,12 +120,18 @@ def resolve_groups(groups: str | os.PathLike | list | None, env_id: str, *, n_gr
       muscles into ``n_groups`` groups (``None``: as many as the shipped grouping has, e.g. 40 on
       Legs), drawn from ``groups_seed`` (``None``: ``seed``, the run's training seed, so each
       training seed has its own random partition).
+    * ``groups: random_sized`` (the size-matched reading of Figure 7b):
+      :func:`synergy.grouping.size_matched_groups`, the muscles assigned at random into groups of
+      exactly the sizes of the DynSyn grouping this config would otherwise use (the shipped one;
+      with ``n_groups`` K, Algorithm 1's K groups), drawn from ``groups_seed`` (``None``: ``seed``).
     * ``groups`` null: the shipped grouping of the env's model; with ``n_groups`` K or
       ``generation_steps`` N_s, Algorithm 1's grouping into K groups from N_s frames, shipped,
       cached or generated once (:func:`synergy.store.grouping_for`; paper Figure 7a).
     """
     if groups == RANDOM:
         return _random_groups(env_id, n_groups, seed if groups_seed is None else groups_seed, n_muscles)
+    if groups == RANDOM_SIZED:
+        return _size_matched_groups(env_id, n_groups, seed if groups_seed is None else groups_seed, n_muscles)
     if isinstance(groups, (str, os.PathLike)):
         return _groups_from_file(Path(groups), env_id)
     if groups is not None:
@@ -151,13 +163,29 @@ def _random_groups(env_id: str, n_groups: int | None, seed: int, n_muscles: int 
     return random_groups(n_muscles, n_groups, seed)
 
 
+def _size_matched_groups(env_id: str, n_groups: int | None, seed: int, n_muscles: int | None) -> list[list[int]]:
+    from musclebench import registry
+
+    try:
+        registry.get(env_id)
+    except KeyError:
+        raise ValueError(f"DynSyn on {env_id}: groups: random_sized takes its group sizes from the DynSyn grouping "
+                         "of a registered env's model; this env has none") from None
+    check_representation(RANDOM_SIZED, n_groups, seed, None, n_muscles)
+    sizes = [len(group) for group in resolve_groups(None, env_id, n_groups=n_groups)]
+    if n_muscles is not None and sum(sizes) != n_muscles:
+        raise ValueError(f"DynSyn on {env_id}: the DynSyn grouping's sizes cover {sum(sizes)} muscles, "
+                         f"the env has {n_muscles}")
+    return size_matched_groups(sizes, seed)
+
+
 def _label_value(value: Any) -> str:
     if value is None:
         return "null"
     if isinstance(value, list):
         digest = hashlib.sha256(json.dumps(value, separators=(",", ":")).encode()).hexdigest()[:10]
         return f"list:{digest}"
-    if isinstance(value, (str, os.PathLike)) and str(value) != RANDOM:
+    if isinstance(value, (str, os.PathLike)) and str(value) not in RANDOM_KINDS:
         name = "".join(ch if ch.isascii() and (ch.isalnum() or ch in "_.-") else "_" for ch in Path(value).name)
         return f"file:{name[:40] or '_'}"
     return str(value)
@@ -204,7 +232,7 @@ class DynSynAgent(Agent):
     @classmethod
     def variant(cls, env_id: str, overrides: dict[str, Any] | None = None) -> str | None:
         """The variant label of a run with ``overrides``, e.g. ``dynsyn[groups=random]`` or
-        ``dynsyn[n_groups=20]``: the representation keys whose resolved values differ from the
+        ``dynsyn[n_groups=20]`` or ``dynsyn[groups=random_sized]``: the representation keys whose resolved values differ from the
         env's defaults, in :data:`REPRESENTATION_KEYS` order; None for the default representation.
 
         A list of groups is named by a digest of it (``groups=list:<sha256[:10]>``), a file by
