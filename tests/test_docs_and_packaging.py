@@ -238,10 +238,16 @@ def test_pinned_versions_are_the_installed_tested_ones():
     import importlib.metadata
     import tomllib
 
+    project = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
     declared = {}
-    for requirement in tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["dependencies"]:
+    # the core dependencies and the extras (torch and stable-baselines3 come with `agents`)
+    requirements = [*project["dependencies"], *(r for extra in project["optional-dependencies"].values() for r in extra)]
+    for requirement in requirements:
         name = re.match(r"[A-Za-z0-9_.-]+", requirement).group(0).lower()
-        declared[name] = requirement[len(name):].strip()
+        if name != "musclebench":  # an extra that names others
+            declared[name] = requirement[len(name):].strip()
+    core = {re.match(r"[A-Za-z0-9_.-]+", r).group(0).lower() for r in project["dependencies"]}
+    assert not core & {"torch", "stable-baselines3", "scikit-learn", "tensorboard"}, "the core install must not need torch"
     for name in ("stable-baselines3", "gymnasium", "torch", "mujoco"):
         pinned = re.fullmatch(r"==\s*([0-9][\w.]*)", declared[name])
         assert pinned, f"{name} must be pinned with ==, got {name}{declared[name]}"
