@@ -139,3 +139,13 @@ def test_every_task_derives_the_record_from_the_base():
         cls = _env_class(entry)
         assert issubclass(cls, MuscleEnv)
         assert cls.env_config is MuscleEnv.env_config and cls.config_of.__func__ is MuscleEnv.config_of.__func__
+
+
+def test_a_walks_start_dependent_noise_is_recorded_as_its_value():
+    """``reset_noise_scale=None`` means each start's own noise: the record holds the value, not None."""
+    from musclebench.envs.walk import WalkEnv
+
+    stride = WalkEnv.config_of(body="myolegs", start="stride")
+    stand = WalkEnv.config_of(body="myolegs", start="stand")
+    assert stride["reset_noise_scale"] == 0.0 and stand["reset_noise_scale"] == 0.01
+    assert WalkEnv.config_of(body="myolegs", start="stand", reset_noise_scale=0.05)["reset_noise_scale"] == 0.05

@@ -196,6 +196,20 @@ class WalkEnv(MuscleEnv):
             terrain_module.hilly_profile(hill_height) if terrain == "hilly" else np.zeros((terrain_module.HFIELD_ROWS, terrain_module.HFIELD_COLS))
         )
 
+    @classmethod
+    def resolve_options(cls, options: dict) -> dict:
+        """``reset_noise_scale=None`` is recorded as the start's own noise (``_DEFAULT_NOISE``), so an
+        in-place change of that table changes the configuration's hash. ``stride_frame=None``
+        stays None: it names the rule (the gait-cycle frame of largest right-minus-left hip
+        flexion), whose frame is fixed by the shipped gait file, verified by its digests."""
+        resolved = dict(options)
+        body = BODIES.get(resolved.get("body"))
+        if resolved.get("reset_noise_scale") is None and body is not None:
+            noise = _DEFAULT_NOISE.get((body.stride, resolved.get("start")))
+            if noise is not None:
+                resolved["reset_noise_scale"] = float(noise)
+        return resolved
+
     def _bind(self, model: mujoco.MjModel) -> None:
         """Resolve names to ids once, so the step touches only arrays."""
         body = self.body
