@@ -44,20 +44,25 @@ def folder_lock(folder: Path, what: str) -> Iterator[None]:
     holder's pid and host, which the refusal names.
 
     Raises:
-        HarnessError: another process holds the lock, or ``folder/.lock`` is a symbolic link or
-            not a file (never followed, never written: ``musclebench.fileio.exclusive_lock``).
+        HarnessError: another process holds the lock, ``folder/.lock`` is a symbolic link or
+            not a file (never followed, never written: ``musclebench.fileio.exclusive_lock``),
+            or the folder cannot be created or written (read-only, full, under a file).
     """
-    folder.mkdir(parents=True, exist_ok=True)
     path = folder / LOCK_FILE
-    try:
-        with fileio.exclusive_lock(path, blocking=False):
-            yield
-    except fileio.LockBusy as busy:
-        holder = f" (pid {busy.pid})" if busy.pid is not None else ""
-        raise HarnessError(f"{what} is in use by another process{holder}, holding {path}; wait for it to "
-                           "finish, or choose another --out") from None
-    except fileio.LockRefused as refused:  # a planted link at the lock path: its target stays untouched
-        raise HarnessError(f"{what} cannot be locked: {refused}") from None
+    with contextlib.ExitStack() as held:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            held.enter_context(fileio.exclusive_lock(path, blocking=False))
+        except fileio.LockBusy as busy:
+            holder = f" (pid {busy.pid})" if busy.pid is not None else ""
+            raise HarnessError(f"{what} is in use by another process{holder}, holding {path}; wait for it to "
+                               "finish, or choose another --out") from None
+        except fileio.LockRefused as refused:  # a planted link at the lock path: its target stays untouched
+            raise HarnessError(f"{what} cannot be locked: {refused}") from None
+        except OSError as exc:  # a read-only or full --out, a file where a folder should be
+            raise HarnessError(f"{what} cannot be written: {exc.strerror or exc} ({exc.filename or folder}); "
+                               "choose a writable --out with free space") from None
+        yield
 
 
 def write_json_atomic(path: Path, data: Any) -> None:

@@ -174,7 +174,12 @@ def _run_locked(spec: RunSpec, source: Any, layout: Layout, started: float) -> R
     from harness.results import write_outputs
 
     for env_id in spec.env_ids:
-        write_json_atomic(layout.run_dir(spec.agent, env_id) / RUN_FILE, spec.fingerprint(env_id))
+        manifest = layout.run_dir(spec.agent, env_id) / RUN_FILE
+        try:
+            write_json_atomic(manifest, spec.fingerprint(env_id))
+        except OSError as exc:  # a full disk: one line, not the OSError's traceback
+            raise HarnessError(f"cannot write {manifest}: {exc.strerror or exc}; free some space or choose "
+                               "another --out, then rerun with --resume") from None
     tasks = [(env_id, seed) for env_id in spec.env_ids for seed in spec.seeds]
     if spec.backend == "ray":
         records, failures = _run_ray(spec, tasks, source)
