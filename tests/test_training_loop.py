@@ -488,3 +488,38 @@ def test_update_uses_fused_adam_and_detaches_the_critics():
         assert all(th.equal(a, b) for a, b in zip(targets, expected))
     finally:
         agent.close()
+
+
+# ------------------------------------------------------------------------------------ the sampler's share
+def test_overlapped_sampler_takes_every_core_below_the_learner_and_changes_no_result():
+    import os
+
+    from agents.common.agent import SAMPLER_NICE
+    from agents.common.vec_env import usable_cores
+
+    runs = []
+    for workers in (1, None):  # one worker, and the default: one per usable core
+        agent = make(overlap=True, n_workers=workers)
+        try:
+            venv = agent.model.env.venv.venv  # OverlapVecEnv -> VecNormalize -> BatchedSubprocVecEnv
+            if workers is None:
+                assert agent.sampler_workers() == venv.n_workers == min(usable_cores(), N_ENVS)
+                assert agent.sampler_nice() == venv.nice == SAMPLER_NICE
+                venv.get_attr("spec")  # a round trip to every worker: each has set its priority
+                own = os.getpriority(os.PRIO_PROCESS, 0)
+                for process in venv.processes:  # each worker below the learner's priority
+                    assert os.getpriority(os.PRIO_PROCESS, process.pid) == min(19, own + SAMPLER_NICE)
+            agent.learn(STEPS)
+            runs.append((replay(agent), policy_state(agent)))
+        finally:
+            agent.close()
+    # which worker steps which env, and at which priority, changes nothing in the run
+    (replay_a, state_a), (replay_b, state_b) = runs
+    for key in replay_a:
+        np.testing.assert_array_equal(replay_a[key], replay_b[key], err_msg=key)
+    assert_same_state(state_a, state_b)
+    sequential = make(overlap=False)
+    try:
+        assert sequential.sampler_nice() == 0  # without overlap the learner waits anyway
+    finally:
+        sequential.close()

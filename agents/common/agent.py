@@ -29,6 +29,10 @@ from agents.common.replay import CompactReplayBuffer
 from agents.common.vec_env import BatchedSubprocVecEnv, OverlapVecEnv, usable_cores
 
 ACTIVATIONS = {"relu": th.nn.ReLU, "tanh": th.nn.Tanh, "elu": th.nn.ELU}
+SAMPLER_NICE = 5
+"""Niceness of the sampler workers above the learner's when they share its core (``overlap`` on
+every core): at +5, Linux's fair scheduler weighs the learner about 3x a worker, so it keeps a
+core to itself while it computes, and the workers use that core whenever it waits."""
 
 
 def make_env(env_id: str, wrappers: tuple = (), env_options: dict | None = None) -> gym.Env:
@@ -43,12 +47,13 @@ def make_env(env_id: str, wrappers: tuple = (), env_options: dict | None = None)
 
 
 def make_vec_env(env_id: str, n_envs: int, n_workers: int | None, wrappers: tuple = (),
-                 env_options: dict | None = None) -> VecEnv:
-    """``n_workers == 0``: all envs in this process (SB3 DummyVecEnv); otherwise worker processes."""
+                 env_options: dict | None = None, worker_nice: int = 0) -> VecEnv:
+    """``n_workers == 0``: all envs in this process (SB3 DummyVecEnv); otherwise worker processes
+    (``worker_nice``: their priority below this process's)."""
     env_fns = [functools.partial(make_env, env_id, wrappers, env_options) for _ in range(n_envs)]
     if n_workers == 0:
         return DummyVecEnv(env_fns)
-    return BatchedSubprocVecEnv(env_fns, n_workers=n_workers)
+    return BatchedSubprocVecEnv(env_fns, n_workers=n_workers, nice=worker_nice)
 
 
 class CallEveryStep(BaseCallback):
@@ -173,20 +178,30 @@ class Agent:
         return CompactReplayBuffer, {}
 
     def sampler_workers(self, config: SACConfig | None = None) -> int:
-        """Worker processes of the sampler: ``n_workers``, or by default one per usable core, less
-        the learner's core when updates overlap sampling (``overlap``), so that the two never
-        share a core."""
+        """Worker processes of the sampler: ``n_workers``, or by default one per usable core.
+
+        With ``overlap`` the learner then shares a core with the workers, which run
+        :data:`SAMPLER_NICE` below its priority (:meth:`sampler_nice`): the learner keeps its core
+        while it computes the updates, and the workers take it while it waits for them, which it
+        does whenever the updates take less than the sampling (docs/agents.md, "Training speed")."""
         config = self.config if config is None else config
         if config.n_workers is not None:
             return int(config.n_workers)
-        cores = usable_cores()
-        return max(1, cores - 1) if config.overlap else cores
+        return usable_cores()
+
+    def sampler_nice(self, config: SACConfig | None = None) -> int:
+        """How much lower the sampler workers' priority is than the learner's: :data:`SAMPLER_NICE`
+        when updates overlap sampling on workers that leave the learner no core of its own, else 0."""
+        config = self.config if config is None else config
+        workers = self.sampler_workers(config)
+        return SAMPLER_NICE if config.overlap and workers >= usable_cores() else 0
 
     def _build_model(self, config: SACConfig, action_wrapper=None, total_timesteps: int | None = None):
         if config.torch_threads:
             th.set_num_threads(int(config.torch_threads))
         precision = resolve_precision(str(config.precision))
-        venv = make_vec_env(self.env_id, config.n_envs, self.sampler_workers(config), env_options=config.env_options)
+        venv = make_vec_env(self.env_id, config.n_envs, self.sampler_workers(config), env_options=config.env_options,
+                            worker_nice=self.sampler_nice(config))
         if action_wrapper is not None:
             venv = action_wrapper(venv)
         venv = VecNormalize(

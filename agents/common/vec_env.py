@@ -33,12 +33,17 @@ def _as_array(raw, dtype, shape) -> np.ndarray:
     return np.frombuffer(raw, dtype=dtype).reshape(shape)
 
 
-def _worker(remote, parent_remote, env_fns_wrapper, start, buffers, layout) -> None:
+def _worker(remote, parent_remote, env_fns_wrapper, start, buffers, layout, nice: int = 0) -> None:
     from stable_baselines3.common.env_util import is_wrapped
 
     from musclebench.models import reuse_compiled
 
     parent_remote.close()
+    if nice > 0:
+        try:
+            os.nice(nice)  # below the learner's priority: it keeps its core while it computes
+        except OSError:
+            pass
     with reuse_compiled():  # identical envs: compile each model once in this worker, copy it for the rest
         envs = [fn() for fn in env_fns_wrapper.var]
     stop = start + len(envs)
@@ -112,6 +117,9 @@ class BatchedSubprocVecEnv(VecEnv):
 
     ``n_workers`` defaults to ``min(len(env_fns), usable CPU cores)``. ``start_method`` defaults
     to ``forkserver`` (thread-safe with torch in the parent, as SB3's ``SubprocVecEnv``).
+    ``nice``: how much lower than this process's the workers' scheduling priority is (0: the
+    same); with updates overlapped on as many workers as cores, the learner then keeps its core
+    while it computes and the workers take it while it waits (``agents.common.agent``).
     One env is built in the calling process to read the spaces, then closed.
     """
 
@@ -120,6 +128,7 @@ class BatchedSubprocVecEnv(VecEnv):
         env_fns: Sequence[Callable[[], gym.Env]],
         n_workers: int | None = None,
         start_method: str | None = None,
+        nice: int = 0,
     ):
         n_envs = len(env_fns)
         if n_envs == 0:
@@ -159,12 +168,13 @@ class BatchedSubprocVecEnv(VecEnv):
         self.processes = []
         for (start, stop), work_remote, remote in zip(self._slices, work_remotes, self.remotes, strict=True):
             args = (work_remote, remote, CloudpickleWrapper(list(env_fns[start:stop])), start,
-                    self._buffers, self._layout)
+                    self._buffers, self._layout, int(nice))
             process = ctx.Process(target=_worker, args=args, daemon=True)
             process.start()
             self.processes.append(process)
             work_remote.close()
         self.n_workers = n_workers
+        self.nice = int(nice)
         self.waiting = False
         self.closed = False
         super().__init__(n_envs, observation_space, action_space)

@@ -32,7 +32,8 @@ default:
   device: cpu
   # Run each vectorized step's gradient updates while the workers step the next one (the next
   # step's actions come from the policy before those updates: a lag of one vectorized step);
-  # false = SB3's alternating order. With overlap the sampler leaves one core to the learner.
+  # false = SB3's alternating order. With overlap the sampler has a worker per core, below the
+  # learner's priority, and takes the learner's core while it waits (docs/agents.md).
   overlap: true
   # fp32 | bf16 (autocast, fp32 master weights; only on CPUs with native bf16) | auto (bf16 where
   # native, else fp32). auto since the MyoHand comparison of fp32 and bf16 (3 seeds x 2e5 steps)
