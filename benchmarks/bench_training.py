@@ -3,8 +3,14 @@
 For one env and the agents (sac, dynsyn, sar's training phase), each in the training modes
 
 * ``seq-fp32``: SB3's alternating loop (``overlap: false``, ``precision: fp32``), the baseline;
-* ``ovl-fp32``: updates overlapped with sampling (``overlap: true``), fp32;
-* ``ovl-bf16``: overlapped, bf16 autocast (only where the CPU has native bf16),
+* ``ovl-fp32-spare``: updates overlapped with sampling, fp32, on one worker fewer than the cores
+  (the learner's core kept free: the default before the sampler shared it);
+* ``ovl-fp32``: updates overlapped with sampling (``overlap: true``), fp32, the default sampler: a
+  worker per core, below the learner's priority, taking the learner's core while it waits;
+* ``ovl-bf16``: the same in bf16 autocast (only where the CPU has native bf16);
+* ``before``: the default training of before the leaner update and the shared sampler: overlapped,
+  ``precision: auto``, one worker fewer than the cores, stock SB3 ``SAC.train`` (with the Adam
+  that is fused since, the one part of the update it cannot undo);
 
 the benchmark measures, after learning has started (``learning_starts`` and a few vectorized
 steps of warm-up), and all in the same process:
@@ -21,10 +27,15 @@ The agents of one mode are built side by side (SAC with one other at a time by d
 rate and times are its best window (interference only ever slows a window down); its ratio to
 SAC is the median over the rounds of its rate divided by SAC's rate in the same round.
 
-From these, the bounds the rate is judged against:
+From these, the bounds the rate is judged against (C cores, t_sample[k]: with k workers):
 
-* sequential bound = n_envs / (t_sample[all cores] + t_update[fp32]);
-* overlap bound = n_envs / max(t_sample[free cores], t_update[precision of the mode]).
+* sequential bound = n_envs / (t_sample[C] + t_update[fp32]);
+* spare-core bound (the learner's core kept free) = n_envs / max(t_sample[C - 1], t_update);
+* shared bound (the sampler takes the learner's core while it waits) = n_envs /
+  max(t_update, t_sample[C] + t_update / C): while the learner computes, C - 1 cores sample,
+  the rest of the time C do;
+
+with t_update of the mode's precision. A mode's own bound (``x bound``) is the one of its sampler.
 
 Results go to ``docs/figures/training/bench_training.json`` (one record per env and agent,
 replaced when measured again) and the table ``bench_training.md`` beside it, with the wall
@@ -39,6 +50,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import functools
 import json
 import os
 import sys
@@ -52,13 +64,20 @@ REPO = Path(__file__).resolve().parents[1]
 os.environ.setdefault("MUSCLEBENCH_ASSETS", str(REPO.parent / "shared" / "assets"))
 sys.path.insert(0, str(REPO))
 
+from stable_baselines3 import SAC  # noqa: E402
+
 from agents.common.precision import cpu_info  # noqa: E402
 from agents.registry import make_agent  # noqa: E402
 from agents.sar import Synergies  # noqa: E402
 from agents.common.vec_env import usable_cores  # noqa: E402
 
 OUT = REPO / "docs" / "figures" / "training"
-MODES = {"seq-fp32": (False, "fp32"), "ovl-fp32": (True, "fp32"), "ovl-bf16": (True, "bf16")}
+# mode: (overlap, precision, sampler, update): sampler "spare" keeps the learner's core free
+# (cores - 1 workers), None is the agent's default; update "sb3" is stock SB3 SAC.train (before
+# agents.common.update), "lean" the agents' own
+MODES = {"seq-fp32": (False, "fp32", None, "lean"), "before": (True, "auto", "spare", "sb3"),
+         "ovl-fp32-spare": (True, "fp32", "spare", "lean"), "ovl-fp32": (True, "fp32", None, "lean"),
+         "ovl-bf16": (True, "bf16", None, "lean")}
 RUN_STEPS = 3_000_000
 
 
@@ -76,13 +95,17 @@ def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -
     updates alone), so slow drifts of the machine hit all agents alike; an agent's ratio to SAC
     is the median of its per-repeat ratios.
     """
-    overlap, precision = MODES[mode]
+    overlap, precision, sampler, update = MODES[mode]
     agents = {}
     try:
         for name in names:
             overrides = {"buffer_size": args.buffer, "overlap": overlap, "precision": precision, **extras.get(name, {})}
+            if sampler == "spare":
+                overrides["n_workers"] = max(1, usable_cores() - 1)
             agents[name] = make_agent(name, env_id, seed=0, n_envs=args.envs, config_overrides=overrides)
             agent = agents[name]
+            if update == "sb3":  # the update before agents.common.update (its Adam fused since)
+                agent.model.train = functools.partial(SAC.train, agent.model)
             agent.learn(int(agent.config.learning_starts) + agent.config.n_envs * args.warmup)
         windows = {name: {"rates": [], "t_samples": [], "t_updates": []} for name in names}
         for _ in range(args.repeats):
@@ -106,7 +129,7 @@ def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -
             # best window: interference from outside only ever slows a window down
             results[name] = {
                 "rate": max(w["rates"]), "t_sample": min(w["t_samples"]), "t_update": min(w["t_updates"]), **w,
-                "workers": agent.sampler_workers(), "n_envs": agent.config.n_envs,
+                "workers": agent.sampler_workers(), "worker_nice": agent.sampler_nice(), "n_envs": agent.config.n_envs,
                 "gradient_steps": agent.model.gradient_steps, "batch_size": agent.model.batch_size,
                 "net_arch": list(agent.config.net_arch), "precision": agent.precision,
             }
@@ -153,19 +176,26 @@ def bench_env(env_id: str, args) -> list[dict]:
                     else:
                         by_mode[mode][name] = result
             for name, m in by_mode[mode].items():
-                print(f"  {name:6s} {mode}: {m['rate']:7.1f} steps/s  sample {m['t_sample'] * 1e3:6.1f} ms "
+                print(f"  {name:6s} {mode:14s}: {m['rate']:7.1f} steps/s  sample {m['t_sample'] * 1e3:6.1f} ms "
                       f"({m['workers']} workers)  update {m['t_update'] * 1e3:6.1f} ms", flush=True)
     records = []
+    cores = usable_cores()
     for name in args.agents:
         seq = by_mode["seq-fp32"][name]
+        # sampling on C - 1 workers (the spare-core mode's) and on C (the sequential mode's, no learner)
+        spare = by_mode.get("ovl-fp32-spare", {}).get(name, {"t_sample": float("nan")})
         for mode in modes:
             m = by_mode[mode][name]
-            # sampling on the free cores: this mode's own, or (seq row) the overlapped fp32 mode's
-            free = m if mode != "seq-fp32" else by_mode.get("ovl-fp32", {}).get(name, {"t_sample": float("nan")})
+            n_envs, t_update = m["n_envs"], m["t_update"]
             m = {**m, "env": env_id, "agent": name, "mode": mode,
                  "sequential_bound": seq["n_envs"] / (seq["t_sample"] + seq["t_update"]),
-                 "overlap_bound": m["n_envs"] / max(free["t_sample"], m["t_update"])}
+                 "spare_bound": n_envs / max(spare["t_sample"], t_update),
+                 "shared_bound": n_envs / max(t_update, seq["t_sample"] + t_update / cores)}
+            m["overlap_bound"] = (m["sequential_bound"] if not MODES[mode][0]
+                                  else m["spare_bound"] if MODES[mode][2] == "spare" else m["shared_bound"])
             m["vs_seq"] = m["rate"] / seq["rate"]
+            before = by_mode.get("before", {}).get(name)
+            m["vs_before"] = m["rate"] / before["rate"] if before else None
             m["vs_overlap_bound"] = m["rate"] / m["overlap_bound"]
             m["hours_3e6"] = RUN_STEPS / m["rate"] / 3600
             records.append(m)
@@ -174,6 +204,10 @@ def bench_env(env_id: str, args) -> list[dict]:
             r["vs_sac"] = r["rate"] / by_mode[r["mode"]]["sac"]["rate"]
         r.setdefault("vs_sac", None)
     return records
+
+
+def _bound(value: float) -> str:
+    return "" if value != value else f"{value:.0f}"  # NaN: not measured
 
 
 def write_tables(records: list[dict], meta: dict) -> None:
@@ -188,9 +222,15 @@ def write_tables(records: list[dict], meta: dict) -> None:
         "",
         "Environment steps per second of `agent.learn` at the paper's configuration (80 envs, 4 updates of",
         "batch 256 per vectorized step), measured after learning started, with the two bounds measured in",
-        "the same run: sequential = n_envs / (t_sample[all cores] + t_update[fp32]), overlap = n_envs /",
-        "max(t_sample[cores the learner leaves free], t_update[mode's precision]). `seq-fp32` is SB3's",
-        "alternating loop (`overlap: false, precision: fp32`); `ovl-*` overlap updates with sampling.",
+        "the same run (C cores, t_sample[k] with k workers): sequential = n_envs / (t_sample[C] +",
+        "t_update[fp32]); spare core = n_envs / max(t_sample[C - 1], t_update), the learner's core kept",
+        "free; shared = n_envs / max(t_update, t_sample[C] + t_update / C), the sampler taking the",
+        "learner's core while it waits. `seq-fp32` is SB3's alternating loop (`overlap: false, precision:",
+        "fp32`); `ovl-*` overlap updates with sampling, `ovl-fp32-spare` on C - 1 workers (the earlier",
+        "default), `ovl-fp32`/`ovl-bf16` on C workers below the learner's priority (the default since).",
+        "`before`: the default before the leaner update and the shared sampler (`precision: auto`, C - 1",
+        "workers, stock SB3 `SAC.train`); x before: the best rate over its best rate. x bound: the rate",
+        "over the mode's own bound (sequential, spare core or shared).",
         "Rates and times: the best of the interleaved windows; x SAC: the median over the rounds of",
         "the agent's rate / SAC's rate in the same round (older rows: best rate / best rate).",
         "Written by the benchmark; do not edit by hand.",
@@ -206,16 +246,20 @@ def write_tables(records: list[dict], meta: dict) -> None:
             f"windows of {meta_env['steps']} vectorized steps per rate and {meta_env['component_steps']} per component"
             + (f", {meta_env['side_by_side']} agents side by side." if "side_by_side" in meta_env else "."),
             "",
-            "| agent | mode | workers | steps/s | x seq-fp32 | x SAC | t_sample ms | t_update ms "
-            "| sequential bound | overlap bound | x overlap bound | 3e6 steps (h) |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|",
+            "| agent | mode | workers | steps/s | x seq-fp32 | x before | x SAC | t_sample ms | t_update ms "
+            "| sequential bound | spare-core bound | shared bound | x bound | 3e6 steps (h) |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
         ]
         for r in block["records"]:
             vs_sac = "" if r["vs_sac"] is None else f"{r['vs_sac']:.3f}"
+            # rows measured before the shared sampler have one overlap bound (the spare core's)
+            spare = r.get("spare_bound", r["overlap_bound"] if r["mode"] != "seq-fp32" else float("nan"))
+            shared = r.get("shared_bound", float("nan"))
             lines.append(
-                f"| {r['agent']} | {r['mode']} | {r['workers']} | {r['rate']:.0f} | {r['vs_seq']:.2f} | {vs_sac} "
+                f"| {r['agent']} | {r['mode']} | {r['workers']} | {r['rate']:.0f} | {r['vs_seq']:.2f} "
+                f"| {'' if r.get('vs_before') is None else format(r['vs_before'], '.2f')} | {vs_sac} "
                 f"| {r['t_sample'] * 1e3:.1f} | {r['t_update'] * 1e3:.1f} | {r['sequential_bound']:.0f} "
-                f"| {r['overlap_bound']:.0f} | {r['vs_overlap_bound']:.2f} | {r['hours_3e6']:.2f} |")
+                f"| {_bound(spare)} | {_bound(shared)} | {r['vs_overlap_bound']:.2f} | {r['hours_3e6']:.2f} |")
         lines.append("")
     (OUT / "bench_training.md").write_text("\n".join(lines))
 
@@ -248,9 +292,11 @@ def main() -> None:
     records = bench_env(args.env, args)
     for r in records:
         vs_sac = "" if r["vs_sac"] is None else f" {r['vs_sac']:.3f}x SAC"
-        print(f"{r['agent']:6s} {r['mode']}: {r['rate']:7.1f} steps/s {r['vs_seq']:.2f}x seq-fp32{vs_sac}, "
-              f"{r['vs_overlap_bound']:.2f}x overlap bound ({r['overlap_bound']:.0f}), sequential bound "
-              f"{r['sequential_bound']:.0f}, 3e6 steps in {r['hours_3e6']:.2f} h")
+        vs_before = "" if r.get("vs_before") is None else f" {r['vs_before']:.2f}x before,"
+        print(f"{r['agent']:6s} {r['mode']}: {r['rate']:7.1f} steps/s {r['vs_seq']:.2f}x seq-fp32,{vs_before}{vs_sac}, "
+              f"{r['vs_overlap_bound']:.2f}x its bound ({r['overlap_bound']:.0f}); bounds: sequential "
+              f"{r['sequential_bound']:.0f}, spare core {r['spare_bound']:.0f}, shared {r['shared_bound']:.0f}; "
+              f"3e6 steps in {r['hours_3e6']:.2f} h")
     if not args.no_save:
         write_tables(records, meta)
         print(f"wrote {OUT / 'bench_training.md'}")
