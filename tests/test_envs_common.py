@@ -287,8 +287,8 @@ def test_reuse_compiled_compiles_once_per_arguments_and_hands_out_copies():
 
 
 # The envs that declare their model constant (musclebench.models, "shared"): the flat walks, the
-# full-body gait, the arm. Every other env keeps a model of its own in a sampler worker.
-SHARING = {"MyoLegsWalk", "LegsWalk", "LegsWalkFast", "LegsWalkDiagnal", "FullBodyGait", "ArmLocate"}
+# full-body gait, the arm, the ostrich. Every other env keeps a model of its own in a sampler worker.
+SHARING = {"MyoLegsWalk", "LegsWalk", "LegsWalkFast", "LegsWalkDiagnal", "FullBodyGait", "ArmLocate", "OstrichRun"}
 
 
 def _model_digest(model) -> str:

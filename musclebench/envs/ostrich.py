@@ -327,7 +327,9 @@ class OstrichRunEnv(MuscleEnv):
         weights = {key: options[key] for key in self.weight_keywords() if key in options}
         self.task = OstrichRun(**dataclasses.asdict(conditions), **weights)
         self.termination: str | None = None
-        super().__init__(ostrich_model.build(), **options)
+        # never written to: a worker's envs share the one compiled model (musclebench.models), whose
+        # buffer (meshes, textures) is about 138 MiB
+        super().__init__(ostrich_model.build(shared=True), **options)
 
     @classmethod
     def parameters(cls) -> dict[str, Any]:
