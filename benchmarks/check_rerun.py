@@ -2,7 +2,7 @@
 
     python benchmarks/check_rerun.py RESULT_YAML --code WORKTREE [--points 2] [--keep DIR] [--report FILE]
 
-Issue 12's check of a reference result: the same commit, config, seed and kind of machine give
+The re-run check of a reference result: the same commit, config, seed and kind of machine give
 the same curve (docs/harness.md, "Determinism"). The entry names its commit (``git_commit``);
 WORKTREE must be a clean checkout at exactly that commit (``git worktree add --detach DIR
 COMMIT``), and the run imports its code from there, as ``benchmarks/reference_set.py`` runs it.
@@ -77,7 +77,7 @@ def pinned_config(entry: dict, code: Path) -> dict[str, object]:
     keys (those the agent's budget rule sets) and every key whose value differs from the
     config's default for the env, each at the entry's value."""
     # the harness's budget rule and the config loader, where that commit keeps them (harness/
-    # and agents.registry since the re-cut of issue 15, agents/harness/ and agents/config.py before)
+    # and agents.registry since the re-cut into four floors, agents/harness/ and agents/config.py before)
     program = ("import json, sys\n"
                "name, env, steps = sys.argv[1], sys.argv[2], int(sys.argv[3])\n"
                "try:\n"

@@ -1,4 +1,4 @@
-"""benchmarks/check_rerun.py: seed 0 of an entry re-run to its first evaluation points (issue 12)."""
+"""benchmarks/check_rerun.py: seed 0 of an entry re-run to its first evaluation points."""
 from __future__ import annotations
 
 import copy

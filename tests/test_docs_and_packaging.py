@@ -184,7 +184,7 @@ def _reference_problems(tracked: list[str]) -> dict[str, list[str]]:
 
 
 def test_the_repository_cites_only_itself():
-    """No absolute machine paths, no references to files that are not in the repository (issue 14)."""
+    """No absolute machine paths, no references to files that are not in the repository."""
     problems = _reference_problems(_tracked_files())
     assert not problems, "fix these references (cite the paper's section/table or docs/decisions.md):\n" + "\n".join(
         f"{name} {problem}" for name, found in sorted(problems.items()) for problem in found)

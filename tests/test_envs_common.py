@@ -145,7 +145,7 @@ def test_unstable_simulation_ends_episode_with_finite_observation(entry, envs):
     assert info["sim_unstable"] is True
     assert terminated is True
     assert np.isfinite(obs).all() and np.isfinite(reward)
-    # The unstable step's info has the task's keys too (issue 13, item 4), all finite.
+    # The unstable step's info has the task's keys too, all finite.
     assert set(info) == set(stable_info)
     assert all(np.isfinite(v) for v in info.values() if isinstance(v, float))
 

@@ -1,4 +1,4 @@
-"""The newcomer's path through the main job (issue 14's frictions 3, 4, 5, 8, 9)."""
+"""The newcomer's path through the main job: what a first run prints, writes and refuses."""
 from __future__ import annotations
 
 import argparse
