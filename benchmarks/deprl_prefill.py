@@ -11,7 +11,10 @@ buffer holds, shape (steps, envs, muscles). It prints, over those steps:
   ``sum (a_t - m)(a_{t+1} - m) / sum (a_t - m)^2`` (how smoothly they change; i.i.d. noise
   gives about 0, DEP's oscillations close to 1); constant series are left out and counted;
 * ``dep_share``: the share of env steps DEP drove (the prefill: all of them while the run's
-  ``num_timesteps`` is below ``dep_warmup_steps``).
+  ``num_timesteps`` is below ``dep_warmup_steps``);
+* ``distinct_envs``: how many of the envs stored a series of actions of their own (DEP is
+  deterministic: envs whose resets are all the same state, as the walks' default start, store
+  the same series, however many there are).
 
 ``--compare`` measures the same run with ``dep_warmup_steps=0`` too (no prefill: the SB3
 warm-up's uniform actions for ``learning_starts``, then the policy), as the reference the
@@ -35,7 +38,8 @@ if "MUSCLEBENCH_ASSETS" not in os.environ:
 
 
 def action_stats(actions: np.ndarray) -> dict[str, float]:
-    """``sd``, ``lag1`` and the count of constant series of stored actions (steps, envs, muscles)."""
+    """``sd``, ``lag1``, the count of constant series and of distinct envs' series of stored
+    actions (steps, envs, muscles)."""
     actions = np.asarray(actions, dtype=np.float64)
     if actions.ndim != 3 or actions.shape[0] < 3:
         raise ValueError(f"actions must be (steps >= 3, envs, muscles), got shape {actions.shape}")
@@ -44,8 +48,9 @@ def action_stats(actions: np.ndarray) -> dict[str, float]:
     varying = power > 1e-12 * actions.shape[0]
     lag = (centred[:-1] * centred[1:]).sum(axis=0)
     lag1 = float((lag[varying] / power[varying]).mean()) if varying.any() else float("nan")
+    distinct = np.unique(actions.transpose(1, 0, 2).reshape(actions.shape[1], -1), axis=0).shape[0]
     return {"sd": float(np.sqrt((centred ** 2).mean())), "lag1": lag1,
-            "constant_series": int((~varying).sum()), "series": int(varying.size)}
+            "constant_series": int((~varying).sum()), "series": int(varying.size), "distinct_envs": int(distinct)}
 
 
 def stored_actions(agent) -> np.ndarray:
