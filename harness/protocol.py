@@ -224,10 +224,16 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
         except ValueError as exc:
             raise HarnessError(f"{progress_path} is not valid JSON ({exc}); restore it, or delete {seed_dir} to "
                                "train this seed again from step 0") from None
+    first_save = None  # the step-0 checkpoint of a first save killed before its progress.json
     if spec.resume and progress is None and _has_checkpoint(checkpoint_dir):
-        # Never a silent restart: the checkpoint says training happened, the curve is gone.
-        raise HarnessError(f"{seed_dir} has a checkpoint but no {PROGRESS_FILE} (the evaluation curve so far); "
-                           f"restore it, or delete {seed_dir} to train this seed again from step 0")
+        with contextlib.suppress(Exception):
+            first_save = source.load(spec.agent, checkpoint_dir)
+        if first_save is None or first_save.num_timesteps != 0:
+            if first_save is not None:
+                first_save.close()
+            # Never a silent restart: the checkpoint says training happened, the curve is gone.
+            raise HarnessError(f"{seed_dir} has a checkpoint but no {PROGRESS_FILE} (the evaluation curve so far); "
+                               f"restore it, or delete {seed_dir} to train this seed again from step 0")
     if progress is not None and progress.get("curve") and not _has_checkpoint(checkpoint_dir):
         raise HarnessError(f"{progress_path} records evaluations up to step {progress['curve'][-1].get('step')} but "
                            f"{checkpoint_dir} holds no checkpoint; restore it, or delete {seed_dir} to train this "
@@ -253,11 +259,13 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
         overrides = budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides, source)
         if spec.env_options:  # the training envs take the options the evaluation env takes
             overrides = {**overrides, "env_options": dict(spec.env_options)}
-        agent = source.make(spec.agent, env_id, seed=seed, config_overrides=overrides,
-                            n_envs=spec.n_envs, log_dir=log_dir)
+        agent = first_save if first_save is not None else source.make(
+            spec.agent, env_id, seed=seed, config_overrides=overrides, n_envs=spec.n_envs, log_dir=log_dir)
         progress = {
             "agent": spec.agent, "env": env_id, "seed": seed, "curve": [],
             "train_seconds": 0.0, "trained_steps": 0, "wall_seconds": 0.0,
+            # nothing was trained, but the run goes on from a loaded agent, not a made one
+            **({"resumed_at": [0]} if first_save is not None else {}),
         }
     progress.update(agent_config=_jsonable(agent.config), agent_config_hash=agent.config_hash,
                     hardware=hardware(source), training=training_mode(agent))

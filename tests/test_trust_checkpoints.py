@@ -470,3 +470,30 @@ def test_a_seed_whose_first_save_was_interrupted_resumes_as_a_fresh_seed(tmp_pat
     progress = json.loads((checkpoint.parent / PROGRESS_FILE).read_text())
     assert [p["step"] for p in progress["curve"]] == [0, 40] and "resumed_at" not in progress
     assert not leftover.exists()
+
+
+def test_a_seed_killed_between_its_first_checkpoint_and_progress_resumes_from_step_0(tmp_path, monkeypatch):
+    """The step-0 checkpoint is complete, progress.json never came: nothing was trained, so
+    --resume goes on from that checkpoint, and the curve is the uninterrupted run's."""
+    from test_harness import ENV, LinearSource, curves, spec
+
+    from harness import protocol
+
+    real_write = protocol.write_json_atomic
+
+    def killed_at_the_first_progress(path, data):
+        if path.name == PROGRESS_FILE:
+            raise KeyboardInterrupt("killed before progress.json")
+        real_write(path, data)
+
+    monkeypatch.setattr(protocol, "write_json_atomic", killed_at_the_first_progress)
+    with pytest.raises(KeyboardInterrupt):
+        run(spec(tmp_path / "killed", seeds=(0,)), LinearSource())
+    monkeypatch.setattr(protocol, "write_json_atomic", real_write)
+    seed_dir = Layout(tmp_path / "killed").seed_dir("linear", ENV, 0)
+    assert (seed_dir / "checkpoint").is_dir() and not (seed_dir / PROGRESS_FILE).exists()
+    assert run(spec(tmp_path / "killed", seeds=(0,), resume=True), LinearSource()).ok
+    assert run(spec(tmp_path / "whole", seeds=(0,)), LinearSource()).ok
+    resumed, whole = curves(tmp_path / "killed", seeds=(0,)), curves(tmp_path / "whole", seeds=(0,))
+    assert [p["step"] for p in resumed[0]] == [0, 50, 100] and resumed == whole
+    assert json.loads((seed_dir / PROGRESS_FILE).read_text())["resumed_at"] == [0]
