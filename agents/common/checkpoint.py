@@ -306,7 +306,7 @@ def write_step_directory(directory: Path, step: int, write, fields: dict[str, An
     try:
         directory.mkdir(parents=True, exist_ok=True)
         if not os.access(directory, os.W_OK):
-            raise OSError(errno.EACCES, "the folder is not writable")
+            raise OSError(errno.EACCES, "permission denied")  # before any file: named at once
         for stale in directory.glob(".tmp-*"):
             shutil.rmtree(stale, ignore_errors=True) if stale.is_dir() else stale.unlink(missing_ok=True)
         if final.exists() or final.is_symlink():
