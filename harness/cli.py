@@ -298,8 +298,9 @@ def main(argv: Sequence[str] | None = None, *, source=None) -> int:
         if retryable:
             hint = "the others are kept: rerun with --resume to retry the failed ones"
         else:
-            hint = ("the others are kept; a retry would fail the same way: fix the cause in the error above, "
-                    "then rerun with --resume")
+            hint = ("the others are kept; a retry would fail the same way: fix the cause in the error above; "
+                    "if the fix is in the code, the env or a file, rerun with --resume; if it changes the "
+                    "command's settings (--set, --env-set, --steps, ...), --resume refuses them: choose another --out")
         print(f"{len(report.failures)} seed(s) failed ({described}); {hint}", file=sys.stderr)
         return 1
     return 0

@@ -280,14 +280,17 @@ def test_agent_learns_toy_task(agent_class, extra, steps):
     assert after > before + 10.0, (before, after)
 
 
-def test_sar_learns_toy_task():
+def test_sar_learns_toy_task(tmp_path):
     config = {**TOY_CONFIG, "play_timesteps": 3000, "synergy_dim": 3, "preview_episodes": 10,
               "collection_episodes": 30}
-    agent = SARAgent(TOY, seed=0, config_overrides=config, n_envs=2)
+    agent = SARAgent(TOY, seed=0, config_overrides=config, n_envs=2, log_dir=tmp_path)
     try:
         before = evaluate(agent)
         agent.learn(3000)
         assert agent.phase == "train" and agent.synergies.dim == 3
+        # the fitted synergies are kept beside the logs, for a generalization task's synergy_path
+        kept = Synergies.load(tmp_path / "sar_synergies.npz")
+        assert np.array_equal(kept.matrix, agent.synergies.matrix)
         assert agent.model.action_space.shape == (3 + 6,)
         agent.learn(4500)  # a fresh SAC on [synergies, muscles]: it dips first, then learns
         after = evaluate(agent)

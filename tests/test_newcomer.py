@@ -166,3 +166,28 @@ def test_without_progress_bars_each_seed_says_when_it_starts_and_ends(tmp_path, 
 def test_the_default_output_folder_does_not_nest_results_in_results():
     out = evaluate.build_parser().parse_args(["sac"]).out
     assert out.name != "results", "entries go to <out>/results/: the default must not read results/results/"
+
+
+def test_a_groups_file_of_another_model_is_refused_before_anything_runs(tmp_path, capsys):
+    from synergy import load_default
+
+    other = load_default("musclebench/MyoHandReorient100-v0")  # the hand's grouping on a walk
+    path = tmp_path / "hand_groups.json"
+    other.save(path)
+    out = tmp_path / "out"
+    assert evaluate.main(["dynsyn", "--env", ENV, *TINY, "--set", f"groups={path}", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "groups" in err and "nothing was run or written" in err and not out.exists()
+    assert evaluate.main(["dynsyn", "--env", ENV, *TINY, "--set", "groups=[[0, 1]]", "--out", str(out)]) == 2
+    assert "partition" in capsys.readouterr().err and not out.exists()
+
+
+def test_sar_without_a_play_phase_names_the_synergy_file_before_anything_runs(tmp_path, capsys):
+    out = tmp_path / "out"
+    argv = ["sar", "--env", ENV, *TINY, "--set", "play_timesteps=0", "--out", str(out)]
+    assert evaluate.main(argv) == 2
+    err = capsys.readouterr().err
+    assert "--set synergy_path=FILE" in err and "nothing was run or written" in err and not out.exists()
+    missing = tmp_path / "none.npz"
+    assert evaluate.main([*argv, "--set", f"synergy_path={missing}"]) == 2
+    assert "not a SAR synergy file" in capsys.readouterr().err and not out.exists()

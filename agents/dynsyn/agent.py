@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from synergy import Grouping, load_default
-from synergy.grouping import random_groups, size_matched_groups
+from synergy.grouping import partition, random_groups, size_matched_groups
 
 from agents.common.agent import Agent, CallEveryStep
 from agents.common.config import SACConfig
@@ -228,6 +228,28 @@ class DynSynAgent(Agent):
             return config  # an unregistered env: checked against its action space when built
         check_representation(config.groups, config.n_groups, config.groups_seed, config.generation_steps, n_muscles)
         return config
+
+    @classmethod
+    def check_overrides(cls, env_id: str, overrides: dict[str, Any]) -> str | None:
+        """As :meth:`Agent.check_overrides`, and a given grouping (a file or a list) is read and
+        checked against the env's model before anything runs, so a seed cannot fail on it."""
+        problem = super().check_overrides(env_id, overrides)
+        if problem is not None or overrides.get("groups") is None or overrides.get("groups") in RANDOM_KINDS:
+            return problem
+        from musclebench import registry
+
+        groups = overrides["groups"]
+        try:
+            n_muscles = registry.get(env_id).n_muscles
+        except KeyError:
+            return None  # an unregistered env: checked against its action space when built
+        try:
+            if isinstance(groups, (str, os.PathLike)):
+                groups = _groups_from_file(Path(groups), env_id)
+            partition(groups, n_muscles, f"DynSyn on {env_id}")
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            return " ".join(str(exc).split()) or type(exc).__name__
+        return None
 
     @classmethod
     def variant(cls, env_id: str, overrides: dict[str, Any] | None = None) -> str | None:

@@ -154,12 +154,45 @@ class SARConfig(SACConfig):
             raise ValueError(f"config key 'return_percentile' must lie in [0, 100], got {self.return_percentile!r}")
 
 
+SYNERGY_FILE = "sar_synergies.npz"
+"""The fitted synergies a run with a ``log_dir`` (every harness seed) keeps beside its logs."""
+
+
 class SARAgent(Agent):
     """SAR: SAC play phase, synergies from the best rollouts, SAC on [synergies, muscles]."""
 
     name = "sar"
     config_files = ("sac", "sar")
     config_class = SARConfig
+
+    @classmethod
+    def check_overrides(cls, env_id: str, overrides: dict[str, Any]) -> str | None:
+        """As :meth:`Agent.check_overrides`, and the synergies a run without a play phase needs
+        are found and read before anything runs (their muscles against the env's)."""
+        problem = super().check_overrides(env_id, overrides)
+        if problem is not None:
+            return problem
+        config = cls.load_config(env_id, overrides)
+        if config.play_timesteps > 0:
+            return None
+        if config.synergy_path is None:
+            return (f"SAR on {env_id} has no play phase (play_timesteps 0, Table A.4), so it needs the synergies "
+                    f"of the standard task: --set synergy_path=FILE (a SAR run keeps them as logs/{SYNERGY_FILE} in its "
+                    "seed folder)")
+        try:
+            synergies = Synergies.load(config.synergy_path)
+        except ValueError as exc:
+            return " ".join(str(exc).split())
+        from musclebench import registry
+
+        try:
+            n_muscles = registry.get(env_id).n_muscles
+        except KeyError:
+            return None
+        if synergies.n_muscles != n_muscles:
+            return (f"SAR on {env_id}: {config.synergy_path} holds synergies of {synergies.n_muscles} muscles, "
+                    f"the env has {n_muscles}")
+        return None
 
     @classmethod
     def paper_budget(cls, env_id: str) -> int:
@@ -200,8 +233,9 @@ class SARAgent(Agent):
             if path is None:
                 raise FileNotFoundError(
                     f"SAR on {self.env_id}: play_timesteps is 0 (Table A.4), so the synergies of the standard "
-                    f"task are needed; train SAR on it and pass config_overrides={{'synergy_path': ...}} "
-                    f"(agent.synergies.save(path) writes one)"
+                    f"task are needed; train SAR on it and pass --set synergy_path=FILE (in Python: "
+                    f"config_overrides={{'synergy_path': FILE}}); a harness run of SAR keeps its fitted synergies "
+                    f"as logs/{SYNERGY_FILE} in its seed folder"
                 )
             self._start_training_phase(Synergies.load(path))
 
@@ -217,6 +251,9 @@ class SARAgent(Agent):
     def _end_play_phase(self) -> None:
         activations, self.collection_stats = collect_activations(self, self.model, self.vec_env, self.config)
         synergies = Synergies.fit(activations, int(self.config.synergy_dim), seed=self.seed, **self.collection_stats)
+        if self.log_dir is not None:  # kept for the generalization tasks: --set synergy_path=<this file>
+            self.log_dir.mkdir(parents=True, exist_ok=True)
+            synergies.save(self.log_dir / SYNERGY_FILE)
         self._play_steps_done = self.model.num_timesteps
         self.vec_env.close()
         self._start_training_phase(synergies)
