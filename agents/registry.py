@@ -62,7 +62,7 @@ def runtime_facts() -> dict:
 
 
 def make_agent(name: str, env_id: str, **options: Any) -> Agent:
-    """Build agent ``name`` ("sac", "dynsyn", "sar") for ``env_id`` with its Table A.3/A.4 config.
+    """Build agent ``name`` ("sac", "dynsyn", "sar", "deprl") for ``env_id`` with its Table A.3/A.4 config.
 
     ``options`` are those of :class:`agents.common.agent.Agent`: ``seed``, ``config_overrides``,
     ``n_envs``, ``log_dir``, ``verbose``.

@@ -418,7 +418,7 @@ def test_sigkill_and_resume(tmp_path):
 
 
 # ---------------------------------------------------------------------------------------- real env
-@pytest.mark.parametrize("name", ["sac", "dynsyn", "sar"])
+@pytest.mark.parametrize("name", ["sac", "dynsyn", "sar", "deprl"])
 def test_agents_run_on_myolegs_walk(name, shared_assets):
     from agents.registry import make_agent
 
@@ -430,6 +430,8 @@ def test_agents_run_on_myolegs_walk(name, shared_assets):
         # threshold = the lowest preview return, so that the kept set is almost surely non-empty
         overrides.update(play_timesteps=150, preview_episodes=2, collection_episodes=4, synergy_dim=5,
                          return_percentile=0)
+    if name == "deprl":
+        overrides["dep_warmup_steps"] = 100  # DEP's prefill, then SAC's updates with DEP's interventions
     agent = make_agent(name, env_id, seed=0, config_overrides=overrides, n_envs=4)
     try:
         agent.learn(300)

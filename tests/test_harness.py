@@ -483,14 +483,15 @@ TINY = {
     # The budget's first half is SAR's play phase (Table A.3), so the synergies are fitted in the
     # run: from a few rollouts instead of the tutorial's 2,000.
     "sar": [*SMALL, "--set", "preview_episodes=3", "--set", "collection_episodes=6", "--set", "return_percentile=0"],
+    # DEP drives the first 20 steps (its prefill, which is 2e5 on the walks), SAC's updates follow.
+    "deprl": [*SMALL, "--set", "dep_warmup_steps=20"],
 }
 
 
-@pytest.mark.parametrize("agent", ["sac", "dynsyn", "sar"])
+@pytest.mark.parametrize("agent", ["sac", "dynsyn", "sar", "deprl"])
 def test_real_agent_end_to_end(agent, tmp_path):
     registry = _real_agents()
-    if agent not in registry.AGENTS:
-        pytest.skip(f"agent {agent!r} is not in agents.registry.AGENTS yet")
+    assert agent in registry.AGENTS, f"agent {agent!r} is not in agents.registry.AGENTS"
     out = tmp_path / "out"
     argv = [agent, "--out", str(out), "--steps", "80", "--eval-every", "40", "--seeds", "1", "--n-envs", "2",
             "--eval-episodes", "1", "--no-progress", "--set", "checkpoint_interval=16", *TINY[agent]]

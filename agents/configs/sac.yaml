@@ -1,5 +1,5 @@
 # SAC hyperparameters, paper Tables A.3 (standard tasks) and A.4 (generalization tasks).
-# Read by every agent (SAC, DynSyn-SAC, SAR) through agents/common/config.py: `default` first, then
+# Read by every agent (SAC, DynSyn-SAC, SAR, DEP-RL) through agents/common/config.py: `default` first, then
 # the entry under `envs` named by the registry name of the task (generalization tasks use their
 # own entry if present, otherwise the entry of their standard task).
 # Where upstream (the DynSyn repository, "DS"; docs/agents.md and docs/decisions.md) differs, the
