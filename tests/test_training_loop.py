@@ -523,3 +523,26 @@ def test_overlapped_sampler_takes_every_core_below_the_learner_and_changes_no_re
         assert sequential.sampler_nice() == 0  # without overlap the learner waits anyway
     finally:
         sequential.close()
+
+
+def test_bench_update_times_every_model_at_the_envs_sizes(tmp_path):
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import benchmark_scripts
+
+    bench = benchmark_scripts.load("bench_update")
+    out = tmp_path / "update.json"
+    bench.main(["--envs", "musclebench/MyoHandReorient100-v0", "--rounds", "2", "--calls", "1", "--rows", "20",
+                "--json", str(out)])
+    data = json.loads(out.read_text())
+    (result,) = data["results"]
+    assert (result["obs_dim"], result["act_dim"]) == (200, 39)  # the registry's sizes of the env
+    expected = {"sb3-fp32", "ours-fp32"} | ({"ours-bf16"} if precision.cpu_info()["bf16_native"] else set())
+    assert set(result["ms_per_4_updates"]) == expected
+    assert all(len(w) == 2 and min(w) > 0 for w in result["windows_ms"].values())
+    assert result["ratio_to_sb3"]["sb3-fp32"] == 1.0
+    assert data["cpu"]["bf16_native"] == precision.cpu_info()["bf16_native"]
+    with pytest.raises(SystemExit, match="not a registered musclebench env"):
+        bench.env_sizes("musclebench/NoSuchEnv-v0")

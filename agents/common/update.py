@@ -137,12 +137,12 @@ def sac_update(model: Any, gradient_steps: int, batch_size: int) -> None:
         optimizers.append(model.ent_coef_optimizer)
     model._update_learning_rate(optimizers)
     precision = getattr(model, "precision", "fp32")
-    critic_params = list(critic.parameters())
-    if not hasattr(model, "_polyak_pairs"):
-        model._polyak_pairs = (
-            [*critic_params, *model.batch_norm_stats], list(critic_target.parameters()),
-            list(model.batch_norm_stats_target))
-    params, targets, norm_targets = model._polyak_pairs
+    cached = getattr(model, "_update_tensors", None)
+    if cached is None or cached[0] is not critic or cached[1] is not critic_target:  # built once per policy
+        cached = model._update_tensors = (critic, critic_target, list(critic.parameters()),
+                                          list(critic_target.parameters()), list(model.batch_norm_stats),
+                                          list(model.batch_norm_stats_target))
+    critic_params, targets, norm_stats, norm_targets = cached[2:]
     learn_ent_coef = model.ent_coef_optimizer is not None and model.log_ent_coef is not None
     ent_coef_losses, ent_coefs, actor_losses, critic_losses = [], [], [], []
 
@@ -189,8 +189,8 @@ def sac_update(model: Any, gradient_steps: int, batch_size: int) -> None:
         actor.optimizer.step()
 
         if gradient_step % model.target_update_interval == 0:
-            polyak_update(params[:len(targets)], targets, model.tau)
-            polyak_update(params[len(targets):], norm_targets, 1.0)
+            polyak_update(critic_params, targets, model.tau)
+            polyak_update(norm_stats, norm_targets, 1.0)  # running statistics copied, as SB3 does
 
     model._n_updates += gradient_steps
     logger = model.logger
