@@ -12,7 +12,9 @@ MYO_SIM_MODELS: tuple[str, ...] = ("myolegs", "myohand")
 
 OVERRIDE_HINT = (
     f"To use a local copy, set {ENV_ASSETS}=<folder laid out like the mirror: "
-    "ms_human_700/, ostrich/, motion/>."
+    "ms_human_700/, ostrich/, motion/>: a copy of the files the manifest musclebench_assets/upstream.json "
+    "lists (source, size and digests of each), fetched once on a machine with network access (README, "
+    "'Third-party models')."
 )
 MYO_SIM_HINT = "Install or repair the package with: pip install 'myo-sim>=0.2.3'."
 
