@@ -4,15 +4,16 @@ Each run is one ``python -m agents.evaluate`` result entry (SAC at the paper's c
 seed 0), all of one env and one budget, differing in the start (``--env-set start=stand``
 against the default stride start) or in the discount and soft-update rate the official DynSyn
 code ran (``--set gamma=0.99 --set tau=0.005``). The entries are copied byte for byte into
-``OUT/results/`` and the report is written from those copies::
+the ``--out`` folder's ``results/`` and the report is written from those copies::
 
     python benchmarks/start_check_report.py --out docs/results/start_check \\
         --run "stride=RUNS/stride/results/sac__LegsWalk.yaml" \\
         --run "stand=RUNS/stand/results/sac__LegsWalk.yaml" ...
 
-It writes ``OUT/summary.md`` (per env: every evaluation point's return, forward velocity,
-distance and fall rate of each run) and ``OUT/<Env>.png`` (return and forward velocity against
-steps). Every number is read from the entries; none is typed in.
+In the ``--out`` folder it writes ``summary.md`` (per env: every evaluation point's return,
+forward velocity, distance and fall rate of each run) and a figure per env, named after it
+(return and forward velocity against steps). Every number is read from the entries; none is
+typed in.
 """
 from __future__ import annotations
 

@@ -47,6 +47,15 @@ def policy_state(agent):
     return {key: value.clone() for key, value in agent.model.policy.state_dict().items()}
 
 
+def assert_same_run(runs):
+    """Two runs' replays and policy states agree exactly; returns the first run's state."""
+    (replay_a, state_a), (replay_b, state_b) = runs
+    for key in replay_a:
+        np.testing.assert_array_equal(replay_a[key], replay_b[key], err_msg=key)
+    assert_same_state(state_a, state_b)
+    return state_a
+
+
 def assert_same_state(a, b):
     for key, value in a.items():
         assert th.equal(value, b[key]), key
@@ -165,11 +174,7 @@ def test_runs_are_deterministic_either_way_and_overlap_changes_the_run():
                 runs.append((replay(agent), policy_state(agent)))
             finally:
                 agent.close()
-        (replay_a, state_a), (replay_b, state_b) = runs
-        for key in replay_a:
-            np.testing.assert_array_equal(replay_a[key], replay_b[key], err_msg=key)
-        assert_same_state(state_a, state_b)
-        states[overlap] = state_a
+        states[overlap] = assert_same_run(runs)
     assert any(not th.equal(states[False][k], states[True][k]) for k in states[False])
 
 
@@ -514,10 +519,7 @@ def test_overlapped_sampler_takes_every_core_below_the_learner_and_changes_no_re
         finally:
             agent.close()
     # which worker steps which env, and at which priority, changes nothing in the run
-    (replay_a, state_a), (replay_b, state_b) = runs
-    for key in replay_a:
-        np.testing.assert_array_equal(replay_a[key], replay_b[key], err_msg=key)
-    assert_same_state(state_a, state_b)
+    assert_same_run(runs)
     sequential = make(overlap=False)
     try:
         assert sequential.sampler_nice() == 0  # without overlap the learner waits anyway
