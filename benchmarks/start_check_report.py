@@ -27,6 +27,14 @@ from musclebench import registry
 from musclebench.leaderboard import load_yaml
 
 METRICS = ("forward_velocity", "distance", "fall_rate")
+# The runs of the check, as they were started (label, env, options beyond the shared ones).
+COMMANDS = (
+    ("stride", "musclebench/LegsWalk-v0", ""),
+    ("stand", "musclebench/LegsWalk-v0", "--env-set start=stand"),
+    ("stride", "musclebench/MyoLegsWalk-v0", ""),
+    ("stand", "musclebench/MyoLegsWalk-v0", "--env-set start=stand"),
+    ("official", "musclebench/MyoLegsWalk-v0", "--set gamma=0.99 --set tau=0.005"),
+)
 
 
 def _settings(entry: dict) -> str:
@@ -54,6 +62,12 @@ def summary(runs: dict[str, dict]) -> str:
     for label, entry in runs.items():
         by_env.setdefault(entry["env"], []).append((label, entry))
     lines = ["# The walks' start state: a paired check", "",
+             "Commands (from a worktree at the entries' commit; RUNS a folder of one's own):", "",
+             "```",
+             *[f"python -m agents.evaluate sac --env {env} --steps 500000 --seeds 1 --n-envs 0 --eval-every 50000 "
+               f"--eval-episodes 5 --out RUNS/{label} {extra}".rstrip()
+               for label, env, extra in COMMANDS],
+             "```", "",
              "Written by `benchmarks/start_check_report.py` from the entries in `results/`; SAC at the paper's",
              "configuration (Tables A.3/A.4: 80 envs, 4 gradient steps per vectorized step), seed 0.",
              "Return, forward velocity (m/s), distance (m) and fall rate are means over each point's",
