@@ -1,6 +1,6 @@
 """Fingerprints of every env's trajectory and of every agent's first training steps.
 
-Issue 15 (the re-cut of ``agents/`` and of the env base) must not change behaviour. This module
+A refactoring (such as the re-cut of ``agents/`` and of the env base into floors) must not change behaviour. This module
 computes, for the same seed, a fingerprint of what each registered env returns (observation,
 reward, termination, truncation and every ``info`` value, step by step) and of what each
 reference agent has learned after its first 2,000 training steps (the weights of every network,

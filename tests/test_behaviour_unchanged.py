@@ -1,4 +1,4 @@
-"""Issue 15's re-cut changed no behaviour: every env and every agent against fingerprints recorded before it.
+"""No refactoring changes behaviour: every env and every agent against their recorded fingerprints.
 
 ``tests/data/behaviour_before_recut.json`` was written by ``tests/behaviour_record.py`` at the
 commit before the re-cut, except SAR's agent record: it was taken again when SAR's synergy fit

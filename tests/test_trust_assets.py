@@ -1,4 +1,4 @@
-"""Cached and local model files under tampering (issue 13, "Trust"; docs/trust.md)."""
+"""Cached and local model files under tampering (docs/trust.md)."""
 from __future__ import annotations
 
 import hashlib

@@ -1,4 +1,4 @@
-"""Checkpoints and run folders under tampering (issue 13, "Trust"; docs/trust.md).
+"""Checkpoints and run folders under tampering (docs/trust.md).
 
 Nothing of a checkpoint is unpickled as code; every file is checked against the manifest; a
 corrupt latest checkpoint falls back to the previous kept one; a missing progress.json is an

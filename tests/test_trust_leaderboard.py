@@ -1,4 +1,4 @@
-"""Leaderboards under hostile and concurrent input (issue 13, "Trust"; docs/trust.md).
+"""Leaderboards under hostile and concurrent input (docs/trust.md).
 
 Every hostile file is refused by ``validate`` and by ``submit`` with one line naming the file
 (and the entry and field where the parser got that far), after bounded work, and leaves the
