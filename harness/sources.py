@@ -42,10 +42,6 @@ def load_policy(source: Any, name: str, directory: Path) -> Any:
     return loader(name, directory) if callable(loader) else source.load(name, directory)
 
 
-# Packages the ``agents`` extra brings (pyproject.toml); missing one means an install to do.
-AGENT_EXTRA_PACKAGES = frozenset({"torch", "stable_baselines3", "tensorboard", "threadpoolctl", "kmedoids", "sklearn"})
-
-
 class RegistrySource:
     """``agents.registry.make_agent`` and ``AGENTS[name].load_checkpoint``."""
 
@@ -54,7 +50,10 @@ class RegistrySource:
             from agents import registry
         except ImportError as exc:  # the agents are another package's work; say what is missing
             hint = ""
-            if isinstance(exc, ModuleNotFoundError) and (exc.name or "").partition(".")[0] in AGENT_EXTRA_PACKAGES:
+            from harness.front_door import EXTRA_PACKAGES  # the one table of which extra brings which package
+
+            if isinstance(exc, ModuleNotFoundError) and EXTRA_PACKAGES.get((exc.name or "").partition(".")[0]) in (
+                    "agents", "synergy"):  # the agents extra brings the synergy one
                 hint = "; the core install leaves the learners out: pip install 'musclebench[agents]'"
             raise HarnessError(f"the agents are not available (import agents.registry failed: {exc}){hint}") from exc
         return registry
