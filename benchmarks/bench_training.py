@@ -67,16 +67,20 @@ sys.path.insert(0, str(REPO))
 from stable_baselines3 import SAC  # noqa: E402
 
 from agents.common.precision import cpu_info  # noqa: E402
+import agents.common.agent as agent_module  # noqa: E402
 from agents.registry import make_agent  # noqa: E402
 from agents.sar import Synergies  # noqa: E402
 from agents.common.vec_env import usable_cores  # noqa: E402
 
 OUT = REPO / "docs" / "figures" / "training"
 # mode: (overlap, precision, sampler, update): sampler "spare" keeps the learner's core free
-# (cores - 1 workers), None is the agent's default; update "sb3" is stock SB3 SAC.train (before
-# agents.common.update), "lean" the agents' own
+# (cores - 1 workers), None is the agent's default (a worker per core, niced, in the idle
+# scheduling class where niceness is capped), "nice" the same workers niced only (the default
+# before), "idle" always in the idle class;
+# update "sb3" is stock SB3 SAC.train (before agents.common.update), "lean" the agents' own
 MODES = {"seq-fp32": (False, "fp32", None, "lean"), "before": (True, "auto", "spare", "sb3"),
          "ovl-fp32-spare": (True, "fp32", "spare", "lean"), "ovl-fp32": (True, "fp32", None, "lean"),
+         "ovl-bf16-nice": (True, "bf16", "nice", "lean"), "ovl-bf16-idle": (True, "bf16", "idle", "lean"),
          "ovl-bf16": (True, "bf16", None, "lean")}
 RUN_STEPS = 3_000_000
 
@@ -102,6 +106,7 @@ def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -
             overrides = {"buffer_size": args.buffer, "overlap": overlap, "precision": precision, **extras.get(name, {})}
             if sampler == "spare":
                 overrides["n_workers"] = max(1, usable_cores() - 1)
+            agent_module.SAMPLER_IDLE = {"nice": "never", "idle": "always"}.get(sampler, "capped")  # read at the start
             agents[name] = make_agent(name, env_id, seed=0, n_envs=args.envs, config_overrides=overrides)
             agent = agents[name]
             if update == "sb3":  # the update before agents.common.update (its Adam fused since)
@@ -129,7 +134,9 @@ def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -
             # best window: interference from outside only ever slows a window down
             results[name] = {
                 "rate": max(w["rates"]), "t_sample": min(w["t_samples"]), "t_update": min(w["t_updates"]), **w,
-                "workers": agent.sampler_workers(), "worker_nice": agent.sampler_nice(), "n_envs": agent.config.n_envs,
+                "workers": agent.sampler_workers(), "worker_nice": agent.sampler_nice(),
+                "worker_idle": agent.model.env.venv.venv.idle if overlap else "never",
+                "n_envs": agent.config.n_envs,
                 "gradient_steps": agent.model.gradient_steps, "batch_size": agent.model.batch_size,
                 "net_arch": list(agent.config.net_arch), "precision": agent.precision,
             }
@@ -139,6 +146,7 @@ def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -
                 results[name]["vs_sac_windows"] = ratios.tolist()
         return results
     finally:
+        agent_module.SAMPLER_IDLE = "capped"
         for agent in agents.values():
             agent.close()
 
@@ -149,7 +157,7 @@ def bench_env(env_id: str, args) -> list[dict]:
     env = gym.make(env_id)
     n_muscles = env.action_space.shape[0]
     env.close()
-    modes = [m for m in args.modes if m != "ovl-bf16" or cpu_info()["bf16_native"]]
+    modes = [m for m in args.modes if MODES[m][1] != "bf16" or cpu_info()["bf16_native"]]
     by_mode: dict[str, dict[str, dict]] = {}
     with tempfile.TemporaryDirectory() as tmp:
         synergy_path = os.path.join(tmp, "synergies.npz")
@@ -227,7 +235,9 @@ def write_tables(records: list[dict], meta: dict) -> None:
         "free; shared = n_envs / max(t_update, t_sample[C] + t_update / C), the sampler taking the",
         "learner's core while it waits. `seq-fp32` is SB3's alternating loop (`overlap: false, precision:",
         "fp32`); `ovl-*` overlap updates with sampling, `ovl-fp32-spare` on C - 1 workers (the earlier",
-        "default), `ovl-fp32`/`ovl-bf16` on C workers below the learner's priority (the default since).",
+        "default), `ovl-fp32`/`ovl-bf16` on C workers below the learner's priority (the default since:",
+        "niced +5, in Linux's idle scheduling class where niceness is capped; `ovl-bf16-nice`: niced",
+        "only, the default before; `ovl-bf16-idle`: always in the idle class).",
         "`before`: the default before the leaner update and the shared sampler (`precision: auto`, C - 1",
         "workers, stock SB3 `SAC.train`); x before: the best rate over its best rate. x bound: the rate",
         "over the mode's own bound (sequential, spare core or shared).",
@@ -269,7 +279,7 @@ def main() -> None:
     parser.add_argument("--env", default="musclebench/LegsWalk-v0", help="env id to measure")
     parser.add_argument("--agents", nargs="+", default=["sac", "dynsyn", "sar"], help="agents to measure")
     parser.add_argument("--modes", nargs="+", default=list(MODES), choices=list(MODES),
-                        help="training modes (ovl-bf16 is skipped on CPUs without native bf16)")
+                        help="training modes (the bf16 ones are skipped on CPUs without native bf16)")
     parser.add_argument("--steps", type=int, default=50, help="measured vectorized steps for each rate")
     parser.add_argument("--component-steps", type=int, default=20,
                         help="vectorized steps timed for t_sample and for t_update")

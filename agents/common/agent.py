@@ -33,6 +33,10 @@ SAMPLER_NICE = 5
 """Niceness of the sampler workers above the learner's when they share its core (``overlap`` on
 every core): at +5, Linux's fair scheduler weighs the learner about 3x a worker, so it keeps a
 core to itself while it computes, and the workers use that core whenever it waits."""
+SAMPLER_IDLE = "capped"
+"""When those workers also take Linux's idle scheduling class (:data:`agents.common.vec_env.IDLE_CLASS`):
+only where niceness alone cannot put them :data:`SAMPLER_NICE` below the learner, as when the
+learner runs under ``nice -n 19`` (there, niced +5, they would weigh as much as it does)."""
 
 
 def make_env(env_id: str, wrappers: tuple = (), env_options: dict | None = None) -> gym.Env:
@@ -47,13 +51,13 @@ def make_env(env_id: str, wrappers: tuple = (), env_options: dict | None = None)
 
 
 def make_vec_env(env_id: str, n_envs: int, n_workers: int | None, wrappers: tuple = (),
-                 env_options: dict | None = None, worker_nice: int = 0) -> VecEnv:
+                 env_options: dict | None = None, worker_nice: int = 0, worker_idle: str = "never") -> VecEnv:
     """``n_workers == 0``: all envs in this process (SB3 DummyVecEnv); otherwise worker processes
-    (``worker_nice``: their priority below this process's)."""
+    (``worker_nice``: their priority below this process's; ``worker_idle``: when in the idle class)."""
     env_fns = [functools.partial(make_env, env_id, wrappers, env_options) for _ in range(n_envs)]
     if n_workers == 0:
         return DummyVecEnv(env_fns)
-    return BatchedSubprocVecEnv(env_fns, n_workers=n_workers, nice=worker_nice)
+    return BatchedSubprocVecEnv(env_fns, n_workers=n_workers, nice=worker_nice, idle=worker_idle)
 
 
 class CallEveryStep(BaseCallback):
@@ -201,7 +205,8 @@ class Agent:
             th.set_num_threads(int(config.torch_threads))
         precision = resolve_precision(str(config.precision))
         venv = make_vec_env(self.env_id, config.n_envs, self.sampler_workers(config), env_options=config.env_options,
-                            worker_nice=self.sampler_nice(config))
+                            worker_nice=self.sampler_nice(config),
+                            worker_idle=SAMPLER_IDLE if self.sampler_nice(config) > 0 else "never")
         if action_wrapper is not None:
             venv = action_wrapper(venv)
         venv = VecNormalize(

@@ -33,17 +33,43 @@ def _as_array(raw, dtype, shape) -> np.ndarray:
     return np.frombuffer(raw, dtype=dtype).reshape(shape)
 
 
-def _worker(remote, parent_remote, env_fns_wrapper, start, buffers, layout, nice: int = 0) -> None:
+IDLE_CLASS = ("never", "capped", "always")
+"""When :func:`lower_priority` puts a worker into Linux's ``SCHED_IDLE`` class: never, only when
+niceness alone cannot put it ``nice`` levels below the learner (the learner itself niced past
+19 - ``nice``, as under ``nice -n 19``), or always."""
+
+
+def lower_priority(nice: int, idle: str = "never") -> None:
+    """Put this process ``nice`` levels below its parent's priority, through niceness and, where
+    ``idle`` says (:data:`IDLE_CLASS`), Linux's ``SCHED_IDLE`` class, which runs only on a core that
+    nothing of normal priority wants. Niceness stops at 19: under ``nice -n 19`` a worker niced +5
+    would weigh as much as the learner; in the idle class it weighs a fifth of a nice-19 process.
+    The idle class also yields to every other niced process of the machine, so it is not taken
+    where niceness suffices."""
+    if idle not in IDLE_CLASS:
+        raise ValueError(f"idle must be one of {IDLE_CLASS}, got {idle!r}")
+    if nice <= 0 and idle != "always":
+        return
+    before = os.getpriority(os.PRIO_PROCESS, 0)
+    try:
+        after = os.nice(nice) if nice > 0 else before
+    except OSError:
+        after = before
+    if (idle == "always" or (idle == "capped" and after - before < nice)) and hasattr(os, "SCHED_IDLE"):
+        try:
+            os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
+        except OSError:  # refused by a sandbox: niceness alone then
+            pass
+
+
+def _worker(remote, parent_remote, env_fns_wrapper, start, buffers, layout, nice: int = 0,
+            idle: str = "never") -> None:
     from stable_baselines3.common.env_util import is_wrapped
 
     from musclebench.models import reuse_compiled
 
     parent_remote.close()
-    if nice > 0:
-        try:
-            os.nice(nice)  # below the learner's priority: it keeps its core while it computes
-        except OSError:
-            pass
+    lower_priority(nice, idle)  # below the learner's priority: it keeps its core while it computes
     with reuse_compiled():  # identical envs: compile each model once in this worker, copy it for the rest
         envs = [fn() for fn in env_fns_wrapper.var]
     stop = start + len(envs)
@@ -118,8 +144,9 @@ class BatchedSubprocVecEnv(VecEnv):
     ``n_workers`` defaults to ``min(len(env_fns), usable CPU cores)``. ``start_method`` defaults
     to ``forkserver`` (thread-safe with torch in the parent, as SB3's ``SubprocVecEnv``).
     ``nice``: how much lower than this process's the workers' scheduling priority is (0: the
-    same); with updates overlapped on as many workers as cores, the learner then keeps its core
-    while it computes and the workers take it while it waits (``agents.common.agent``).
+    same); ``idle``: when the workers also take Linux's ``SCHED_IDLE`` class (:func:`lower_priority`).
+    With updates overlapped on as many workers as cores, the learner then keeps its core while
+    it computes and the workers take it while it waits (``agents.common.agent``).
     One env is built in the calling process to read the spaces, then closed.
     """
 
@@ -129,8 +156,11 @@ class BatchedSubprocVecEnv(VecEnv):
         n_workers: int | None = None,
         start_method: str | None = None,
         nice: int = 0,
+        idle: str = "never",
     ):
         n_envs = len(env_fns)
+        if idle not in IDLE_CLASS:
+            raise ValueError(f"idle must be one of {IDLE_CLASS}, got {idle!r}")
         if n_envs == 0:
             raise ValueError("BatchedSubprocVecEnv needs at least one env function")
         n_workers = min(n_envs, usable_cores()) if n_workers is None else int(n_workers)
@@ -168,13 +198,13 @@ class BatchedSubprocVecEnv(VecEnv):
         self.processes = []
         for (start, stop), work_remote, remote in zip(self._slices, work_remotes, self.remotes, strict=True):
             args = (work_remote, remote, CloudpickleWrapper(list(env_fns[start:stop])), start,
-                    self._buffers, self._layout, int(nice))
+                    self._buffers, self._layout, int(nice), idle)
             process = ctx.Process(target=_worker, args=args, daemon=True)
             process.start()
             self.processes.append(process)
             work_remote.close()
         self.n_workers = n_workers
-        self.nice = int(nice)
+        self.nice, self.idle = int(nice), idle
         self.waiting = False
         self.closed = False
         super().__init__(n_envs, observation_space, action_space)
