@@ -1,5 +1,5 @@
 """Result entries for the leaderboard tests (test_leaderboard.py, test_trust_leaderboard.py) and
-the reference-result scripts (test_results_report.py, test_publish_result.py)."""
+the reference pipeline's (test_results_report.py, test_publish_result.py)."""
 from __future__ import annotations
 
 import copy

@@ -1,4 +1,4 @@
-"""benchmarks/check_rerun.py: seed 0 of an entry re-run to its first evaluation points."""
+"""harness.reference.rerun: seed 0 of an entry re-run to its first evaluation points."""
 from __future__ import annotations
 
 import copy
@@ -9,14 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import benchmark_scripts
+from harness.reference import rerun as check
 from musclebench import leaderboard
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 ENV = "musclebench/MyoHandReorient100-v0"
-
-
-check = benchmark_scripts.load("check_rerun")
 
 
 def _entry(per_seed_by_step, seeds=(0, 1, 2)):

@@ -1,15 +1,13 @@
-"""benchmarks/publish_result.py: a finished result into a (temporary) repository, all or nothing."""
+"""harness.reference.publish: a finished result into a (temporary) repository, all or nothing."""
 from __future__ import annotations
 
 import json
 
 import pytest
 
-import benchmark_scripts
+from harness.reference import publish
 from leaderboard_helpers import reference_entry
 from musclebench import leaderboard
-
-publish = benchmark_scripts.load("publish_result")
 
 ENV = "musclebench/MyoLegsWalk-v0"
 STEPS = [0, 100, 200]
@@ -57,7 +55,7 @@ def test_publishes_board_files_tables_and_is_safe_to_repeat(tmp_path, repo, caps
     assert row["source"] == "docs/results/reference/results/sac__MyoLegsWalk.yaml"  # no machine path
     assert (repo / "docs" / "figures" / "results" / "MyoLegsWalk.png").is_file()
     printed = capsys.readouterr().out
-    assert "check_rerun.py" in printed and "a" * 12 in printed  # the re-run check, at the entry's commit
+    assert "harness.reference.rerun" in printed and "a" * 12 in printed  # the re-run check, at the entry's commit
     # again: nothing is submitted twice, nothing refused
     assert publish.main(argv) == 0
     assert len(board_entries(repo)) == 1

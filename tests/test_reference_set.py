@@ -1,4 +1,4 @@
-"""benchmarks/reference_set.py: the set, its commands, resume states, the fixed commit."""
+"""harness.reference.set: the set, its commands, resume states, the fixed commit."""
 from __future__ import annotations
 
 import json
@@ -9,15 +9,15 @@ from pathlib import Path
 
 import pytest
 
-import benchmark_scripts
+from harness.reference import checkout, runs
+from harness.reference import set as ref
 from musclebench import leaderboard
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
-ref = benchmark_scripts.load("reference_set")
 
 
 def test_the_set_is_the_papers_budgets_with_four_agents():
-    table = {(r.env, r.agent): (r.steps, r.eval_every, r.eval_episodes) for r in ref.REFERENCE_SET}
+    table = {(r.env, r.agent): (r.steps, r.eval_every, r.eval_episodes) for r in runs.REFERENCE_SET}
     hand, myolegs, legs, arm = ("musclebench/MyoHandReorient100-v0", "musclebench/MyoLegsWalk-v0",
                                 "musclebench/LegsWalk-v0", "musclebench/ArmLocate-v0")
     four = ("sac", "dynsyn", "sar", "deprl")
@@ -27,14 +27,14 @@ def test_the_set_is_the_papers_budgets_with_four_agents():
         **{(arm, a): (3_000_000, 100_000, 10) for a in four},
         (hand, "deprl"): (1_000_000, 50_000, 10),
     }
-    assert ref.SEEDS == (0, 1, 2)
+    assert runs.SEEDS == (0, 1, 2)
     # in the set's order: Legs-Walk, MyoLegs-Walk, Arm-Locate, then DEP-RL on MyoHand
-    assert list(dict.fromkeys(r.env for r in ref.REFERENCE_SET)) == [legs, myolegs, arm, hand]
+    assert list(dict.fromkeys(r.env for r in runs.REFERENCE_SET)) == [legs, myolegs, arm, hand]
 
 
 def test_commands_go_through_agents_evaluate_at_the_paper_configuration(tmp_path):
-    run = ref.select(["MyoLegsWalk/sar"])[0]
-    argv = ref.command(run, tmp_path, "python", resume=True)
+    run = runs.select(["MyoLegsWalk/sar"])[0]
+    argv = runs.command(run, tmp_path, "python", resume=True)
     assert argv[:4] == ["python", "-m", "agents.evaluate", "sar"]
     options = dict(zip(argv[4::2], argv[5::2]))
     assert options["--env"] == "musclebench/MyoLegsWalk-v0" and options["--steps"] == "3000000"
@@ -47,52 +47,52 @@ def test_commands_go_through_agents_evaluate_at_the_paper_configuration(tmp_path
 
 
 def test_only_filters_and_refuses_what_matches_nothing():
-    assert [r.name for r in ref.select(["*/sar"])] == ["LegsWalk/sar", "MyoLegsWalk/sar", "ArmLocate/sar"]
-    assert [r.name for r in ref.select(["MyoHandReorient100/deprl", "LegsWalk/*"])] == [
+    assert [r.name for r in runs.select(["*/sar"])] == ["LegsWalk/sar", "MyoLegsWalk/sar", "ArmLocate/sar"]
+    assert [r.name for r in runs.select(["MyoHandReorient100/deprl", "LegsWalk/*"])] == [
         "LegsWalk/sac", "LegsWalk/dynsyn", "LegsWalk/sar", "LegsWalk/deprl", "MyoHandReorient100/deprl"]
-    with pytest.raises(ref.RequestError, match="matches no run"):
-        ref.select(["MyoHandReorient100/sar"])
-    with pytest.raises(ref.RequestError, match="ENV/AGENT"):
-        ref.select(["sac"])
+    with pytest.raises(checkout.RequestError, match="matches no run"):
+        runs.select(["MyoHandReorient100/sar"])
+    with pytest.raises(checkout.RequestError, match="ENV/AGENT"):
+        runs.select(["sac"])
 
 
 def test_states_new_started_done(tmp_path):
-    run = ref.select(["MyoHandReorient100/deprl"])[0]
-    assert ref.status(tmp_path, run) == "new"
+    run = runs.select(["MyoHandReorient100/deprl"])[0]
+    assert runs.status(tmp_path, run) == "new"
     (tmp_path / "runs" / "deprl" / "MyoHandReorient100" / "seed_0").mkdir(parents=True)
-    assert ref.status(tmp_path, run) == "started"
+    assert runs.status(tmp_path, run) == "started"
     (tmp_path / "runs" / "deprl" / "MyoHandReorient100" / "seed_0" / "progress.json").write_text(
         json.dumps({"curve": [{"step": 50_000, "returns": [1.0, 3.0]}]}))
-    assert ref.seed_progress(tmp_path, run)[0] == "seed 0: step 50,000 of 1,000,000 (5 %), return 2.00"
-    assert ref.hours_left(tmp_path, run) is None  # no seed has trained: no pace to go by
+    assert runs.seed_progress(tmp_path, run)[0] == "seed 0: step 50,000 of 1,000,000 (5 %), return 2.00"
+    assert runs.hours_left(tmp_path, run) is None  # no seed has trained: no pace to go by
     (tmp_path / "runs" / "deprl" / "MyoHandReorient100" / "seed_0" / "progress.json").write_text(json.dumps(
         {"curve": [{"step": 0, "returns": [0.0]}, {"step": 50_000, "returns": [1.0, 3.0]}],
          "wall_seconds": 180.0, "trained_steps": 50_000}))
     # 2.95e6 steps left of three seeds at the recorded 180 s per 5e4 steps
-    hours, basis = ref.hours_left(tmp_path, run)
+    hours, basis = runs.hours_left(tmp_path, run)
     assert hours == pytest.approx(2_950_000 * 180 / 50_000 / 3600) and basis == "at the recorded pace"
-    assert ref.progress_line(tmp_path, run).endswith("seed 2: not started; about 3.0 h left at the recorded pace")
+    assert runs.progress_line(tmp_path, run).endswith("seed 2: not started; about 3.0 h left at the recorded pace")
     # watched since 5e4 steps less, 60 s ago: this session's pace, 5e4 steps a minute
     import time
 
-    hours, basis = ref.hours_left(tmp_path, run, since=(time.monotonic() - 60.0, 0))
+    hours, basis = runs.hours_left(tmp_path, run, since=(time.monotonic() - 60.0, 0))
     assert hours == pytest.approx(2_950_000 / 50_000 / 60, rel=0.01) and basis == "at this session's pace"
     # no step since the watch began: the recorded pace again
-    assert ref.hours_left(tmp_path, run, since=(time.monotonic() - 60.0, 50_000))[1] == "at the recorded pace"
+    assert runs.hours_left(tmp_path, run, since=(time.monotonic() - 60.0, 50_000))[1] == "at the recorded pace"
     result = tmp_path / "results" / "deprl__MyoHandReorient100.yaml"
     leaderboard.write_yaml_atomic(result, {"steps": 20_000, "seeds": [0, 1, 2]})
-    assert ref.status(tmp_path, run) == "started"  # another budget's result is not this run's
+    assert runs.status(tmp_path, run) == "started"  # another budget's result is not this run's
     leaderboard.write_yaml_atomic(result, {"steps": 1_000_000, "seeds": [0, 1, 2]})
-    assert ref.status(tmp_path, run) == "done"
+    assert runs.status(tmp_path, run) == "done"
 
 
 def test_an_out_folder_stays_with_its_commit(tmp_path):
-    ref.write_state(tmp_path, "a" * 40)
-    ref.check_state(tmp_path, "a" * 40, resume=True)
-    with pytest.raises(ref.RequestError, match="pass --resume"):
-        ref.check_state(tmp_path, "a" * 40, resume=False)
-    with pytest.raises(ref.RequestError, match="was started at commit a{40}, this tree is at b{40}"):
-        ref.check_state(tmp_path, "b" * 40, resume=True)
+    runs.write_state(tmp_path, "a" * 40)
+    runs.check_state(tmp_path, "a" * 40, resume=True)
+    with pytest.raises(checkout.RequestError, match="pass --resume"):
+        runs.check_state(tmp_path, "a" * 40, resume=False)
+    with pytest.raises(checkout.RequestError, match="was started at commit a{40}, this tree is at b{40}"):
+        runs.check_state(tmp_path, "b" * 40, resume=True)
 
 
 def test_dry_run_prints_what_is_left(tmp_path, capsys):
@@ -106,20 +106,20 @@ def test_dry_run_prints_what_is_left(tmp_path, capsys):
 def test_a_worktree_runs_its_own_code_and_records_its_own_head(tmp_path):
     """The entry's git_commit is the worktree's HEAD: the children import the worktree's code."""
     try:
-        head = ref.git(REPO_ROOT, "rev-parse", "HEAD")
+        head = checkout.git(REPO_ROOT, "rev-parse", "HEAD")
     except (OSError, subprocess.SubprocessError):
         pytest.skip("not a git checkout")
     tree = tmp_path / "tree"
     subprocess.run(["git", "-C", str(REPO_ROOT), "worktree", "add", "--detach", "-q", str(tree), head], check=True,
                    capture_output=True, timeout=120)
     try:
-        roots = ref.imported_roots(tree, sys.executable)
+        roots = checkout.imported_roots(tree, sys.executable)
         assert all(Path(p).resolve().is_relative_to(tree.resolve()) for p in roots.values()), roots
         code = "from harness.results import git_state; print(git_state()[0])"
-        recorded = subprocess.run([sys.executable, "-c", code], cwd=tree, env=ref.child_env(tree),
+        recorded = subprocess.run([sys.executable, "-c", code], cwd=tree, env=checkout.child_env(tree),
                                   capture_output=True, text=True, timeout=300, check=True).stdout.strip()
-        assert recorded == ref.git(tree, "rev-parse", "HEAD") == head
-        assert ref.source_commit(tree) == head
+        assert recorded == checkout.git(tree, "rev-parse", "HEAD") == head
+        assert checkout.source_commit(tree) == head
     finally:
         subprocess.run(["git", "-C", str(REPO_ROOT), "worktree", "remove", "--force", str(tree)], capture_output=True,
                        timeout=120)
@@ -139,15 +139,14 @@ except KeyboardInterrupt:
     sys.exit(130)
 """
 
-# The script as ``nohup ... &`` starts it: SIGINT inherited ignored.
+# The set as ``nohup ... &`` starts it: SIGINT inherited ignored. It imports this checkout's
+# code through PYTHONPATH (checkout.child_env), as the set's own runs do.
 _DRIVER = """
 import signal, sys
 signal.signal(signal.SIGINT, signal.SIG_IGN)
-sys.path[:0] = [sys.argv[1]]
-import benchmark_scripts
-ref = benchmark_scripts.load("reference_set")
 import os, pathlib
-sys.exit(ref.run_child([sys.executable, "-c", sys.argv[2], sys.argv[3]], pathlib.Path.cwd(), dict(os.environ)))
+from harness.reference.set import run_child
+sys.exit(run_child([sys.executable, "-c", sys.argv[1], sys.argv[2]], pathlib.Path.cwd(), dict(os.environ)))
 """
 
 
@@ -158,8 +157,8 @@ def test_a_stop_of_a_background_set_reaches_its_run(tmp_path, sig):
     import time
 
     mark = tmp_path / "mark"
-    driver = subprocess.Popen([sys.executable, "-c", _DRIVER, str(Path(__file__).parent), _CHILD, str(mark)],
-                              cwd=REPO_ROOT)
+    driver = subprocess.Popen([sys.executable, "-c", _DRIVER, _CHILD, str(mark)], cwd=REPO_ROOT,
+                              env=checkout.child_env(REPO_ROOT))
     try:
         deadline = time.monotonic() + 60
         while not (mark.exists() and mark.read_text() == "ready"):
@@ -209,8 +208,8 @@ def _seed_folder(out, agent, env, seed):
 
 def test_train_again_sets_a_seed_and_the_result_aside_and_trains_it_from_step_0(tmp_path, monkeypatch, capsys):
     out = tmp_path / "out"
-    ref.write_state(out, "c" * 40)
-    seeds = {k: _seed_folder(out, "sar", "MyoLegsWalk", k) for k in ref.SEEDS}
+    runs.write_state(out, "c" * 40)
+    seeds = {k: _seed_folder(out, "sar", "MyoLegsWalk", k) for k in runs.SEEDS}
     result = out / "results" / "sar__MyoLegsWalk.yaml"
     leaderboard.write_yaml_atomic(result, {"steps": 3_000_000, "seeds": [0, 1, 2]})
     curve = out / "curves" / "sar__MyoLegsWalk.csv"
@@ -251,7 +250,7 @@ def test_train_again_sets_a_seed_and_the_result_aside_and_trains_it_from_step_0(
 ])
 def test_train_again_refuses_what_it_cannot_do_and_moves_nothing(tmp_path, monkeypatch, capsys, extra, message):
     out = tmp_path / "out"
-    ref.write_state(out, "c" * 40)
+    runs.write_state(out, "c" * 40)
     seed_0 = _seed_folder(out, "sar", "MyoLegsWalk", 0)
     monkeypatch.setattr(ref, "run_child", lambda argv, cwd, env: pytest.fail("nothing may run"))
     monkeypatch.setattr(ref, "source_commit", lambda root, allow_dirty=False: "c" * 40)

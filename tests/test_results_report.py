@@ -1,4 +1,4 @@
-"""benchmarks/results_report.py on tiny fake harness out folders."""
+"""harness.reference.report on tiny fake harness out folders."""
 from __future__ import annotations
 
 import json
@@ -7,17 +7,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import benchmark_scripts
+from harness.reference import best_seed, report
 from leaderboard_helpers import reference_entry as fake_entry
 from musclebench import leaderboard, registry
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 ENV = "musclebench/MyoHandReorient100-v0"
-
-
-report = benchmark_scripts.load("results_report")
-
-
 STEPS = [0, 100, 200, 300, 400]
 
 
@@ -129,7 +124,7 @@ def _quotable(committed: dict) -> set[str]:
         for line in csv_path.read_text().splitlines()[1:]:
             step, mean, std = line.split(",")[:3]
             values.add(f"{float(mean):.2f} ± {float(std):.2f}")
-    for record in _breakdowns():  # as benchmarks/reward_breakdown.py writes its Markdown
+    for record in _breakdowns():  # as harness.reference.breakdown writes its Markdown
         values.add(f"{record['mean_return']:.2f} ± {record['std_return']:.2f}")
         values.add(f"{record['mean_length']:.1f}")
         steps = sum(e["length"] for e in record["episodes"])
@@ -187,24 +182,22 @@ def test_every_number_on_the_results_page_is_quoted_from_the_harness_files():
         assert number in quotable, f"docs/results.md quotes {number!r}, which no reward breakdown says"
 
 
-# ------------------------------------------------------------------ benchmarks/record_best_seed.py
+# ------------------------------------------------------------------ harness.reference.best_seed
 def test_the_video_is_of_the_seed_with_the_highest_final_return():
-    record = benchmark_scripts.load("record_best_seed")
-    assert record.best_seed({"seeds": [0, 1, 2], "final_returns": [719.6, 752.96, 665.99]}) == (1, 752.96)
-    assert record.best_seed({"seeds": [4, 7], "final_returns": [3.0, 3.0]}) == (4, 3.0)  # ties: the first
+    assert best_seed.best_seed({"seeds": [0, 1, 2], "final_returns": [719.6, 752.96, 665.99]}) == (1, 752.96)
+    assert best_seed.best_seed({"seeds": [4, 7], "final_returns": [3.0, 3.0]}) == (4, 3.0)  # ties: the first
 
 
 def test_record_best_seed_refuses_an_unfinished_run_in_one_line(tmp_path, capsys):
-    record = benchmark_scripts.load("record_best_seed")
-    assert record.main([str(tmp_path), "dynsyn", ENV]) == 2
+    assert best_seed.main([str(tmp_path), "dynsyn", ENV]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "no result" in err and "dynsyn__MyoHandReorient100.yaml" in err
-    assert record.main([str(tmp_path), "sac", "musclebench/Nope-v0"]) == 2
+    assert best_seed.main([str(tmp_path), "sac", "musclebench/Nope-v0"]) == 2
     assert "unknown musclebench environment" in capsys.readouterr().err
 
 
 def _breakdown_of(entry, seed_index=-1, **changes):
-    """A reward breakdown record as benchmarks/reward_breakdown.py writes it, of one seed."""
+    """A reward breakdown record as harness.reference.breakdown writes it, of one seed."""
     seed, final = entry["seeds"][seed_index], entry["final_returns"][seed_index]
     episodes = [{"eval_seed": 10_000 + i, "return": final, "length": 10,
                  "terms": {"position": -0.5, "bonus": final + 0.5}} for i in range(2)]

@@ -1,4 +1,4 @@
-"""benchmarks/reward_breakdown.py: what a finished result's return is made of, term by term."""
+"""harness.reference.breakdown: what a finished result's return is made of, term by term."""
 from __future__ import annotations
 
 import json
@@ -9,9 +9,7 @@ from pathlib import Path
 import gymnasium
 import pytest
 
-import benchmark_scripts
-
-breakdown = benchmark_scripts.load("reward_breakdown")
+from harness.reference import breakdown
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 ENV = "musclebench/MyoHandReorient100-v0"

@@ -1,9 +1,9 @@
 """A video of the best seed's final policy of a finished harness result.
 
-    MUJOCO_GL=egl python benchmarks/record_best_seed.py OUT AGENT ENV_ID [--to DIR]
+    MUJOCO_GL=egl python -m harness.reference.best_seed OUT AGENT ENV_ID [--to DIR]
 
 Reads ``OUT/results/<agent>__<Env>.yaml`` (written by ``python -m agents.evaluate``, e.g. through
-``benchmarks/reference_set.py``), picks the seed with the highest final return, and records one
+``python -m harness.reference.set``), picks the seed with the highest final return, and records one
 deterministic episode of that seed's final checkpoint on the result's first evaluation seed,
 with the harness's own recorder (``harness.runner.record_video``: MP4 with an FFmpeg or PyAV
 plugin, GIF otherwise). The file goes to ``OUT/videos/`` and, with ``--to``, is copied into DIR
@@ -17,10 +17,6 @@ import os
 import shutil
 import sys
 from pathlib import Path
-
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path[:1]:
-    sys.path.insert(0, str(ROOT))
 
 
 def best_seed(entry: dict) -> tuple[int, float]:
@@ -58,7 +54,7 @@ def finished_result(out: Path, agent: str, env: str) -> tuple[str, Path, dict]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m harness.reference.best_seed", description=__doc__.splitlines()[0])
     parser.add_argument("out", type=Path, help="the harness --out folder of the result")
     parser.add_argument("agent", help="registry name of the agent (sac, dynsyn, sar, deprl)")
     parser.add_argument("env", help="env id, e.g. musclebench/MyoHandReorient100-v0")

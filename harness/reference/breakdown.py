@@ -1,8 +1,8 @@
 """What a finished result's return is made of: each reward term's share, from the best seed's final policy.
 
-    python benchmarks/reward_breakdown.py OUT AGENT ENV_ID [--seed S] [--to DIR]
+    python -m harness.reference.breakdown OUT AGENT ENV_ID [--seed S] [--to DIR]
 
-Reads ``OUT/results/<agent>__<Env>.yaml`` (``benchmarks/record_best_seed.py`` is the one reader),
+Reads ``OUT/results/<agent>__<Env>.yaml`` (``harness.reference.best_seed`` is the one reader),
 loads the final checkpoint of the seed with the highest final return (or ``--seed``), and plays
 the deterministic episodes of the entry's own evaluation seeds, summing each reward term's
 signed, weighted contribution (``info["reward_<term>"]``, through
@@ -26,15 +26,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path[:1]:
-    sys.path.insert(0, str(ROOT))
-if str(ROOT / "benchmarks") not in sys.path:
-    sys.path.insert(1, str(ROOT / "benchmarks"))
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-import record_best_seed  # noqa: E402  (the one reader of a finished result)
+from harness.reference import best_seed as record_best_seed  # the one reader of a finished result
 
 
 def term_table(env: Any) -> list[tuple[str, float]]:
@@ -122,7 +116,7 @@ def markdown(record: dict) -> str:
     lines = [
         f"# Reward terms: {record['agent']} on {record['env']}, seed {record['seed']}",
         "",
-        f"`python benchmarks/reward_breakdown.py` played the final policy of seed {record['seed']} "
+        f"`python -m harness.reference.breakdown` played the final policy of seed {record['seed']} "
         f"({record['seed_chosen_by']}) on the {len(record['eval_seeds'])} evaluation seeds of "
         f"`{record['entry']}` (entry from {record['entry_commit'][:10]}, played at "
         f"{record['code_commit'][:10]}{' with uncommitted changes' if record['code_dirty'] else ''}, "
@@ -157,7 +151,7 @@ def write(record: dict, page: str, folder: Path) -> tuple[Path, Path]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python benchmarks/reward_breakdown.py", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m harness.reference.breakdown", description=__doc__.splitlines()[0])
     parser.add_argument("out", type=Path, help="the harness --out folder of the result")
     parser.add_argument("agent", help="registry name of the agent (sac, dynsyn, sar, deprl)")
     parser.add_argument("env", help="env id, e.g. musclebench/LegsWalk-v0")

@@ -1,8 +1,8 @@
 """Bring one finished reference result into the repository: the command to run when a run ends.
 
-    python benchmarks/publish_result.py OUT AGENT ENV_ID [--root REPO] [--no-rollouts]
+    python -m harness.reference.publish OUT AGENT ENV_ID [--root REPO] [--no-rollouts]
 
-OUT is the harness ``--out`` folder of the run (``benchmarks/reference_set.py --out OUT``).
+OUT is the harness ``--out`` folder of the run (``python -m harness.reference.set --out OUT``).
 In this order, each step checked before the next, and every step safe to repeat (a second call
 after a failure halfway, or after success, finishes the work and changes nothing twice):
 
@@ -19,17 +19,17 @@ after a failure halfway, or after success, finishes the work and changes nothing
    ``docs/results/reference/curves/``;
 5. renders ``docs/leaderboards.md`` and its figures (``musclebench.leaderboard.render``);
 6. writes ``docs/results/tables.md``, ``tables.json`` and ``docs/figures/results/<Env>.png`` anew
-   from every kept result (``benchmarks/results_report.py``);
+   from every kept result (``harness.reference.report``);
 7. records the best seed's final policy into ``docs/figures/results/`` through
-   ``benchmarks/record_best_seed.py``;
+   ``harness.reference.best_seed``;
 8. writes what that policy's return is made of, term by term, into
-   ``docs/results/reference/reward_breakdown/`` through ``benchmarks/reward_breakdown.py``, and
+   ``docs/results/reference/reward_breakdown/`` through ``harness.reference.breakdown``, and
    the tables of step 6 again with it.
    Steps 7 and 8 play the final checkpoint (policy only: no replay buffer, so they fit beside a
    training run) and are skipped with ``--no-rollouts``.
 
 What stays with a person is printed at the end: the re-run check of seed 0
-(``benchmarks/check_rerun.py``, which needs a worktree at the entry's commit and runs minutes to
+(``python -m harness.reference.rerun``, which needs a worktree at the entry's commit and runs minutes to
 a quarter of an hour), the env's paragraph in ``docs/results.md`` (every number quoted from
 ``tables.json``), and the ``git add`` of the new files. Exit status 0 on success, 2 for a request
 that cannot be carried out (nothing after the failing step is done), 1 when the video or the
@@ -44,17 +44,13 @@ import shutil
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path[:1]:
-    sys.path.insert(0, str(ROOT))
-if str(ROOT / "benchmarks") not in sys.path:
-    sys.path.insert(1, str(ROOT / "benchmarks"))
-
-import record_best_seed  # noqa: E402  (the one reader of a finished result)
-import reward_breakdown  # noqa: E402
-from check_rerun import resume_problem  # noqa: E402  (what the re-run check compares)
-from harness.spec import Layout  # noqa: E402
-from musclebench import leaderboard, registry  # noqa: E402
+from harness.reference import best_seed as record_best_seed  # the one reader of a finished result
+from harness.reference import breakdown as reward_breakdown
+from harness.reference import report as results_report
+from harness.reference.checkout import ROOT
+from harness.reference.rerun import resume_problem  # what the re-run check compares
+from harness.spec import Layout
+from musclebench import leaderboard, registry
 
 KEPT = Path("docs/results/reference")  # the kept result files, relative to the repository root
 
@@ -120,13 +116,11 @@ def board_state(entry: dict, env_id: str, boards: Path) -> bool:
 
 def write_tables(root: Path) -> None:
     """docs/results/tables.md, tables.json and the figures anew from every kept result."""
-    import results_report
-
     with contextlib.chdir(root):  # tables.json names its sources relative to the repository
         status = results_report.main([str(KEPT), "--markdown", "docs/results/tables.md",
                                       "--figures", "docs/figures/results"])
     if status != 0:
-        raise PublishError(f"results_report failed (exit {status}) on {root / KEPT}")
+        raise PublishError(f"harness.reference.report failed (exit {status}) on {root / KEPT}")
 
 
 def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, allow_resumed: bool = False) -> int:
@@ -169,7 +163,7 @@ def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, 
     name = result.stem
     print("left to do by hand:")
     print(f"  the re-run check, from a clean worktree at {commit[:12]} (git worktree add --detach WT {commit[:12]}):")
-    print(f"    python benchmarks/check_rerun.py {shown(kept / 'results' / result.name)} --code WT "
+    print(f"    python -m harness.reference.rerun {shown(kept / 'results' / result.name)} --code WT "
           f"--report {shown(kept / 'rerun' / (name + '.md'))}")
     print(f"  the {registry.get(env_id).paper_name} paragraph of docs/results.md, quoting docs/results/tables.json")
     added = [kept / "results" / result.name, kept / "curves" / curve.name, docs / "figures",
@@ -179,7 +173,7 @@ def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, 
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python benchmarks/publish_result.py", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m harness.reference.publish", description=__doc__.splitlines()[0])
     parser.add_argument("out", type=Path, help="the harness --out folder of the run")
     parser.add_argument("agent", help="registry name of the agent (sac, dynsyn, sar, deprl)")
     parser.add_argument("env", help="env id, e.g. musclebench/MyoLegsWalk-v0")

@@ -1,9 +1,9 @@
 """Figures and tables of reference results, quoted from the harness's result files.
 
-    python benchmarks/results_report.py OUT [OUT ...] --markdown TABLES_MD --figures FIGURE_DIR
+    python -m harness.reference.report OUT [OUT ...] --markdown TABLES_MD --figures FIGURE_DIR
 
 Reads every ``OUT/results/<agent>__<Env>.yaml`` (result entries of ``python -m agents.evaluate``,
-e.g. of ``benchmarks/reference_set.py``) and writes, per env:
+e.g. of ``python -m harness.reference.set``) and writes, per env:
 
 * one figure with every agent's curve, mean ± SD over seeds (the band); an agent with a play
   phase (SAR, ``protocol.play_steps``) starts at the end of it, as in the paper's Figure 6;
@@ -16,7 +16,7 @@ divided by its step range, i.e. the mean return over training (the unit of a ret
 Steps to SAC's final return: the first evaluation step of the plotted mean curve at or above
 SAC's final mean return ("not reached" otherwise; "–" without a SAC entry for the env).
 
-Where an OUT also holds ``reward_breakdown/<agent>__<Env>.json`` (``benchmarks/reward_breakdown.py``,
+Where an OUT also holds ``reward_breakdown/<agent>__<Env>.json`` (``harness.reference.breakdown``,
 which plays the best seed's final policy on the entry's evaluation seeds), a second table per
 env gives each agent's reward per step by term over those episodes, with the episode length:
 what each return is made of. A breakdown that does not reproduce its entry (another entry's
@@ -36,12 +36,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path[:1]:
-    sys.path.insert(0, str(ROOT))
-
-from musclebench import registry  # noqa: E402
-from musclebench.leaderboard import (  # noqa: E402
+from musclebench import registry
+from musclebench.leaderboard import (
     METRIC_LABELS,
     entry_series,
     load_yaml,
@@ -79,7 +75,7 @@ def breakdowns(out_dirs: Sequence[Path], results: Mapping[str, list[tuple[Path, 
             except (OSError, ValueError, KeyError, TypeError, registry.UnknownEnvironmentError) as exc:
                 raise ReportError(f"{path} is not a reward breakdown: {type(exc).__name__}: {exc}") from None
             if problem:
-                raise ReportError(f"{path} {problem}; run benchmarks/reward_breakdown.py again")
+                raise ReportError(f"{path} {problem}; run python -m harness.reference.breakdown again")
             found[key] = record
     return found
 
@@ -248,7 +244,7 @@ def markdown(tables: Mapping[str, list[dict[str, Any]]], figures: Mapping[str, P
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python benchmarks/results_report.py", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m harness.reference.report", description=__doc__.split("\n\n")[0])
     parser.add_argument("outs", nargs="+", type=Path, help="harness out folders (each with results/)")
     parser.add_argument("--markdown", type=Path, required=True, help="the tables and figure links, as Markdown")
     parser.add_argument("--figures", type=Path, required=True, help="folder of the figures, one <Env>.png per env")

@@ -1,11 +1,11 @@
 """Re-run seed 0 of a result entry to its first evaluation points and compare the scores.
 
-    python benchmarks/check_rerun.py RESULT_YAML --code WORKTREE [--points 2] [--keep DIR] [--report FILE]
+    python -m harness.reference.rerun RESULT_YAML --code WORKTREE [--points 2] [--keep DIR] [--report FILE]
 
 The re-run check of a reference result: the same commit, config, seed and kind of machine give
 the same curve (docs/harness.md, "Determinism"). The entry names its commit (``git_commit``);
 WORKTREE must be a clean checkout at exactly that commit (``git worktree add --detach DIR
-COMMIT``), and the run imports its code from there, as ``benchmarks/reference_set.py`` runs it.
+COMMIT``), and the run imports its code from there, as ``python -m harness.reference.set`` runs it.
 
 The re-run is ``python -m agents.evaluate`` for seed 0 only, up to the step of the entry's
 ``--points``-th evaluation point (step 0, the untrained policy, counts as one), with the entry's
@@ -28,16 +28,9 @@ import sys
 import tempfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path[:1]:
-    sys.path.insert(0, str(ROOT))
-
-if str(ROOT / "benchmarks") not in sys.path:
-    sys.path.insert(1, str(ROOT / "benchmarks"))
-
-from harness.spec import Layout  # noqa: E402
-from musclebench.leaderboard import ValidationError, load_yaml, validate_entry  # noqa: E402
-from reference_set import child_env, git  # noqa: E402  (the reference set's git call and child environment)
+from harness.reference.checkout import child_env, git  # the reference set's git call and child environment
+from harness.spec import Layout
+from musclebench.leaderboard import ValidationError, load_yaml, validate_entry
 
 
 class RequestError(Exception):
@@ -137,7 +130,7 @@ def resume_problem(entry: dict, points: int = 2) -> str | None:
     return (f"seed 0 of {entry['agent']} on {entry['env']} continued from a checkpoint at step {early[0]:,}, before "
             f"step {budget:,}, the last point a re-run check compares: its points after {early[0]:,} are not an "
             "uninterrupted run's, and no re-run reproduces them; train seed 0 again without a stop "
-            f"(benchmarks/reference_set.py --resume --train-again {Layout.env_name(entry['env'])}/{entry['agent']}/0)")
+            f"(python -m harness.reference.set --resume --train-again {Layout.env_name(entry['env'])}/{entry['agent']}/0)")
 
 
 def rerun_command(entry: dict, points: int, out: Path, pinned: dict[str, object]) -> tuple[list[str], list[int]]:
@@ -163,7 +156,7 @@ def compare(original: dict, rerun: dict, steps: list[int]) -> list[tuple[int, fl
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m harness.reference.rerun", description=__doc__.splitlines()[0])
     parser.add_argument("result", type=Path, help="a result entry (OUT/results/<agent>__<Env>.yaml)")
     parser.add_argument("--code", type=Path, required=True, help="a clean checkout at the entry's git_commit")
     parser.add_argument("--points", type=int, default=2,
@@ -212,7 +205,7 @@ def write_report(path: Path, result: Path, entry: dict, rerun: dict, rows, verdi
 
     cpu = (rerun.get("hardware") or {}).get("cpu", "unknown CPU")
     lines = [f"# Re-run of seed 0: {entry['agent']} on {entry['env']}", "",
-             f"`python benchmarks/check_rerun.py {result.name} --code <worktree at {entry['git_commit'][:12]}>` "
+             f"`python -m harness.reference.rerun {result.name} --code <worktree at {entry['git_commit'][:12]}>` "
              f"re-ran seed 0 to step {rows[-1][0]:,} on {cpu} ({rerun.get('date', 'date unknown')}; the entry ran on "
              f"{(entry.get('hardware') or {}).get('cpu', 'unknown CPU')}, {entry.get('date', 'date unknown')}).", "",
              "| step | entry, seed 0 | re-run, seed 0 | same |", "|---|---|---|---|"]

@@ -6,7 +6,7 @@ against the default stride start) or in the discount and soft-update rate the of
 code ran (``--set gamma=0.99 --set tau=0.005``). The entries are copied byte for byte into
 the ``--out`` folder's ``results/`` and the report is written from those copies::
 
-    python benchmarks/start_check_report.py --out docs/results/start_check \\
+    python -m harness.reference.start_check --out docs/results/start_check \\
         --run "stride=RUNS/stride/results/sac__LegsWalk.yaml" \\
         --run "stand=RUNS/stand/results/sac__LegsWalk.yaml" ...
 
@@ -68,7 +68,7 @@ def summary(runs: dict[str, dict]) -> str:
                f"--eval-episodes 5 --out RUNS/{label} {extra}".rstrip()
                for label, env, extra in COMMANDS],
              "```", "",
-             "Written by `benchmarks/start_check_report.py` from the entries in `results/`; SAC at the paper's",
+             "Written by `python -m harness.reference.start_check` from the entries in `results/`; SAC at the paper's",
              "configuration (Tables A.3/A.4: 80 envs, 4 gradient steps per vectorized step), seed 0.",
              "Return, forward velocity (m/s), distance (m) and fall rate are means over each point's",
              "evaluation episodes.", ""]
@@ -130,7 +130,7 @@ def figures(runs: dict[str, dict], out: Path) -> list[Path]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m harness.reference.start_check", description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--run", action="append", required=True, metavar="LABEL=ENTRY.yaml")
     args = parser.parse_args(argv)
