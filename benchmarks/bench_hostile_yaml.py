@@ -19,11 +19,10 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from musclebench import leaderboard
+from musclebench.leaderboard import yamlio
 
-from musclebench import leaderboard  # noqa: E402
-from musclebench.leaderboard import yamlio  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]  # the checkout whose committed boards give the baseline
 
 
 def _largest_entry() -> dict:

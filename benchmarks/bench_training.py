@@ -53,7 +53,6 @@ import datetime
 import functools
 import json
 import os
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -61,8 +60,7 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-os.environ.setdefault("MUSCLEBENCH_ASSETS", str(REPO.parent / "shared" / "assets"))
-sys.path.insert(0, str(REPO))
+os.environ.setdefault("MUSCLEBENCH_ASSETS", str(REPO.parent / "shared" / "assets"))  # before the envs load
 
 from stable_baselines3 import SAC  # noqa: E402
 

@@ -32,21 +32,15 @@ import json
 import os
 import statistics
 import subprocess
-import sys
 import time
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
+import torch as th
+from stable_baselines3.common.logger import configure
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-
-import gymnasium as gym  # noqa: E402
-import torch as th  # noqa: E402
-
-from stable_baselines3.common.logger import configure  # noqa: E402
-
-from agents.common.precision import cpu_info  # noqa: E402
+from agents.common.precision import cpu_info
 
 DEFAULT_ENVS = ("musclebench/LegsWalk-v0", "musclebench/MyoHandReorient100-v0")
 N_ENVS, BATCH, GRADIENT_STEPS, NET_ARCH = 80, 256, 4, [256, 256]

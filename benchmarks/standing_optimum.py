@@ -22,20 +22,14 @@ it ("The walks' standing optimum").
 from __future__ import annotations
 
 import argparse
-import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path[:1]:
-    sys.path.insert(0, str(ROOT))
+import gymnasium
+import mujoco
+import numpy as np
 
-import gymnasium  # noqa: E402
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-
-import musclebench  # noqa: E402,F401  (registers the ids)
-from musclebench.envs.gait import GaitReference  # noqa: E402
-from musclebench.envs.walk_bodies import satisfy_joint_couplings  # noqa: E402
+import musclebench  # noqa: F401  (registers the ids)
+from musclebench.envs.gait import GaitReference
+from musclebench.envs.walk_bodies import satisfy_joint_couplings
 
 
 def _reward_of_state(env, step: int) -> float:

@@ -1,4 +1,9 @@
-"""The scripts of benchmarks/ as modules, for the tests that call their functions."""
+"""The scripts of benchmarks/ as modules, for the tests that call their functions.
+
+benchmarks/ holds scripts, not a package: each is loaded from its file and leaves ``sys.path`` as
+it is; the scripts import the project as the installed package. The reference pipeline is the
+package ``harness.reference``, which tests import as any other.
+"""
 from __future__ import annotations
 
 import importlib.util
