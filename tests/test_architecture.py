@@ -6,6 +6,7 @@ that import each other are a cycle however late one of them does it.
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -148,3 +149,65 @@ def test_nothing_imports_the_entry_point():
     edges = project_edges()
     importers = sorted(name for name, targets in edges.items() if set(ENTRY_POINTS) & targets)
     assert not importers, f"the entry points are imported by {importers}"
+
+
+# ------------------------------------------------------------------ the reference pipeline's floor
+# harness/reference/ (python -m harness.reference.<tool>) turns harness runs into the published
+# reference set: a floor of its own above the harness. It imports the harness and the
+# environments, no agent nor learning framework (policies come through the harness's agent
+# source), and nothing of the harness proper imports it. Its tools start child processes of
+# other commits' code with programs of their own (``python -c``, not imports): those may import
+# ``agents``, as that commit's harness did.
+REFERENCE = "harness.reference"
+REFERENCE_FORBIDDEN = ("agents", "synergy", "torch", "stable_baselines3")
+MAX_REFERENCE_LINES = 500
+
+
+def _in_reference(name: str) -> bool:
+    return name == REFERENCE or name.startswith(REFERENCE + ".")
+
+
+def test_the_reference_pipeline_is_seen_by_the_walk():
+    assert {REFERENCE, f"{REFERENCE}.set", f"{REFERENCE}.runs", f"{REFERENCE}.checkout"} <= set(MODULES)
+
+
+def test_the_reference_pipeline_imports_only_the_harness_and_the_environments():
+    offending = [f"{name} imports {imported}" for name, path in MODULES.items() if _in_reference(name)
+                 for imported in sorted(imported_names(path, name)) if imported.split(".")[0] in REFERENCE_FORBIDDEN]
+    assert not offending, "harness.reference reaches past the harness: " + "; ".join(offending)
+
+
+def test_nothing_below_the_reference_pipeline_imports_it():
+    importers = sorted(f"{name} imports {target}" for name, targets in project_edges().items()
+                       if not _in_reference(name) for target in targets if _in_reference(target))
+    assert not importers, "the floors below import the reference pipeline: " + "; ".join(importers)
+
+
+def test_each_reference_module_is_at_most_500_lines():
+    long = {name: n for name, path in MODULES.items() if _in_reference(name)
+            and (n := len(path.read_text().splitlines())) > MAX_REFERENCE_LINES}
+    assert not long, f"split these by job: {long}"
+
+
+# ------------------------------------------------------------------ no sys.path edits
+# The project is imported as the installed package (README: pip install -e), a worktree's
+# commands as ``python -m`` from its root, child processes of another checkout through
+# PYTHONPATH. These test files still put tests/ itself on sys.path for their helpers (not the
+# project); the tests' own reorganisation removes them.
+SYS_PATH_EDIT = re.compile(r"\bsys\.path\s*(?:\[[^\]]*\]\s*)?(?:\+?=(?!=)|\.(?:insert|append|extend)\()")
+TEST_HELPER_PATHS = {"tests/test_training_loop.py", "tests/test_behaviour_unchanged.py", "tests/test_ablations.py"}
+
+
+def test_the_planted_sys_path_edits_are_found():
+    for line in ("sys.path.insert(0, str(ROOT))", "sys.path[:0] = [root]", "sys.path += [root]",
+                 "sys.path.append(root)"):
+        assert SYS_PATH_EDIT.search(line), line
+    assert not SYS_PATH_EDIT.search("first on sys.path, so") and not SYS_PATH_EDIT.search("sys.path == x")
+
+
+def test_no_file_edits_sys_path_to_import_the_project():
+    files = sorted(p for folder in (*PACKAGES, "benchmarks", "tests", ".ci") for p in (REPO / folder).rglob("*.py"))
+    offending = [f"{path.relative_to(REPO).as_posix()}:{number}" for path in files
+                 if path.relative_to(REPO).as_posix() not in TEST_HELPER_PATHS and path.name != "test_architecture.py"
+                 for number, line in enumerate(path.read_text().splitlines(), 1) if SYS_PATH_EDIT.search(line)]
+    assert not offending, "these edit sys.path; import the installed package instead: " + ", ".join(offending)

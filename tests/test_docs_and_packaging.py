@@ -85,8 +85,12 @@ def test_wheel_carries_every_package_the_assets_and_the_front_door(tmp_path):
         ["-m", "agents.evaluate", "--help"],
         ["-m", "musclebench.leaderboard", "--boards", str(REPO / "leaderboards"), "validate"],
         ["-m", "harness.front_door", "leaderboard", "--help"],
+        ["-m", "harness.reference.set", "--help"],
+        ["-m", "harness.reference.publish", "--help"],  # imports every other tool but start_check
+        ["-m", "harness.reference.start_check", "--help"],
     ],
-    ids=["evaluate-help", "leaderboard-validate", "front-door"],
+    ids=["evaluate-help", "leaderboard-validate", "front-door", "reference-set", "reference-publish",
+         "reference-start-check"],
 )
 def test_the_commands_work_from_a_folder_outside_the_repository(tmp_path, command):
     """The installed package, not the checkout's root on sys.path, must carry every module a command needs."""
