@@ -34,15 +34,6 @@ from harness.protocol import DEFAULTS, Layout, RunSpec, seed_final_return
 REPO_ROOT = Path(__file__).resolve().parents[1]
 _CODE_PATHS = ("musclebench", "synergy", "agents", "harness", "assets", "pyproject.toml", "setup.py")
 
-# Third-party asset folders each model key is built from (myo-sim models are handled apart).
-MODEL_ASSETS: dict[str, tuple[str, ...]] = {
-    "legs": ("ms_human_700",),
-    "arm": ("ms_human_700",),
-    "fullbody": ("ms_human_700", "motion"),
-    "ostrich": ("ostrich",),
-}
-
-
 @functools.cache
 def git_state() -> tuple[str, bool]:
     """(commit, dirty) of the source tree the harness runs from; ("unknown", False) outside git.
@@ -73,32 +64,11 @@ def model_provenance(env_id: str) -> dict[str, Any]:
     * ``env_config_sha256`` (added by :func:`build_entry`, beside the entry's ``env_config``, the
       seeds' ``musclebench.envs.base.task_config`` of their evaluation env, which must agree):
       ``config_sha256`` of that configuration, which ``validate`` recomputes.
-    * myo-sim models: the myo-sim version and the sha256 of the model's XML as MuJoCo writes
-      it (``MjSpec.to_xml()`` of ``assets.load_myo_sim_spec``).
-    * downloaded assets: file count and :func:`musclebench.leaderboard.asset_tree_digest` of
-      ``assets.asset_checksums(name)``.
+    * the model's own: :func:`musclebench.registry.model_provenance` (its asset folders, their
+      digests and verification status, or its myo-sim version and XML digest), declared in
+      ``musclebench/models/provenance.py``.
     """
-    import mujoco
-
-    entry = registry.get(env_id)
-    info: dict[str, Any] = {"model": entry.model, "mujoco_version": mujoco.__version__}
-    if entry.model in assets.MYO_SIM_MODELS:
-        import myo_sim
-
-        with assets.quiet_spec_attach():
-            xml = assets.load_myo_sim_spec(entry.model).to_xml()
-        info[entry.model] = {
-            "source": "myo-sim",
-            "myo_sim_version": getattr(myo_sim, "__version__", "unknown"),
-            "model_xml_sha256": hashlib.sha256(xml.encode()).hexdigest(),
-        }
-    for name in MODEL_ASSETS.get(entry.model, ()):
-        checksums = assets.asset_checksums(name)
-        info[name] = {"source": "musclebench.assets", "files": len(checksums),
-                      "tree_sha256": asset_tree_digest(checksums)}
-        # Trust (docs/trust.md): false when the files differ from the pinned ones or nothing pins them.
-        info[name]["verified"] = bool(assets.verification_status().get(name, {}).get("verified", False))
-    return info
+    return registry.model_provenance(env_id)
 
 
 def variant_label(spec: RunSpec, env_id: str, source: Any = None) -> str | None:

@@ -223,6 +223,16 @@ def get(env_id: str) -> EnvironmentEntry:
     )
 
 
+def model_provenance(env_id: str) -> dict[str, Any]:
+    """The ``assets`` provenance a result of ``env_id`` records of its model, as of this process:
+    which asset folders the model is built from, their digests and verification status, or its
+    myo-sim version and XML digest (:func:`musclebench.models.provenance.model_provenance`, where
+    each model key declares its folders)."""
+    from musclebench.models.provenance import model_provenance as of_model
+
+    return of_model(get(env_id).model)
+
+
 def register_all() -> None:
     """Register every id (and alias) with Gymnasium; safe to call more than once."""
     for entry in ENVIRONMENTS:

@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from musclebench import assets
+from musclebench import assets, registry
 from musclebench.assets import AssetChecksumError, AssetNotFoundError
 
 # The third-party mirror sits beside the repository root (in CI's clone too); a
@@ -392,3 +392,11 @@ def test_errors_survive_pickling() -> None:
     assert str(again) == str(err) and again.file == "a.xml"
     unknown = pickle.loads(pickle.dumps(assets.UnknownAssetError("x", ["y"])))
     assert str(unknown) == "Unknown asset 'x'; known assets: y."
+
+
+def test_every_registry_model_declares_what_it_is_built_from():
+    from musclebench.models.provenance import MODEL_ASSETS
+
+    for entry in registry.entries():
+        assert entry.model in MODEL_ASSETS, f"{entry.model} of {entry.id} declares no asset folders"
+        assert all(name in assets.ASSET_NAMES for name in MODEL_ASSETS[entry.model])
