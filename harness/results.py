@@ -4,7 +4,6 @@ from __future__ import annotations
 import csv
 import datetime as _dt
 import functools
-import hashlib
 import io
 import subprocess
 from collections.abc import Sequence
@@ -14,11 +13,10 @@ from typing import Any
 import numpy as np
 
 import musclebench
-from musclebench import assets, registry
+from musclebench import registry
 from musclebench.leaderboard import (
     SCHEMA_VERSION,
     ValidationError,
-    asset_tree_digest,
     entry_label,
     entry_series,
     load_yaml,
