@@ -140,6 +140,7 @@ _MARKDOWN_LINK = re.compile(r"\]\(([^)\s]+)\)")
 
 
 _THIS_FILE = "tests/test_docs_and_packaging.py"
+_MANIFEST = "assets/upstream.json"
 
 
 def _tracked_files() -> list[str]:
@@ -172,8 +173,10 @@ def _reference_problems(tracked: list[str]) -> dict[str, list[str]]:
             if _MACHINE_PATH.search(line):
                 found.append("machine path")
             links = _MARKDOWN_LINK.findall(line) if name.endswith(".md") else []
+            # The asset manifest's file paths name third-party files (upstream's CHANGELOG.md...).
+            upstream_path = name == _MANIFEST and line.lstrip().startswith('"path": ')
             found += [f"missing file {m}" for m in _MARKDOWN_NAME.findall(line)
-                      if m not in links and not exists(m, name)]
+                      if m not in links and not exists(m, name) and not upstream_path]
             if links:
                 for target in links:
                     target = target.split("#", 1)[0]

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from test_assets import COMMIT, MIRROR, TOY_FILES, _toy_manifest, _write_fake_repo, no_override, server  # noqa: F401
 
-from musclebench import assets
+from musclebench import assets, registry
 from musclebench.assets import AssetCacheError, AssetOverrideWarning, AssetParseError
 
 
@@ -207,3 +207,89 @@ def test_a_truncated_model_xml_names_the_file_and_its_source(tmp_path, monkeypat
         with pytest.raises(AssetParseError) as info:
             ostrich.build()
     assert str(xml.resolve()) in str(info.value) and "from MUSCLEBENCH_ASSETS folder" in str(info.value)
+
+
+# ------------------------------------------------------------- ms_human_700 local copies
+
+
+@pytest.fixture
+def ms_human_copy(tmp_path, monkeypatch):
+    """A writable copy of the mirror's ms_human_700, untouched, under ``<root>/ms_human_700``."""
+    if not (MIRROR / "ms_human_700").is_dir():
+        pytest.skip(f"no asset mirror at {MIRROR}")
+    root = tmp_path / "local"
+    shutil.copytree(MIRROR / "ms_human_700", root / "ms_human_700")
+    for path in (root / "ms_human_700").rglob("*"):
+        path.chmod(0o755 if path.is_dir() else 0o644)
+    monkeypatch.delenv("MENAGERIE_ROOT", raising=False)
+    monkeypatch.setenv("MENAGERIE_BASE_URL", "http://127.0.0.1:9")  # never downloads
+    monkeypatch.setenv("MENAGERIE_CACHE_DIR", str(tmp_path / "menagerie"))
+    return root
+
+
+def _edit_a_muscle(folder: Path) -> str:
+    """Change one character of a model file in place, as an edit would: same size, other bytes."""
+    local = "MS-Human-700-Locomotion.xml"
+    xml = folder / local
+    text = xml.read_text()
+    assert '"' in text
+    xml.write_text(text.replace('"', "'", 1))
+    return local
+
+
+def test_an_untouched_ms_human_700_copy_is_verified_against_the_pin_without_a_warning(ms_human_copy, monkeypatch):
+    monkeypatch.setenv("MUSCLEBENCH_ASSETS", str(ms_human_copy))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AssetOverrideWarning)
+        assert assets.resolve("ms_human_700") == (ms_human_copy / "ms_human_700").resolve()
+    status = assets.verification_status()["ms_human_700"]
+    assert status["verified"] is True and status["differences"] == []
+
+
+def test_an_edited_ms_human_700_copy_warns_and_is_recorded_as_changed(ms_human_copy, monkeypatch):
+    monkeypatch.setenv("MUSCLEBENCH_ASSETS", str(ms_human_copy))
+    folder = ms_human_copy / "ms_human_700"
+    changed = _edit_a_muscle(folder)
+    (folder / "assets" / "planted.xml").write_text("<mujoco/>")
+    with pytest.warns(AssetOverrideWarning) as record:
+        assets.resolve("ms_human_700")
+    message = str(record[0].message)
+    assert changed in message and "assets/planted.xml" in message and "verified: false" in message
+    assert "mujoco-menagerie" in message and len(message.splitlines()) == 1
+    status = assets.verification_status()["ms_human_700"]
+    assert status == {"source": f"MUSCLEBENCH_ASSETS folder {folder.resolve()}", "folder": str(folder.resolve()),
+                      "verified": False, "differences": [changed, "assets/planted.xml"]}
+    # what a result then records of a Legs model: the same block, verified false
+    record_of = registry.model_provenance("musclebench/LegsWalk-v0")["ms_human_700"]
+    assert record_of["verified"] is False and record_of["files"] == 238
+
+
+def test_an_edited_menagerie_root_copy_gets_the_same_warning_and_status(ms_human_copy, monkeypatch):
+    monkeypatch.delenv("MUSCLEBENCH_ASSETS", raising=False)
+    monkeypatch.setenv("MENAGERIE_ROOT", str(ms_human_copy))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AssetOverrideWarning)
+        assets.resolve("ms_human_700")
+    assert assets.verification_status()["ms_human_700"]["verified"] is True
+    changed = _edit_a_muscle(ms_human_copy / "ms_human_700")
+    with pytest.warns(AssetOverrideWarning, match=f"MENAGERIE_ROOT=.*{changed}"):
+        assets.resolve("ms_human_700")
+    status = assets.verification_status()["ms_human_700"]
+    assert status["verified"] is False and status["differences"] == [changed]
+    assert status["source"] == f"MENAGERIE_ROOT={ms_human_copy}"
+
+
+def test_the_ms_human_700_pin_is_consistent_with_the_registry_it_names():
+    """The pinned files add up to the archive's installed size the registry gives; where the
+    installed mujoco-menagerie is the version the pin names, its registry facts are the pin's."""
+    import mujoco_menagerie
+
+    pin = assets.menagerie_pin("ms_human_700")
+    assert pin["package"] == "mujoco-menagerie"
+    assert sum(f["size"] for f in pin["files"]) == pin["installed_size"]
+    assert all(len(f["sha256"]) == 64 and len(f["git_blob_sha1"]) == 40 for f in pin["files"])
+    if mujoco_menagerie.__version__ == pin["package_version"]:
+        robot = mujoco_menagerie.get("ms_human_700")
+        assert (robot.oid, robot.sha256, robot.installed_size, robot.download_size, robot.asset) == (
+            pin["oid"], pin["archive_sha256"], pin["installed_size"], pin["download_size"], pin["archive"])
+        assert mujoco_menagerie.commit() == pin["menagerie_commit"]

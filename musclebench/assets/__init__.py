@@ -19,10 +19,13 @@ Environment variables:
 
 ``MUSCLEBENCH_ASSETS``
     A folder laid out like the test mirror (``ms_human_700/``, ``ostrich/``, ``motion/``).
-    A subfolder present there is used as is: a local copy is the user's choice. Where the asset
-    is pinned its files are compared with the manifest, and any difference is an
-    :class:`AssetOverrideWarning` naming the files (results record ``verified: false``). With ``ms_human_700/`` present it also becomes ``MENAGERIE_ROOT`` (unless that is
-    set already), so code that asks ``mujoco_menagerie`` directly reads the same files.
+    A subfolder present there is used as is: a local copy is the user's choice. Its files are
+    compared with the pinned ones (the download manifest; for ``ms_human_700`` the files the
+    project pins of the Menagerie's tree, :func:`menagerie_pin`, also for a ``MENAGERIE_ROOT``
+    copy), and any difference is an :class:`AssetOverrideWarning` naming the files (results
+    record ``verified: false``). With ``ms_human_700/`` present it also becomes
+    ``MENAGERIE_ROOT`` (unless that is set already), so code that asks ``mujoco_menagerie``
+    directly reads the same files.
 ``MUSCLEBENCH_CACHE``
     Where downloads are kept (default: ``platformdirs.user_cache_dir("musclebench")``), one
     folder ``<name>-<commit[:12]>/`` per asset, published atomically and marked ``.complete``.
@@ -64,7 +67,14 @@ from musclebench.assets.errors import (
     UnknownAssetError,
 )
 from musclebench.assets.myosim import EMPTY_PREFIX_WARNING, load_myo_sim_spec, quiet_spec_attach
-from musclebench.assets.resolve import asset_checksums, asset_file, load_manifest, parse_errors_named, resolve
+from musclebench.assets.resolve import (
+    asset_checksums,
+    asset_file,
+    load_manifest,
+    menagerie_pin,
+    parse_errors_named,
+    resolve,
+)
 # _STATUS, _VERIFIED: the process-wide records, which tests/test_trust_assets.py clears.
 from musclebench.assets.verify import _STATUS, _VERIFIED, verification_status  # noqa: F401
 
@@ -91,6 +101,7 @@ __all__ = [
     "cache_dir",
     "load_manifest",
     "load_myo_sim_spec",
+    "menagerie_pin",
     "parse_errors_named",
     "quiet_spec_attach",
     "resolve",

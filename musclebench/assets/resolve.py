@@ -47,6 +47,18 @@ def load_manifest() -> dict[str, Any]:
     return json.loads(json.dumps(_bundled_manifest()))
 
 
+def menagerie_pin(name: str, manifest: Mapping[str, Any] | None = None) -> dict[str, Any] | None:
+    """The project's pin of a Menagerie model (``"menagerie"`` of the shipped manifest, or of
+    ``manifest`` where it has that key): the files of the tree musclebench was developed on
+    (path, size, SHA-256, git blob id) and the ``mujoco-menagerie`` registry facts of the package
+    the pin was made with (version, tree id, archive SHA-256 and sizes). Local copies
+    (``MUSCLEBENCH_ASSETS``, ``MENAGERIE_ROOT``) are compared with these files; None when nothing
+    pins ``name``."""
+    source = manifest if manifest is not None and "menagerie" in manifest else _bundled_manifest()
+    pinned = (source.get("menagerie") or {}).get(name)
+    return json.loads(json.dumps(pinned)) if pinned is not None else None
+
+
 def resolve(name: str, *, manifest: Mapping[str, Any] | None = None) -> Path:
     """The local folder of an asset, downloading and verifying it first if needed.
 
@@ -71,10 +83,10 @@ def resolve(name: str, *, manifest: Mapping[str, Any] | None = None) -> Path:
     sources: list[tuple[str, str]] = []
     local = _from_override(name, sources)
     if local is not None:
-        _check_override(name, local, downloads.get(name))
+        _check_override(name, local, downloads.get(name) or menagerie_pin(name, manifest))
         return local
     if name == MS_HUMAN_700:
-        return _from_menagerie(name, sources)
+        return _from_menagerie(name, sources, menagerie_pin(name, manifest))
     return _from_download(name, downloads[name], sources)
 
 
@@ -150,7 +162,7 @@ def _from_override(name: str, sources: list[tuple[str, str]]) -> Path | None:
     return folder
 
 
-def _from_menagerie(name: str, sources: list[tuple[str, str]]) -> Path:
+def _from_menagerie(name: str, sources: list[tuple[str, str]], pinned: Mapping[str, Any] | None) -> Path:
     try:
         import mujoco_menagerie
     except ImportError as exc:
@@ -179,8 +191,7 @@ def _from_menagerie(name: str, sources: list[tuple[str, str]]) -> Path:
     if cache.root is None:
         _verify_menagerie(name, folder, robot.oid)
     else:
-        _STATUS[name] = {"source": f"MENAGERIE_ROOT={cache.root}", "folder": str(folder), "verified": False,
-                         "differences": ["(not pinned: a local copy)"]}
+        _check_override(name, folder, pinned, source=f"MENAGERIE_ROOT={cache.root}", variable="MENAGERIE_ROOT")
     return folder
 
 

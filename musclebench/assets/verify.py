@@ -99,9 +99,22 @@ def _verify_menagerie(name: str, folder: Path, oid: str) -> None:
     _verify_cached(name, folder, expected, "the digests recorded when its archive was verified", source)
 
 
-def _check_override(name: str, folder: Path, pinned: Mapping[str, Any] | None) -> None:
-    source = f"{ENV_ASSETS} folder {folder}"
-    if pinned is None:  # ms_human_700: the Menagerie pins an archive, not files
+def _pin_label(name: str, pinned: Mapping[str, Any]) -> str:
+    """What a pin is, for a warning: ``repository@commit`` of a download, or the package and the
+    Menagerie tree a ``menagerie`` pin was made against."""
+    if pinned.get("repository"):
+        return f"{pinned.get('repository')}@{str(pinned.get('commit'))[:12]}"
+    return (f"files of {name} (pinned with {pinned.get('package')} {pinned.get('package_version')}, "
+            f"Menagerie tree {str(pinned.get('oid'))[:12]})")
+
+
+def _check_override(name: str, folder: Path, pinned: Mapping[str, Any] | None, *, source: str | None = None,
+                    variable: str = ENV_ASSETS) -> None:
+    """A local copy (``variable`` names where it was set) against the pinned files: recorded as
+    verified when every file matches, else as not verified with an :class:`AssetOverrideWarning`
+    naming the files; recorded as not verified when nothing pins the asset."""
+    source = source or f"{variable} folder {folder}"
+    if pinned is None:  # an asset of a test manifest that pins nothing
         _STATUS[name] = {"source": source, "folder": str(folder), "verified": False,
                          "differences": ["(not pinned: a local copy)"]}
         return
@@ -111,7 +124,8 @@ def _check_override(name: str, folder: Path, pinned: Mapping[str, Any] | None) -
         _WARNED.add((str(folder), tuple(differing)))
         shown = ", ".join(differing[:8]) + (f" and {len(differing) - 8} more" if len(differing) > 8 else "")
         warnings.warn(
-            f"Asset {name!r} from {ENV_ASSETS}={folder}: {len(differing)} file(s) differ from the pinned "
-            f"{pinned.get('repository')}@{str(pinned.get('commit'))[:12]}: {shown}. Results record "
-            f"assets.{name}.verified: false; unset {ENV_ASSETS} to use the pinned files.",
+            f"Asset {name!r} from {variable}={folder}: {len(differing)} file(s) differ from the pinned "
+            f"{_pin_label(name, pinned)}: {shown}. Results record "
+            f"assets.{name}.verified: false; unset {variable} to use the "
+            + ("pinned files." if pinned.get("repository") else "Menagerie's checksummed download."),
             AssetOverrideWarning, stacklevel=3)
