@@ -558,3 +558,52 @@ def test_a_400_step_entry_is_refused_by_the_shipped_boards_and_taken_by_a_boards
         steps=leaderboard.MIN_BOARD_STEPS, curve=[{"step": leaderboard.MIN_BOARD_STEPS, "mean": 12.0, "std": 2.0}])))
     board(shipped / "MyoLegsWalk.yaml")
     assert leaderboard.main(["--boards", str(shipped), "submit", str(enough)]) == 0
+
+
+LEGS = "musclebench/LegsWalk-v0"
+
+
+def legs_entry(agent: str, mean: float, verified) -> dict:
+    """A Legs-Walk entry on the default configuration whose ms_human_700 record says ``verified``
+    (``None``: an entry that did not record it)."""
+    folder = {"source": "musclebench.assets", "files": 237, "tree_sha256": "a" * 64}
+    if verified is not None:
+        folder["verified"] = verified
+    entry = make_entry(agent=agent, env=LEGS, final_returns=[mean - 1.0, mean + 1.0], mean=mean, std=1.0,
+                       assets={"model": "legs", "mujoco_version": "4.0.1", "ms_human_700": folder,
+                               "env_model_sha256": "b" * 64})
+    return recorded(entry)
+
+
+def test_entries_on_unverified_model_files_are_marked_and_ranked_apart(tmp_path):
+    boards, docs = tmp_path / "boards", tmp_path / "docs"
+    boards.mkdir()
+    verified = legs_entry("sac", 12.0, True)
+    changed = legs_entry("dynsyn", 100.0, False)  # the best return, on a changed local copy
+    unrecorded = legs_entry("sar", 50.0, None)
+    assert leaderboard.unverified_assets(verified) == ()
+    assert leaderboard.unverified_assets(changed) == leaderboard.unverified_assets(unrecorded) == ("ms_human_700",)
+    assert leaderboard.unverified_assets(make_entry()) == ()  # a myo-sim model has no downloaded folder
+    write(boards / "LegsWalk.yaml", {"env": LEGS, "entries": [changed, unrecorded, verified]})
+    assert problems_of(boards / "LegsWalk.yaml") == ""
+    text = leaderboard.render(boards, docs).read_text()
+    section = text.split("## Legs-Walk (")[1].split("\n## ")[0]
+    tables = section.split("Env configuration: ")[1:]
+    assert len(tables) == 2 and all(t.startswith("the default.") for t in tables)
+    ranked = [[tuple(c.strip() for c in row.split("|")[1:3]) for row in t.splitlines() if row.startswith("| ")
+               and row[2].isdigit()] for t in tables]
+    mark = leaderboard.UNVERIFIED_MARK
+    assert ranked == [[("1", "sac")], [("1", f"dynsyn {mark}"), ("2", f"sar {mark}")]]
+    assert "Model files: not verified" not in tables[0] and "Model files: not verified" in tables[1]
+    footnote = [line for line in tables[1].splitlines() if line.startswith(mark)]
+    assert footnote == [f"{mark} Model folders not recorded as verified (`assets.<folder>.verified`): "
+                        "1. ms\\_human\\_700; 2. ms\\_human\\_700."]
+
+
+def test_a_legs_entry_that_records_no_ms_human_700_folder_counts_as_unverified():
+    entry = legs_entry("sac", 12.0, True)
+    assert leaderboard.unverified_assets(entry) == ()
+    del entry["assets"]["ms_human_700"]
+    assert leaderboard.unverified_assets(entry) == ("ms_human_700",)
+    entry["assets"]["ms_human_700"] = {"source": "a local copy", "verified": "yes"}  # not the boolean true
+    assert leaderboard.unverified_assets(entry) == ("ms_human_700",)

@@ -66,7 +66,15 @@ from musclebench.leaderboard.paths import (
     is_shipped_boards_dir,
     shipped_boards_dir,
 )
-from musclebench.leaderboard.render import METRIC_LABELS, _md, budget_groups, config_groups, render  # noqa: F401 (_md: tests)
+from musclebench.leaderboard.render import (  # noqa: F401 (_md: tests)
+    METRIC_LABELS,
+    UNVERIFIED_MARK,
+    _md,
+    asset_groups,
+    budget_groups,
+    config_groups,
+    render,
+)
 from musclebench.leaderboard.schema import (
     ENV_CONFIG_VERSION,
     FIELDS,
@@ -87,6 +95,7 @@ from musclebench.leaderboard.schema import (
     entry_label,
     env_config_hash,
     env_config_status,
+    unverified_assets,
 )
 from musclebench.leaderboard.validate import short_run_problem, validate_entry, validate_paths
 from musclebench.leaderboard.yamlio import (
@@ -123,10 +132,12 @@ __all__ = [
     "READABLE_SCHEMA_VERSIONS",
     "REPO_ROOT",
     "SCHEMA_VERSION",
+    "UNVERIFIED_MARK",
     "Field",
     "Problem",
     "ValidationError",
     "agent_color",
+    "asset_groups",
     "asset_tree_digest",
     "board_label",
     "board_filename",
@@ -152,6 +163,7 @@ __all__ = [
     "shipped_boards_dir",
     "short_run_problem",
     "submit",
+    "unverified_assets",
     "validate_entry",
     "validate_paths",
     "write_text_atomic",

@@ -4,7 +4,11 @@ env configuration, best mean first, and one learning-curve figure per environmen
 Only entries on the env's default configuration are ranked together; an entry run on another
 configuration (another start, weight, episode length...) is ranked in a table of its own and
 labelled with what it changes, ``sac {env: start=stand}``, and entries from before
-configurations were recorded (schema versions 1 and 2) likewise, ``sac {env: not recorded}``."""
+configurations were recorded (schema versions 1 and 2) likewise, ``sac {env: not recorded}``.
+Entries built on model files not recorded as verified (a local copy that differs from the pinned
+files or that nothing pins, :func:`~musclebench.leaderboard.schema.unverified_assets`) are ranked
+in tables of their own after the verified ones, their rows marked :data:`UNVERIFIED_MARK` with a
+footnote naming the folders."""
 from __future__ import annotations
 
 import os
@@ -25,6 +29,7 @@ from musclebench.leaderboard.schema import (
     board_label,
     env_config_hash,
     env_config_status,
+    unverified_assets,
 )
 from musclebench.leaderboard.validate import validate_paths
 from musclebench.leaderboard.yamlio import load_yaml
@@ -52,6 +57,23 @@ def config_groups(entries: Sequence[Mapping[str, Any]]) -> list[tuple[str, str |
         key = (order, env_config_hash(entry) or "" if status != DEFAULT else "")
         groups.setdefault(key, (status, changed, []))[2].append(entry)
     return [groups[key] for key in sorted(groups)]
+
+
+def asset_groups(entries: Sequence[Mapping[str, Any]]) -> list[tuple[bool, list[Mapping[str, Any]]]]:
+    """``(verified, entries)``: the entries whose model files are all recorded as verified, then
+    the others (:func:`~musclebench.leaderboard.schema.unverified_assets`), each in the order
+    given, empty groups left out. Entries are ranked only within one."""
+    verified = [e for e in entries if not unverified_assets(e)]
+    unverified = [e for e in entries if unverified_assets(e)]
+    return [(flag, group) for flag, group in ((True, verified), (False, unverified)) if group]
+
+
+UNVERIFIED_MARK = "†"
+"""Marks the row (and the figure's legend) of an entry built on model files not recorded as verified."""
+
+_UNVERIFIED_LINE = (f"Model files: not verified. The entries below ({UNVERIFIED_MARK}) ran on model files that "
+                    "differ from the pinned ones or that nothing pins (a local copy; "
+                    "[trust.md](trust.md)); ranked only among themselves.")
 
 
 _CONFIG_LINES = {
@@ -122,7 +144,10 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
         "Every entry records its env configuration (each constructor option with its value, and the",
         "episode length); only entries on the env's default configuration are ranked together, the",
         "others in tables of their own, labelled with the options they change, e.g.",
-        "`sac {env: start=stand}` ([harness.md](harness.md)).",
+        "`sac {env: start=stand}` ([harness.md](harness.md)). Entries whose model files are not",
+        "recorded as verified (`assets.<folder>.verified` not true: a local copy that differs from the",
+        "pinned files or that nothing pins, [trust.md](trust.md)) are ranked in tables of their own",
+        f"after the verified ones, their rows marked {UNVERIFIED_MARK} with a footnote naming the folders.",
         "",
     ]
     for env_id, entries in boards.items():
@@ -133,13 +158,16 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
             continue
         for budget, in_budget in budget_groups(entries):
             lines += [f"### {budget:,} steps per seed", ""]
-            for status, changed, ranked in config_groups(in_budget):
-                lines += _table(status, changed, ranked)
-        ranked = [e for _, group in budget_groups(entries) for _, _, members in config_groups(group) for e in members]
+            for status, changed, in_config in config_groups(in_budget):
+                for verified, ranked in asset_groups(in_config):
+                    lines += _table(status, changed, ranked, verified)
+        ranked = [e for _, group in budget_groups(entries) for _, _, in_config in config_groups(group)
+                  for _, members in asset_groups(in_config) for e in members]
         figure = figures / f"{entry.name}.png"
         series = []
         for e in ranked:
-            item = entry_series(e, f"{board_label(e)} ({e['steps']:,} steps, {len(e['seeds'])} seeds)")
+            mark = f" {UNVERIFIED_MARK}" if unverified_assets(e) else ""
+            item = entry_series(e, f"{board_label(e)}{mark} ({e['steps']:,} steps, {len(e['seeds'])} seeds)")
             item["variant"] = item["variant"] or (env_config_status(e)[0] != DEFAULT)  # another line style
             series.append(item)
         plot_learning_curves(series, figure, title=entry.paper_name)
@@ -150,11 +178,13 @@ def render(boards_dir: str | os.PathLike[str] | None = None,
     return out
 
 
-def _table(status: str, changed: str | None, ranked: Sequence[Mapping[str, Any]]) -> list[str]:
-    """One ranked table: the entries of one budget and one env configuration."""
+def _table(status: str, changed: str | None, ranked: Sequence[Mapping[str, Any]],
+           verified: bool = True) -> list[str]:
+    """One ranked table: the entries of one budget, one env configuration and one verification
+    status of their model files."""
     heading = _CONFIG_LINES.get(status) or (f"Env configuration: not the default; it changes `{_md(changed)}` "
                                             "(ranked only among entries of this configuration).")
-    lines = [heading, "",
+    lines = [heading, ""] + ([] if verified else [_UNVERIFIED_LINE, ""]) + [
              "| # | agent | return (mean ± SD) | task metrics (final, mean ± SD over seeds) | seeds | "
              "eval episodes | n_envs | date | commit | config |",
              "|---|---|---|---|---|---|---|---|---|---|"]
@@ -164,6 +194,8 @@ def _table(status: str, changed: str | None, ranked: Sequence[Mapping[str, Any]]
         agent = _md(board_label(e))
         if protocol.get("play_steps"):
             agent += f" (play {int(protocol['play_steps']):,})"
+        if unverified_assets(e):
+            agent += f" {UNVERIFIED_MARK}"
         lines.append(
             f"| {rank} | {agent} | {e['mean']:.2f} ± {e['std']:.2f} | {_metrics_cell(e)} | "
             f"{len(e['seeds'])} ({', '.join(map(str, e['seeds']))}) | {protocol['eval_episodes']} | "
@@ -173,5 +205,10 @@ def _table(status: str, changed: str | None, ranked: Sequence[Mapping[str, Any]]
     notes = [f"{rank}. {_md(e['notes'])}" for rank, e in enumerate(ranked, 1) if e.get("notes")]
     if notes:
         lines += ["", "Notes: " + " ".join(notes)]
+    marked = [f"{rank}. {', '.join(_md(name) for name in unverified_assets(e))}"
+              for rank, e in enumerate(ranked, 1) if unverified_assets(e)]
+    if marked:
+        lines += ["", f"{UNVERIFIED_MARK} Model folders not recorded as verified (`assets.<folder>.verified`): "
+                  + "; ".join(marked) + "."]
     lines.append("")
     return lines

@@ -60,7 +60,8 @@ Two entries are the same result (a duplicate) when their :func:`entry_identity` 
 Boards and figures name an entry by :func:`entry_label` (its variant, else its agent), so a
 variant is never shown as its plain agent; a board ranks together only the entries whose env
 configuration is the env's default (:func:`env_config_status`) and labels the others with what
-their configuration changes (:func:`board_label`).
+their configuration changes (:func:`board_label`); it ranks entries built on model files not
+recorded as verified (:func:`unverified_assets`) apart from the others, and marks their rows.
 """
 from __future__ import annotations
 
@@ -207,6 +208,29 @@ def env_config_hash(entry: Mapping[str, Any]) -> str | None:
 
 
 DEFAULT, VARIANT, NOT_RECORDED = "default", "variant", "not recorded"
+
+
+def unverified_assets(entry: Mapping[str, Any]) -> tuple[str, ...]:
+    """The downloaded model folders of an entry not recorded as verified: each folder its env's
+    model is built from (:data:`musclebench.models.provenance.MODEL_ASSETS`) and each other
+    folder its ``assets`` records (``source: musclebench.assets``, or a ``verified`` flag) whose
+    record lacks ``verified: true`` (a local copy that differs from the pinned files or that
+    nothing pins, an entry that did not record it, or no record at all; docs/trust.md). Empty
+    for a verified entry and for a myo-sim model, which has no downloaded folder. Boards rank
+    such entries apart and mark them."""
+    from musclebench.models.provenance import MODEL_ASSETS
+
+    assets = entry.get("assets")
+    assets = assets if isinstance(assets, Mapping) else {}
+    try:
+        declared = MODEL_ASSETS.get(registry.get(str(entry.get("env"))).model, ())
+    except registry.UnknownEnvironmentError:
+        declared = ()
+    recorded = [str(name) for name, record in assets.items() if isinstance(record, Mapping)
+                and (record.get("source") == "musclebench.assets" or "verified" in record)]
+    names = list(dict.fromkeys([*recorded, *declared]))
+    return tuple(name for name in names
+                 if not (isinstance(assets.get(name), Mapping) and assets[name].get("verified") is True))
 
 
 def env_config_status(entry: Mapping[str, Any]) -> tuple[str, str | None]:
