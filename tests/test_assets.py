@@ -400,3 +400,24 @@ def test_every_registry_model_declares_what_it_is_built_from():
     for entry in registry.entries():
         assert entry.model in MODEL_ASSETS, f"{entry.model} of {entry.id} declares no asset folders"
         assert all(name in assets.ASSET_NAMES for name in MODEL_ASSETS[entry.model])
+
+
+
+def test_a_walk_that_starts_from_the_gait_cycle_records_the_motion_folder(shared_assets, monkeypatch):
+    """Legs-Walk's stride start reads the gait cycle: a changed cycle must leave a trace in the entry."""
+    import gymnasium
+
+    from musclebench.envs import gait
+    from musclebench.models.provenance import MODEL_ASSETS
+
+    opened = []
+    read = gait.GaitReference.from_file.__func__
+    monkeypatch.setattr(gait.GaitReference, "from_file",
+                        classmethod(lambda cls, *a, **k: opened.append(cls) or read(cls, *a, **k)))
+    legs = [entry for entry in registry.entries() if entry.model == "legs"]
+    assert legs
+    for entry in legs:
+        opened.clear()
+        gymnasium.make(entry.id).close()
+        assert opened, f"{entry.id} no longer reads the gait cycle: drop motion from the legs model's folders"
+        assert "motion" in MODEL_ASSETS[entry.model], f"{entry.id} reads the gait cycle but does not record it"

@@ -571,6 +571,8 @@ def legs_entry(agent: str, mean: float, verified) -> dict:
         folder["verified"] = verified
     entry = make_entry(agent=agent, env=LEGS, final_returns=[mean - 1.0, mean + 1.0], mean=mean, std=1.0,
                        assets={"model": "legs", "mujoco_version": "4.0.1", "ms_human_700": folder,
+                               "motion": {"source": "musclebench.assets", "files": 1, "tree_sha256": "c" * 64,
+                                          "verified": True},
                                "env_model_sha256": "b" * 64})
     return recorded(entry)
 

@@ -214,11 +214,14 @@ def test_a_truncated_model_xml_names_the_file_and_its_source(tmp_path, monkeypat
 
 @pytest.fixture
 def ms_human_copy(tmp_path, monkeypatch):
-    """A writable copy of the mirror's ms_human_700, untouched, under ``<root>/ms_human_700``."""
+    """A writable copy of the mirror's ms_human_700, untouched, under ``<root>/ms_human_700`` (and its
+    gait cycle under ``<root>/motion``)."""
     if not (MIRROR / "ms_human_700").is_dir():
         pytest.skip(f"no asset mirror at {MIRROR}")
     root = tmp_path / "local"
     shutil.copytree(MIRROR / "ms_human_700", root / "ms_human_700")
+    if (MIRROR / "motion").is_dir():  # the Legs model's stride start reads the gait cycle too
+        shutil.copytree(MIRROR / "motion", root / "motion")
     for path in (root / "ms_human_700").rglob("*"):
         path.chmod(0o755 if path.is_dir() else 0o644)
     monkeypatch.delenv("MENAGERIE_ROOT", raising=False)

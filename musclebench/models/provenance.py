@@ -18,7 +18,7 @@ import musclebench.assets as assets  # not `from musclebench import`: the regist
 MODEL_ASSETS: dict[str, tuple[str, ...]] = {
     "myolegs": (),
     "myohand": (),
-    "legs": (assets.MS_HUMAN_700,),
+    "legs": (assets.MS_HUMAN_700, "motion"),  # the walks' stride start is a frame of the gait cycle
     "arm": (assets.MS_HUMAN_700,),
     "fullbody": (assets.MS_HUMAN_700, "motion"),
     "ostrich": ("ostrich",),
