@@ -35,7 +35,7 @@ def load_config(name: str, env_id: str, overrides: dict | None = None) -> SACCon
 def load_agent(directory: str | Path, *, policy_only: bool = False) -> Agent:
     """The agent of any reference agent's checkpoint, by the name its manifest records
     (``policy_only``: to play its policy only, see ``Agent.load_checkpoint``)."""
-    from agents.common.checkpoint import checkpoint_agent
+    from agents.common.checkpoint.store import checkpoint_agent
 
     name = checkpoint_agent(Path(directory), policy_only=policy_only)
     return agent_class(name).load_checkpoint(directory, policy_only=policy_only)

@@ -3,7 +3,7 @@
 One :class:`agents.common.replay.CompactReplayBuffer` of Legs-Walk's sizes (488 float32
 observations, 100 actions, 80 envs, time limit 1000) is filled with random transitions; every
 ``--interval`` transitions it is checkpointed twice through
-``agents.common.checkpoint.write_step_directory`` (temporary directory, fsync, manifest of
+``agents.common.checkpoint.store.write_step_directory`` (temporary directory, fsync, manifest of
 SHA-256s, rename, ``latest.json``, keep 2), once with the chunk writer (:meth:`save`, unchanged
 chunks hardlinked from the previous checkpoint) and once with the whole-file writer of checkpoint
 format 2 (:meth:`save_whole_files`), each into its own root. The table gives each checkpoint's
@@ -31,7 +31,8 @@ import gymnasium as gym
 import numpy as np
 import torch as th
 
-from agents.common.checkpoint import verify_checkpoint, write_step_directory
+from agents.common.checkpoint.format import verify_checkpoint
+from agents.common.checkpoint.store import write_step_directory
 from agents.common.replay import CHUNK_BYTES, CompactReplayBuffer
 
 MIB = 2 ** 20

@@ -20,9 +20,10 @@ import pytest
 import torch as th
 
 from agents import toy_task
-from agents.common import checkpoint as checkpoint_module
 from agents.common import replay as replay_module
-from agents.common.checkpoint import CheckpointError, prune_checkpoints, verify_checkpoint
+from agents.common.checkpoint import store as checkpoint_store
+from agents.common.checkpoint.format import CheckpointError, verify_checkpoint
+from agents.common.checkpoint.store import prune_checkpoints
 from agents.common.replay import CompactReplayBuffer, ReplayFormatError
 from agents.deprl import NStepCompactReplayBuffer
 from agents.registry import load_agent
@@ -379,7 +380,7 @@ def test_unlinkable_chunks_are_written(tmp_path, small_chunks, monkeypatch):
             first = agent.save_checkpoint(root)
             with monkeypatch.context() as patch:
                 if case == "another filesystem":
-                    patch.setattr(checkpoint_module.os, "link", cross_device)
+                    patch.setattr(checkpoint_store.os, "link", cross_device)
                 else:
                     manifest = json.loads((first / "manifest.json").read_text())
                     manifest["files"]["replay_main/observations.00000.npy"]["size"] += 1

@@ -27,7 +27,7 @@ from musclebench import registry as env_registry
 
 import benchmark_scripts  # tests/benchmark_scripts.py
 from agents import toy_task
-from agents.common.checkpoint import CheckpointError
+from agents.common.checkpoint.format import CheckpointError
 from agents.common.replay import CompactReplayBuffer
 from agents.deprl import DEP, DepRLAgent, InterventionSchedule, NStepCompactReplayBuffer
 from agents.registry import AGENTS, load_agent, load_config

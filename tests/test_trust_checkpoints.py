@@ -18,7 +18,7 @@ import pytest
 import torch as th
 
 from agents import toy_task
-from agents.common.checkpoint import CheckpointError, verify_checkpoint
+from agents.common.checkpoint.format import CheckpointError, verify_checkpoint
 from agents.registry import load_agent as load_checkpoint
 from harness.protocol import PROGRESS_FILE, HarnessError, Layout
 from harness.runner import run
@@ -166,10 +166,10 @@ def test_sar_synergies_are_stored_as_plain_data(tmp_path):
     np.testing.assert_array_equal(again.matrix, synergies.matrix)
     np.testing.assert_allclose(again.transform(activations), synergies.transform(activations), rtol=0, atol=0)
     # the checkpoint form goes through torch's weights-only loader
-    from agents.common.checkpoint import _decode, _encode
+    from agents.common.checkpoint.format import decode, encode
 
-    th.save(_encode({"extra": synergies.to_state()}), tmp_path / "s.pt")
-    state = _decode(th.load(tmp_path / "s.pt", weights_only=True))
+    th.save(encode({"extra": synergies.to_state()}), tmp_path / "s.pt")
+    state = decode(th.load(tmp_path / "s.pt", weights_only=True))
     rebuilt = Synergies.from_state(state["extra"])
     np.testing.assert_allclose(rebuilt.inverse(np.ones((2, 3))), synergies.inverse(np.ones((2, 3))))
 
@@ -224,7 +224,7 @@ def test_a_second_process_on_the_same_run_is_refused(tmp_path):
 
 def test_an_agent_class_loads_only_its_own_checkpoints(tmp_path):
     """``SACAgent.load_checkpoint`` on a DynSyn checkpoint refuses, naming both; the registry loads any."""
-    from agents.common.checkpoint import WrongAgentError
+    from agents.common.checkpoint.format import WrongAgentError
     from agents.dynsyn.agent import DynSynAgent
     from agents.sac import SACAgent
 
@@ -408,7 +408,7 @@ def _failing_write(error: int):
 @pytest.mark.parametrize("error, says", [(28, "the disk is full"), (30, "read-only file system")])
 def test_a_full_disk_or_read_only_folder_is_one_line_and_the_previous_checkpoint_stays(
         two_checkpoints, tmp_path, error, says):
-    from agents.common.checkpoint import write_step_directory
+    from agents.common.checkpoint.store import write_step_directory
 
     root = copy_root(two_checkpoints[0], tmp_path / "checkpoints")
     pointer = (root / "latest.json").read_text()
@@ -426,7 +426,7 @@ def test_a_full_disk_while_torch_writes_the_state_names_the_disk(two_checkpoints
     """torch.save into a full disk used to end in "unexpected pos" without a word of the disk."""
     import builtins
 
-    from agents.common import checkpoint as checkpoint_module
+    from agents.common.checkpoint import sb3 as checkpoint_sb3
 
     class _Full:
         def __init__(self, *args, **kwargs):
@@ -445,7 +445,7 @@ def test_a_full_disk_while_torch_writes_the_state_names_the_disk(two_checkpoints
     agent = load_checkpoint(root)
     try:
         agent.learn(20)
-        monkeypatch.setattr(checkpoint_module, "open", _Full, raising=False)
+        monkeypatch.setattr(checkpoint_sb3, "open", _Full, raising=False)
         with pytest.raises(CheckpointError, match="the disk is full"):
             agent.save_checkpoint(root)
     finally:

@@ -21,7 +21,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
 
-from agents.common import checkpoint
+from agents.common.checkpoint import sb3, store
 from agents.common.config import SACConfig, config_hash, load_config
 from agents.common.loop import MuscleSAC, ScheduleByRun
 from agents.common.precision import apply_precision, resolve_precision
@@ -290,7 +290,7 @@ class Agent:
     def _learn_model(self, model, steps: int, callbacks: list[BaseCallback], progress_bar: bool) -> None:
         periodic: list[BaseCallback] = []
         if self.checkpoint_dir is not None and int(self.config.checkpoint_interval) > 0:
-            periodic.append(checkpoint.PeriodicCheckpoint(self, self.checkpoint_dir, int(self.config.checkpoint_interval)))
+            periodic.append(sb3.PeriodicCheckpoint(self, self.checkpoint_dir, int(self.config.checkpoint_interval)))
         callbacks = [*self._extra_callbacks(), *periodic, *callbacks]
         model.learn(
             total_timesteps=int(steps),
@@ -324,19 +324,19 @@ class Agent:
 
     def save_checkpoint(self, directory: str | Path) -> Path:
         self._refuse_policy_only("save a checkpoint")
-        return checkpoint.save_checkpoint(self, Path(directory))
+        return sb3.save_checkpoint(self, Path(directory))
 
     @staticmethod
     def prune_checkpoints(directory: str | Path, keep: int = 1) -> list[Path]:
         """Keep only the ``keep`` newest checkpoints in ``directory`` (the harness does it when a seed finishes)."""
-        return checkpoint.prune_checkpoints(Path(directory), keep)
+        return store.prune_checkpoints(Path(directory), keep)
 
     @classmethod
     def load_checkpoint(cls, directory: str | Path, *, policy_only: bool = False) -> Agent:
         """The agent of a checkpoint of this class (``CheckpointError`` for another agent's:
         ``agents.registry.load_agent`` loads any). ``policy_only``: to play the policy, not to
-        train (no replay buffer, one env; ``agents.common.checkpoint.load_checkpoint``)."""
-        return checkpoint.load_checkpoint(Path(directory), cls, policy_only=policy_only)
+        train (no replay buffer, one env; ``agents.common.checkpoint.sb3.load_checkpoint``)."""
+        return sb3.load_checkpoint(Path(directory), cls, policy_only=policy_only)
 
     @classmethod
     def _for_restore(cls, manifest: dict[str, Any], extra: dict[str, Any], **kwargs) -> Agent:

@@ -1,0 +1,231 @@
+"""An agent's SB3 models in a checkpoint and back: save, load (or play the policy), save while learning.
+
+A corrupt or incomplete latest checkpoint is reported and the previous kept one is used instead;
+when none is usable, the error lists why.
+
+Resuming restores everything the checkpoint holds; the envs themselves are reset (episodes in
+progress at the checkpoint are restarted, with seeds derived from the seed and the step counter),
+since MuJoCo state in worker processes is not part of a checkpoint.
+"""
+from __future__ import annotations
+
+import io
+import random
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch as th
+from stable_baselines3.common.callbacks import BaseCallback
+
+from agents.common.checkpoint.format import (
+    FORMAT_VERSION, POLICY_ONLY_STATE, CheckpointError, WrongAgentError, encode, one_line, read_state,
+    verify_checkpoint,
+)
+from agents.common.checkpoint.store import ChunkLinker, checkpoint_candidates, none_usable, write_step_directory
+from agents.common.replay import ReplayFormatError
+
+def save_checkpoint(agent, directory: Path) -> Path:
+    """Write a complete checkpoint of ``agent`` under ``directory``; returns the step directory."""
+    agent.flush_updates()  # updates queued by ``overlap`` belong to the state being saved
+    models = agent._models()
+
+    def write(tmp: Path, linker: ChunkLinker) -> None:
+        state = {
+            "format": FORMAT_VERSION,
+            "models": {name: _model_state(model, vecnorm) for name, model, vecnorm in models},
+            "rng": rng_states(models[0][1]),
+            "extra": agent._extra_state(),
+        }
+        buffer = io.BytesIO()  # serialized first: a full disk is then an OSError naming ENOSPC
+        th.save(encode(state), buffer)
+        with open(tmp / "state.pt", "wb") as handle:
+            handle.write(buffer.getbuffer())
+        for name, model, _ in models:
+            model.replay_buffer.save(tmp / f"replay_{name}", previous=linker.replay_dir(f"replay_{name}"),
+                                     link=linker)
+
+    fields = {
+        "agent": agent.name, "env_id": agent.env_id, "seed": agent.seed,
+        "config": agent.config.as_dict(), "config_hash": agent.config_hash,
+        "models": [name for name, _, _ in models],
+        "log_dir": None if agent.log_dir is None else str(agent.log_dir),
+    }
+    own = getattr(agent, "_checkpoints_of_its_own", None)
+    if own is None:
+        own = agent._checkpoints_of_its_own = set()
+    final = write_step_directory(Path(directory), agent.num_timesteps, write, fields,
+                                 keep=max(int(agent.config.checkpoint_keep), 1), own=own)
+    own.add(final.resolve())
+    return final
+
+
+def load_checkpoint(directory: Path, agent_class: type, *, policy_only: bool = False, **agent_kwargs):
+    """Rebuild an ``agent_class`` agent from a checkpoint and restore its state; training continues with ``learn``.
+
+    ``directory``: a checkpoint root (the newest verified step directory is used, with a message
+    on stderr when that is not the one ``latest.json`` names) or one step directory. The
+    checkpoint must be of ``agent_class`` (its manifest names the agent); the class to use for
+    any checkpoint is ``agents.registry.load_agent``'s business, not this module's.
+
+    ``policy_only``: the agent to *play* the saved policy (``predict``), not to train on: one env
+    in this process, an empty one-transition replay buffer, and of the files only ``state.pt``
+    verified and read (:func:`policy_config`). Its ``predict`` gives the full load's actions;
+    ``learn`` and ``save_checkpoint`` refuse. Loading the final checkpoint of a 3e6-step
+    Legs-Walk run this way needs no 7 GB buffer and no 80 envs (a video, a reward breakdown,
+    beside a training run).
+
+    Raises:
+        CheckpointError: no candidate is complete, uncorrupted and plain data, or the checkpoint
+            is of another agent.
+    """
+    directory = Path(directory)
+    problems: list[str] = []
+    for step_dir in checkpoint_candidates(directory):
+        try:
+            agent = _load_step(step_dir, agent_class, agent_kwargs, policy_only)
+        except CheckpointError as exc:
+            if isinstance(exc, WrongAgentError):
+                raise
+            problems.append(str(exc))
+            print(f"warning: checkpoint {step_dir} is not usable: {exc}", file=sys.stderr)
+            continue
+        if problems:
+            print(f"warning: resuming from the previous checkpoint {step_dir} (step {agent.num_timesteps}) "
+                  f"instead", file=sys.stderr)
+        return agent
+    raise CheckpointError(none_usable(directory, problems))
+
+
+def policy_config(config: dict[str, Any]) -> dict[str, Any]:
+    """A checkpoint's config for playing its policy: one env in this process, a one-transition
+    replay buffer. Nothing here shapes the networks, the observation normalization or an
+    action: those come from the checkpoint unchanged."""
+    return {**config, "n_envs": 1, "n_workers": 0, "buffer_size": 1}
+
+
+def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any], policy_only: bool = False):
+    manifest = verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,) if policy_only else None)
+    if manifest["agent"] != agent_class.name:
+        raise WrongAgentError(f"checkpoint {step_dir} holds a {manifest['agent']!r} agent, not {agent_class.name!r}: "
+                              f"load it with agents.registry.load_agent, or the {manifest['agent']!r} agent's "
+                              "load_checkpoint")
+    state = read_state(step_dir)
+    if state["format"] != manifest["format"]:
+        raise CheckpointError(f"{step_dir / 'state.pt'} has format {state['format']}, its manifest says "
+                              f"{manifest['format']}")
+    layout = "whole" if manifest["format"] == 2 else "chunks"
+    try:
+        if policy_only:
+            manifest = {**manifest, "config": policy_config(manifest["config"])}
+        agent = agent_class._for_restore(manifest, state["extra"], **agent_kwargs)
+    except _DOES_NOT_FIT as exc:
+        raise CheckpointError(f"{step_dir} does not fit the {manifest.get('agent')} agent it names: "
+                              f"{type(exc).__name__}: {one_line(exc)}") from None
+    try:
+        for name, model, vecnorm in agent._models():
+            _restore_model_state(model, vecnorm, state["models"][name])
+            if not policy_only:
+                model.replay_buffer.load(step_dir / f"replay_{name}", layout=layout)
+            vecnorm.seed(agent.seed + agent.num_timesteps)
+        if policy_only:
+            agent._restore_policy_state(state["extra"])
+            agent.policy_only = True
+        else:
+            restore_rng_states(agent._models()[0][1], state["rng"])
+            agent._restore_extra_state(state["extra"])
+    except ReplayFormatError as exc:
+        agent.close()
+        raise CheckpointError(str(exc)) from None
+    except _DOES_NOT_FIT as exc:
+        agent.close()
+        raise CheckpointError(f"{step_dir} does not fit the {manifest['agent']} agent it names: "
+                              f"{type(exc).__name__}: {one_line(exc)}") from None
+    agent._last_checkpoint_step = agent.num_timesteps
+    agent._checkpoints_of_its_own = {step_dir.resolve()}  # a later save at this step keeps it
+    return agent
+
+
+# What restoring a verified but re-signed state of the wrong shapes or types raises.
+_DOES_NOT_FIT = (KeyError, ValueError, RuntimeError, TypeError, AttributeError, IndexError, OverflowError)
+
+
+class PeriodicCheckpoint(BaseCallback):
+    """Save every ``interval`` environment steps, at the start of a rollout.
+
+    At that point the step counter, the replay buffer, the last observation and the number of
+    gradient updates agree (the previous step's training has run), so a resumed run repeats no
+    update and skips none.
+    """
+
+    def __init__(self, agent, directory: Path, interval: int):
+        super().__init__()
+        self.agent, self.directory, self.interval = agent, Path(directory), int(interval)
+
+    def _on_rollout_start(self) -> None:
+        step = self.agent.num_timesteps
+        if step - self.agent._last_checkpoint_step >= self.interval:
+            save_checkpoint(self.agent, self.directory)
+            self.agent._last_checkpoint_step = step
+
+    def _on_step(self) -> bool:
+        return True
+
+
+def _model_state(model, vec_normalize) -> dict[str, Any]:
+    state = {
+        "policy": model.policy.state_dict(),
+        "actor_optimizer": model.actor.optimizer.state_dict(),
+        "critic_optimizer": model.critic.optimizer.state_dict(),
+        "num_timesteps": int(model.num_timesteps),
+        "n_updates": int(model._n_updates),
+        "episode_num": int(model._episode_num),
+        "vecnormalize": {
+            "obs_mean": vec_normalize.obs_rms.mean, "obs_var": vec_normalize.obs_rms.var,
+            "obs_count": vec_normalize.obs_rms.count,
+            "ret_mean": vec_normalize.ret_rms.mean, "ret_var": vec_normalize.ret_rms.var,
+            "ret_count": vec_normalize.ret_rms.count,
+        },
+    }
+    if getattr(model, "log_ent_coef", None) is not None:
+        state["log_ent_coef"] = model.log_ent_coef.detach().clone()
+        state["ent_coef_optimizer"] = model.ent_coef_optimizer.state_dict()
+    return state
+
+
+def _restore_model_state(model, vec_normalize, state: dict[str, Any]) -> None:
+    model.policy.load_state_dict(state["policy"])
+    model.actor.optimizer.load_state_dict(state["actor_optimizer"])
+    model.critic.optimizer.load_state_dict(state["critic_optimizer"])
+    model.num_timesteps = state["num_timesteps"]
+    model._n_updates = state["n_updates"]
+    model._episode_num = state["episode_num"]
+    if "log_ent_coef" in state:
+        with th.no_grad():
+            model.log_ent_coef.copy_(state["log_ent_coef"])
+        model.ent_coef_optimizer.load_state_dict(state["ent_coef_optimizer"])
+    stats = state["vecnormalize"]
+    vec_normalize.obs_rms.mean, vec_normalize.obs_rms.var = stats["obs_mean"], stats["obs_var"]
+    vec_normalize.obs_rms.count = stats["obs_count"]
+    vec_normalize.ret_rms.mean, vec_normalize.ret_rms.var = stats["ret_mean"], stats["ret_var"]
+    vec_normalize.ret_rms.count = stats["ret_count"]
+    # The next learn() resets the envs (SB3 resets when _last_obs is None), with fresh seeds.
+    model._last_obs = None
+    model._last_original_obs = None
+
+
+def rng_states(model) -> dict[str, Any]:
+    return {
+        "python": random.getstate(),
+        "numpy": np.random.get_state(),
+        "torch": th.get_rng_state(),
+        "action_space": model.action_space.np_random.bit_generator.state,
+    }
+
+
+def restore_rng_states(model, states: dict[str, Any]) -> None:
+    random.setstate(states["python"])
+    np.random.set_state(states["numpy"])
+    th.set_rng_state(states["torch"])
+    model.action_space.np_random.bit_generator.state = states["action_space"]
