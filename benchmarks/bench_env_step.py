@@ -34,7 +34,7 @@ import numpy as np
 
 import musclebench  # noqa: F401  (registers the ids)
 from musclebench import registry
-from musclebench.envs.base import normalize_action
+from musclebench.envs.actions import normalize_action
 
 
 def _actions(n_steps: int, n_muscles: int, seed: int = 0) -> np.ndarray:

@@ -34,7 +34,7 @@ import gymnasium  # noqa: E402
 
 import musclebench  # noqa: E402,F401
 from musclebench.envs import ostrich  # noqa: E402
-from musclebench.envs.base import normalize_action  # noqa: E402
+from musclebench.envs.actions import normalize_action  # noqa: E402
 
 NO_FALLS = {"min_head_height": -np.inf, "min_pelvis_height": -np.inf, "torso_angle_range": (-np.inf, np.inf)}
 

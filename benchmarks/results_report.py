@@ -47,8 +47,8 @@ from musclebench.leaderboard import (  # noqa: E402
     load_yaml,
     plot_learning_curves,
     validate_entry,
-    write_text_atomic,
 )
+from musclebench.fileio import write_text_atomic  # noqa: E402
 
 AGENT_ORDER = ("dynsyn", "sac", "sar")
 

@@ -15,10 +15,10 @@ import numpy as np
 
 import musclebench
 from musclebench import assets, registry
+from musclebench.assets import asset_tree_digest
 from musclebench.leaderboard import (
     SCHEMA_VERSION,
     ValidationError,
-    asset_tree_digest,
     entry_label,
     entry_series,
     load_yaml,

@@ -219,7 +219,7 @@ def rollout(
     progress: Callable[[int], Any] | None = None,
 ) -> tuple[np.ndarray, Simulation, dict[str, Any]]:
     """Step 1 of Algorithm 1 alone: the muscle lengths, the simulation and the rollout facts."""
-    from musclebench.envs.base import normalize_action
+    from musclebench.envs.actions import normalize_action
 
     if model_provider is None:
         env_id = standard_env_id(env_id)

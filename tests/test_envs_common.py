@@ -12,7 +12,8 @@ from gymnasium.utils.env_checker import check_env
 
 import musclebench
 from musclebench import registry
-from musclebench.envs.base import UnstableEpisodeError, normalize_action
+from musclebench.envs.actions import normalize_action
+from musclebench.envs.base import UnstableEpisodeError
 
 ENTRIES = [
     pytest.param(entry, id=entry.name, marks=[pytest.mark.slow] if entry.slow else [])

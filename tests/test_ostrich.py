@@ -13,7 +13,8 @@ import pytest
 
 import musclebench  # noqa: F401  (registers the ids)
 from musclebench.envs import ostrich
-from musclebench.envs.base import normalize_action
+from musclebench.envs.actions import normalize_action
+from musclebench.envs.ostrich_physics import OstrichPhysics
 
 ENV_ID = "musclebench/OstrichRun-v0"
 N_MUSCLES = 120
@@ -183,7 +184,7 @@ def test_task_rejects_bad_arguments():
 # ---------------------------------------------------------------------- Gymnasium env
 def test_gym_env_shares_its_data_with_the_physics(gym_env):
     base = gym_env.unwrapped
-    assert isinstance(base.physics, ostrich.OstrichPhysics)
+    assert isinstance(base.physics, OstrichPhysics)
     assert base.physics.data.ptr is base.data
     assert base.physics.model.ptr is base.model
 

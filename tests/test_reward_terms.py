@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from musclebench import registry
-from musclebench.envs.base import MuscleEnv, ObservationBlock
+from musclebench.envs.base import MuscleEnv
 from musclebench.envs.locate import LocateEnv
+from musclebench.envs.observation import ObservationBlock
 from musclebench.envs.rewards import RewardSum, RewardTerm, action_regularization_term, done_term
 
 _ONE_MUSCLE = """

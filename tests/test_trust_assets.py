@@ -13,19 +13,20 @@ from test_assets import COMMIT, MIRROR, TOY_FILES, _toy_manifest, _write_fake_re
 
 from musclebench import assets
 from musclebench.assets import AssetCacheError, AssetOverrideWarning, AssetParseError
+from musclebench.assets import verify as assets_verify
 
 
 @pytest.fixture(autouse=True)
 def _isolated(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     monkeypatch.setenv("MUSCLEBENCH_CACHE", str(tmp_path / "cache"))
     monkeypatch.delenv("MUSCLEBENCH_ASSET_URL", raising=False)
-    assets._VERIFIED.clear()  # each test starts like a fresh process
-    assets._STATUS.clear()
+    assets_verify._VERIFIED.clear()  # each test starts like a fresh process
+    assets_verify._STATUS.clear()
 
 
 def fresh_process() -> None:
     """What a new process knows: nothing verified yet."""
-    assets._VERIFIED.clear()
+    assets_verify._VERIFIED.clear()
 
 
 def downloaded_toy(server) -> Path:  # noqa: F811

@@ -20,6 +20,7 @@ import leaderboard_helpers
 from leaderboard_helpers import ENV
 from musclebench import leaderboard, registry
 from musclebench.leaderboard import yamlio
+from musclebench.leaderboard.render import _md
 
 # nodes a refused file may cost: the limit, one past it, and the open nodes above it (at most
 # the depth limit)
@@ -207,7 +208,7 @@ def test_worst_case_parse_stops_at_the_node_limit(tmp_path, work):
 
 
 def test_rendering_escapes_what_reaches_the_page():
-    cell = leaderboard._md("a|b\n<script>alert(1)</script> `x` *y*")
+    cell = _md("a|b\n<script>alert(1)</script> `x` *y*")
     assert "|" not in cell.replace("\\|", "") and "\n" not in cell and "<" not in cell and ">" not in cell
     assert "&lt;script&gt;" in cell and "\\*y\\*" in cell
 

@@ -16,6 +16,7 @@ from leaderboard_helpers import make_entry
 from test_assets import COMMIT, TOY_FILES, _toy_manifest, _write_fake_repo, no_override, server  # noqa: F401
 
 from musclebench import assets, fileio
+from musclebench.assets import verify as assets_verify
 from musclebench.leaderboard import ValidationError, submit
 from musclebench.leaderboard.boards import LOCK_NAME
 
@@ -153,8 +154,8 @@ def test_a_symlinked_seed_folder_lock_fails_that_seed_and_leaves_its_target_unto
 def test_a_symlinked_asset_cache_lock_is_refused_and_its_target_untouched(server, tmp_path, monkeypatch):  # noqa: F811
     monkeypatch.setenv("MUSCLEBENCH_CACHE", str(tmp_path / "cache"))
     monkeypatch.delenv("MUSCLEBENCH_ASSET_URL", raising=False)
-    assets._VERIFIED.clear()
-    assets._STATUS.clear()
+    assets_verify._VERIFIED.clear()
+    assets_verify._STATUS.clear()
     _write_fake_repo(server.root, TOY_FILES)
     manifest = _toy_manifest()
     target = _precious(tmp_path)

@@ -9,7 +9,8 @@ import pytest
 import benchmark_scripts  # tests/benchmark_scripts.py
 import musclebench  # noqa: F401  (registers the ids)
 from musclebench.envs import walk_keyframes
-from musclebench.envs.walk import STANDING_CLEARANCE, STARTS, WalkEnv
+from musclebench.envs.walk import STARTS, WalkEnv
+from musclebench.envs.walk_bodies import STANDING_CLEARANCE
 from musclebench.models import ground, terrain
 
 

@@ -65,8 +65,7 @@ from musclebench.assets.errors import (
 )
 from musclebench.assets.myosim import EMPTY_PREFIX_WARNING, load_myo_sim_spec, quiet_spec_attach
 from musclebench.assets.resolve import asset_checksums, asset_file, load_manifest, parse_errors_named, resolve
-# _STATUS, _VERIFIED: the process-wide records, which tests/test_trust_assets.py clears.
-from musclebench.assets.verify import _STATUS, _VERIFIED, verification_status  # noqa: F401
+from musclebench.assets.verify import verification_status
 
 __all__ = [
     "ASSET_NAMES",

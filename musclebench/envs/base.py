@@ -10,8 +10,8 @@ The base owns what the tasks share (see ``docs/design.md``):
   (:mod:`musclebench.envs.actions`);
 * the observation buffer: one preallocated float32 vector, assembled from named blocks that
   write into their own slice (:mod:`musclebench.envs.observation`; the common blocks -- time,
-  joint positions and velocities, muscle forces, lengths, velocities and activations -- are
-  provided here);
+  joint positions and velocities, muscle forces, lengths, velocities and activations -- come
+  with the base, from :mod:`musclebench.envs.common_blocks`);
 * the reward as a weighted sum of named terms (:mod:`musclebench.envs.rewards`): the weights
   are the keyword arguments ``<term>_weight`` (defaults from the terms), every term is reported
   in ``info``, and the common terms ``action_regularization`` and ``done`` are computed here;
@@ -20,7 +20,7 @@ The base owns what the tasks share (see ``docs/design.md``):
   ``info`` keys (of the last finite state); stepping again without ``reset()`` raises
   :class:`UnstableEpisodeError`;
 * seeding and rendering (the keyword arguments ``render_mode``, ``width``, ``height`` and
-  ``camera_name``, taken here once for every task);
+  ``camera_name``, taken here once for every task; drawing in :mod:`musclebench.envs.rendering`);
 * the configuration record (:meth:`MuscleEnv.env_config`, :func:`task_config`): every
   constructor option with the value the env was built with, defaults included, render options
   aside, and its hash (:func:`config_sha256`), which every result entry records (``docs/harness.md``).
@@ -45,17 +45,16 @@ import gymnasium
 import mujoco
 import numpy as np
 
-# Re-exported: these names have always been importable from the base.
-from musclebench.envs.actions import SATURATION, SIGMOID_CENTER, SIGMOID_STEEPNESS, action_problem, normalize_action
-from musclebench.envs.observation import ObservationBlock, ObservationBuffer, ObservationLayout
+from musclebench.envs.actions import action_problem, normalize_action
+from musclebench.envs.common_blocks import CommonBlocks
+from musclebench.envs.observation import ObservationBlock, ObservationBuffer
 from musclebench.envs.options import check_render_options, check_reset_options
-from musclebench.envs.rendering import human_render_error, human_render_problem
+from musclebench.envs.rendering import Rendering, human_render_error, human_render_problem
 from musclebench.envs.rewards import ACTION_REGULARIZATION, DONE, RewardSum, RewardTerm, weights_from_keywords
 
 __all__ = [
-    "CONTROL_DT", "RENDER_OPTIONS", "SATURATION", "SIGMOID_CENTER", "SIGMOID_STEEPNESS", "MuscleEnv",
-    "ObservationBlock", "ObservationBuffer", "ObservationLayout", "RewardTerm", "UnstableEpisodeError",
-    "config_sha256", "default_task_config", "normalize_action", "task_config",
+    "CONTROL_DT", "RENDER_OPTIONS", "MuscleEnv", "UnstableEpisodeError", "config_sha256", "default_task_config",
+    "task_config",
 ]
 
 CONTROL_DT = 0.01
@@ -79,7 +78,7 @@ class UnstableEpisodeError(RuntimeError):
     """``step()`` was called after an unstable termination without ``reset()``."""
 
 
-class MuscleEnv(gymnasium.Env):
+class MuscleEnv(CommonBlocks, Rendering, gymnasium.Env):
     """Base class of the musclebench environments (see the module docstring).
 
     Subclasses build their model, then call ``super().__init__(model, **options)``, where
@@ -284,84 +283,11 @@ class MuscleEnv(gymnasium.Env):
         self._reward.compute(self._write_reward_terms)
         return self._reward.as_dict()
 
-    # ------------------------------------------------------------------ common blocks
+    # ------------------------------------------------------------------ timing
     @property
     def dt(self) -> float:
         """Control step in seconds (``frame_skip`` physics steps; checked in ``__init__``)."""
         return CONTROL_DT
-
-    def time_block(self) -> ObservationBlock:
-        def write(out: np.ndarray) -> None:
-            out[0] = self.data.time
-
-        return ObservationBlock("time", 1, write, "simulation time (s)")
-
-    def qpos_block(self, start: int = 0, stop: int | None = None, name: str = "qpos") -> ObservationBlock:
-        stop = self.model.nq if stop is None else stop
-        qpos = self.data.qpos
-
-        def write(out: np.ndarray) -> None:
-            out[:] = qpos[start:stop]
-
-        return ObservationBlock(name, stop - start, write, f"joint positions qpos[{start}:{stop}]")
-
-    def qvel_block(self, scale: float = 1.0, start: int = 0, stop: int | None = None, name: str = "qvel") -> ObservationBlock:
-        stop = self.model.nv if stop is None else stop
-        qvel = self.data.qvel
-
-        def write(out: np.ndarray) -> None:
-            np.multiply(qvel[start:stop], scale, out=out, casting="same_kind")
-
-        suffix = "" if scale == 1.0 else f" x {scale:g}"
-        return ObservationBlock(name, stop - start, write, f"joint velocities qvel[{start}:{stop}]{suffix}")
-
-    def _actuator_block(self, name: str, source: np.ndarray, scale: float, clip: float | None, description: str) -> ObservationBlock:
-        ids = self.muscle_ids
-        contiguous = self._ctrl_is_muscles
-
-        def write(out: np.ndarray) -> None:
-            values = source if contiguous else source[ids]
-            if scale != 1.0:
-                np.multiply(values, scale, out=out, casting="same_kind")
-            else:
-                out[:] = values
-            if clip is not None:  # two ufuncs: np.clip's Python wrapper costs more than both
-                np.minimum(out, clip, out=out)
-                np.maximum(out, -clip, out=out)
-
-        return ObservationBlock(name, self.n_muscles, write, description)
-
-    def muscle_length_block(self) -> ObservationBlock:
-        return self._actuator_block("muscle_length", self.data.actuator_length, 1.0, None, "muscle-tendon lengths (m)")
-
-    def muscle_velocity_block(self, clip: float | None = 100.0) -> ObservationBlock:
-        return self._actuator_block(
-            "muscle_velocity", self.data.actuator_velocity, 1.0, clip, f"muscle-tendon velocities (m/s), clipped to ±{clip:g}"
-        )
-
-    def muscle_force_block(self, scale: float = 1e-3, clip: float | None = 100.0) -> ObservationBlock:
-        return self._actuator_block(
-            "muscle_force", self.data.actuator_force, scale, clip, f"muscle forces (N) x {scale:g}, clipped to ±{clip:g}"
-        )
-
-    def muscle_activation_block(self) -> ObservationBlock:
-        act = self.data.act
-        act_ids = self.model.actuator_actadr[self.muscle_ids]
-        contiguous = bool(np.all(act_ids == np.arange(self.n_muscles)))
-
-        def write(out: np.ndarray) -> None:
-            out[:] = act[: out.size] if contiguous else act[act_ids]
-
-        return ObservationBlock("muscle_activation", self.n_muscles, write, "muscle activations in [0, 1]")
-
-    def muscle_blocks(self, force_scale: float = 1e-3) -> list[ObservationBlock]:
-        """The four muscle blocks in the order of the MyoSuite environments."""
-        return [
-            self.muscle_length_block(),
-            self.muscle_velocity_block(),
-            self.muscle_force_block(scale=force_scale),
-            self.muscle_activation_block(),
-        ]
 
     # ------------------------------------------------------------------ gymnasium API
     def validate_action(self, action: Any) -> np.ndarray:
@@ -424,34 +350,6 @@ class MuscleEnv(gymnasium.Env):
         if self.render_mode == "human":
             self.render()
         return self._observation.copy(), {"sim_unstable": False, **self._step_info()}
-
-    def render(self):
-        if self.render_mode is None:
-            gymnasium.logger.warn(
-                f"{self._env_name()}: render() called without a render_mode; pass "
-                "render_mode='rgb_array' (offscreen, set MUJOCO_GL=egl or osmesa on a headless "
-                "machine) or 'human' to gymnasium.make"
-            )
-            return None
-        if self._renderer is None:
-            from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
-
-            self._renderer = MujocoRenderer(
-                self.model,
-                self.data,
-                default_cam_config=dict(self.default_camera_config),
-                width=self._render_width,
-                height=self._render_height,
-                camera_name=self._camera_name,
-                # Tendon-heavy models (700 muscles) draw thousands of visual geoms.
-                max_geom=10000,
-            )
-        return self._renderer.render(self.render_mode)
-
-    def close(self):
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
 
     # ------------------------------------------------------------------ internals
     def _env_name(self) -> str:

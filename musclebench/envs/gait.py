@@ -13,7 +13,8 @@ import mujoco
 import numpy as np
 
 from musclebench import assets
-from musclebench.envs.base import MuscleEnv, ObservationBlock
+from musclebench.envs.base import MuscleEnv
+from musclebench.envs.observation import ObservationBlock
 from musclebench.envs.rewards import RewardTerm, done_term
 from musclebench.models import ground, ms_human
 

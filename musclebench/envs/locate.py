@@ -6,7 +6,8 @@ import math
 import mujoco
 import numpy as np
 
-from musclebench.envs.base import MuscleEnv, ObservationBlock
+from musclebench.envs.base import MuscleEnv
+from musclebench.envs.observation import ObservationBlock
 from musclebench.envs.rewards import RewardTerm, action_regularization_term, checked_weight, done_term
 from musclebench.models import ms_human
 

@@ -39,7 +39,7 @@ from musclebench.envs.ostrich_physics import OstrichPhysics
 from musclebench.envs.rewards import RewardSum, RewardTerm, weights_from_keywords
 from musclebench.models import ostrich as ostrich_model
 
-__all__ = ["EPISODE_STEPS", "REWARD_TERMS", "OstrichPhysics", "OstrichRun", "OstrichRunEnv", "RunConditions", "load"]
+__all__ = ["EPISODE_STEPS", "REWARD_TERMS", "OstrichRun", "OstrichRunEnv", "RunConditions", "load"]
 
 EPISODE_STEPS = 1000
 TIME_LIMIT = EPISODE_STEPS * CONTROL_DT  # seconds; dm_control counts episodes in time

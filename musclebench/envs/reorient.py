@@ -7,7 +7,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from musclebench.envs.base import MuscleEnv, ObservationBlock
+from musclebench.envs.base import MuscleEnv
+from musclebench.envs.observation import ObservationBlock
 from musclebench.envs.rewards import RewardTerm, action_regularization_term
 from musclebench.models import myohand
 

@@ -10,7 +10,8 @@ import math
 import mujoco
 import numpy as np
 
-from musclebench.envs.base import MuscleEnv, ObservationBlock
+from musclebench.envs.base import MuscleEnv
+from musclebench.envs.observation import ObservationBlock
 from musclebench.envs.rewards import RewardTerm, action_regularization_term, done_term
 from musclebench.envs import walk_keyframes
 from musclebench.envs.walk_bodies import (
@@ -24,7 +25,7 @@ from musclebench.envs.walk_bodies import (
 from musclebench.models import ground
 from musclebench.models import terrain as terrain_module
 
-__all__ = ["BODIES", "STANDING_CLEARANCE", "STARTS", "WalkBody", "WalkEnv", "satisfy_joint_couplings", "standing_qpos"]
+__all__ = ["STARTS", "WalkEnv"]
 
 STARTS = ("stride", "random", "stand")
 """The values of ``WalkEnv(start=...)``; the first is the default (upstream's)."""

@@ -45,8 +45,6 @@ recomputes; a board ranks together only entries on the env's default configurati
 """
 from __future__ import annotations
 
-from musclebench.assets import asset_tree_digest
-from musclebench.fileio import write_text_atomic  # re-exported for the harness, until it imports fileio
 from musclebench.leaderboard.boards import LOCK_NAME, init_boards, submit
 from musclebench.leaderboard.cli import main
 from musclebench.leaderboard.figures import (
@@ -66,7 +64,7 @@ from musclebench.leaderboard.paths import (
     is_shipped_boards_dir,
     shipped_boards_dir,
 )
-from musclebench.leaderboard.render import METRIC_LABELS, _md, budget_groups, config_groups, render  # noqa: F401 (_md: tests)
+from musclebench.leaderboard.render import METRIC_LABELS, budget_groups, config_groups, render
 from musclebench.leaderboard.schema import (
     ENV_CONFIG_VERSION,
     FIELDS,
@@ -127,7 +125,6 @@ __all__ = [
     "Problem",
     "ValidationError",
     "agent_color",
-    "asset_tree_digest",
     "board_label",
     "board_filename",
     "board_path",
@@ -154,6 +151,5 @@ __all__ = [
     "submit",
     "validate_entry",
     "validate_paths",
-    "write_text_atomic",
     "write_yaml_atomic",
 ]
