@@ -5,14 +5,15 @@ computes, for the same seed, a fingerprint of what each registered env returns (
 reward, termination, truncation and every ``info`` value, step by step) and of what each
 reference agent has learned after its first 2,000 training steps (the weights of every network,
 the replay buffer, the observation normalization). ``tests/test_behaviour_unchanged.py``
-compares the live fingerprints against ``tests/data/behaviour_before_recut.json``, written at the
-commit before the change by::
+compares the live fingerprints against :data:`FIXTURE` (``tests/data/behaviour_fingerprints.json``),
+written at the commit before the change by::
 
-    python tests/behaviour_record.py --out tests/data/behaviour_before_recut.json
+    python tests/behaviour_record.py --out tests/data/behaviour_fingerprints.json
 
 An intended change of the agents' numerics records the agents alone again (``--agents-only``:
 the env records stay; each agent entry keeps the ``machine`` it was recorded on, which the test
-uses for its bit-for-bit comparison).
+uses for its bit-for-bit comparison). A new env, or one whose behaviour changed on purpose, is
+recorded alone the same way (``--envs ID[,ID...]``: the other records stay).
 
 Floats are compared bit for bit when the CPU and the numeric libraries are those of the
 recording (digests), and otherwise through summaries with a tolerance: another CPU's SIMD paths
@@ -149,6 +150,20 @@ def record_all(env_ids: list[str], agents: list[str]) -> dict[str, Any]:
             "agents": {name: record_agent(name) for name in agents}}
 
 
+FIXTURE = Path(__file__).resolve().parent / "data" / "behaviour_fingerprints.json"
+"""The recorded fingerprints that ``tests/test_behaviour_unchanged.py`` compares against."""
+
+
+def record_command(*, envs: list[str] | None = None, agents: list[str] | None = None) -> str:
+    """The command that records ``envs`` (or ``agents``) again into :data:`FIXTURE`, keeping the other records."""
+    command = "python tests/behaviour_record.py --out tests/data/behaviour_fingerprints.json"
+    if envs:
+        return f"{command} --envs {','.join(envs)}"
+    if agents:
+        return f"{command} --agents-only --agents {','.join(agents)}"
+    return command
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, required=True)
@@ -156,11 +171,27 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--agents-only", action="store_true",
                         help="record the agents again into the existing --out, keeping its env records; each "
                              "agent entry keeps the machine it was recorded on")
+    parser.add_argument("--envs", default="",
+                        help="record these env ids (comma-separated) again into the existing --out, keeping the "
+                             "other records; each env entry keeps the machine it was recorded on")
     args = parser.parse_args(argv)
     warnings.filterwarnings("ignore", category=DeprecationWarning)
     from musclebench.registry import ENVIRONMENTS
 
     names = [name for name in args.agents.split(",") if name]
+    env_ids = [env_id for env_id in args.envs.split(",") if env_id]
+    if env_ids:
+        if not args.out.is_file():
+            raise SystemExit(f"--envs updates an existing recording; {args.out} does not exist")
+        known = {entry.id for entry in ENVIRONMENTS}
+        unknown = [env_id for env_id in env_ids if env_id not in known]
+        if unknown:
+            raise SystemExit(f"--envs names ids the registry does not hold: {', '.join(unknown)}")
+        data = json.loads(args.out.read_text())
+        data["envs"].update({env_id: {**record_env(env_id), "machine": machine()} for env_id in env_ids})
+        args.out.write_text(json.dumps(data, indent=None, separators=(",", ":")) + "\n")
+        print(f"wrote {args.out}: {len(env_ids)} envs recorded again")
+        return
     if args.agents_only:
         if not args.out.is_file():
             raise SystemExit(f"--agents-only updates an existing recording; {args.out} does not exist")

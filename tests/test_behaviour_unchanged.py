@@ -1,7 +1,7 @@
 """No refactoring changes behaviour: every env and every agent against their recorded fingerprints.
 
-``tests/data/behaviour_before_recut.json`` was written by ``tests/behaviour_record.py`` at the
-commit before the re-cut, except SAR's agent record: it was taken again when SAR's synergy fit
+``tests/data/behaviour_fingerprints.json`` was written by ``tests/behaviour_record.py`` at the
+commit before the re-cut of ``agents/`` and of the env base into floors, except SAR's agent record: it was taken again when SAR's synergy fit
 was pinned to one BLAS thread (docs/decisions.md, "SAR's fit on one BLAS thread"), the one
 intended change of behaviour since; before it, SAR's record held only with the BLAS threads of
 the recording (the 2-core default), not under ``OMP_NUM_THREADS=1``; and every agent's record when
@@ -24,7 +24,7 @@ import behaviour_record  # noqa: E402
 
 from musclebench.registry import ENVIRONMENTS  # noqa: E402
 
-RECORDED = json.loads((Path(__file__).resolve().parent / "data" / "behaviour_before_recut.json").read_text())
+RECORDED = json.loads(behaviour_record.FIXTURE.read_text())
 SAME_MACHINE = behaviour_record.machine() == RECORDED["machine"]
 RTOL = 1e-6
 
@@ -77,6 +77,9 @@ def compare_records(live: list[dict], recorded: list[dict], where: str, same_mac
     [pytest.param(entry, id=entry.name, marks=[pytest.mark.slow] if entry.slow else []) for entry in ENVIRONMENTS],
 )
 def test_env_trajectory_unchanged(entry):
+    if entry.id not in RECORDED["envs"]:
+        pytest.fail(f"{entry.id} has no recorded fingerprint in {behaviour_record.FIXTURE.name}; record it with: "
+                    f"{behaviour_record.record_command(envs=[entry.id])}")
     recorded = RECORDED["envs"][entry.id]
     live = behaviour_record.record_env(entry.id, seed=recorded["seed"], steps=recorded["steps"])
     # An env recorded again after an intended change (the walks' stride start) keeps its own machine.
