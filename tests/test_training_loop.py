@@ -1,4 +1,4 @@
-"""The training loop's speed options (agents/common/agent.py, agents/common/precision.py): ``overlap`` and ``precision``.
+"""The training loop's ``overlap`` option (agents/common/agent.py, agents/common/loop.py).
 
 ``overlap: false`` must be SB3's loop exactly; ``overlap: true`` may change only which policy
 picks the next step's actions (the one before the last step's updates). Every transition, the
@@ -8,7 +8,6 @@ action mapping, checkpoints and determinism are checked with the updates overlap
 """
 from __future__ import annotations
 
-import copy
 import json
 
 import numpy as np
@@ -17,48 +16,13 @@ import torch as th
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from agents import toy_task
-from agents.common import precision
 from agents.common.agent import make_env
 from agents.dynsyn.agent import DynSynAgent, weight_bound
 from agents.sac import SACAgent
 from agents.sar import SARAgent, Synergies
-
-ENV = toy_task.FALL_ENV_ID
-N_ENVS = 4
-GRADIENT_STEPS = 2
-CONFIG = dict(net_arch=[32, 32], gradient_steps=GRADIENT_STEPS, n_workers=1, buffer_size=5000, learning_starts=64,
-              learning_rate_schedule="constant", torch_threads=1)
-STEPS = 600  # 150 vectorized steps: dozens of terminations and truncations
-
-
-def make(agent_class=SACAgent, overlap=True, seed=5, **extra):
-    return agent_class(ENV, seed=seed, config_overrides={**CONFIG, "overlap": overlap, **extra}, n_envs=N_ENVS)
-
-
-def replay(agent):
-    buffer = agent.model.replay_buffer
-    filled = buffer.pos
-    return {name: getattr(buffer, name)[: filled + 1].copy()
-            for name in ("observations", "actions", "rewards", "dones", "timeouts")}
-
-
-def policy_state(agent):
-    return {key: value.clone() for key, value in agent.model.policy.state_dict().items()}
-
-
-def assert_same_run(runs):
-    """Two runs' replays and policy states agree exactly; returns the first run's state."""
-    (replay_a, state_a), (replay_b, state_b) = runs
-    for key in replay_a:
-        np.testing.assert_array_equal(replay_a[key], replay_b[key], err_msg=key)
-    assert_same_state(state_a, state_b)
-    return state_a
-
-
-def assert_same_state(a, b):
-    for key, value in a.items():
-        assert th.equal(value, b[key]), key
+from training_helpers import (
+    CONFIG, ENV, GRADIENT_STEPS, N_ENVS, STEPS, assert_same_run, assert_same_state, make, policy_state, replay,
+)
 
 
 def record_steps(agent):
@@ -273,228 +237,6 @@ def test_checkpoints_with_overlap_hold_every_update_and_resume(tmp_path):
         b.close()
 
 
-# ------------------------------------------------------------------------------------ precision
-def test_precision_resolution_and_refusal(monkeypatch):
-    with pytest.raises(ValueError, match="precision must be one of"):
-        precision.resolve_precision("fp16")
-    monkeypatch.setattr(precision, "cpu_info", lambda: {"model": "Test CPU", "arch": "x86_64", "bf16_native": False,
-                                                        "bf16_flags": []})
-    assert precision.resolve_precision("auto") == "fp32"
-    assert precision.resolve_precision("fp32") == "fp32"
-    with pytest.raises(ValueError, match="native bf16.*Test CPU.*precision=auto or precision=fp32"):
-        precision.resolve_precision("bf16")
-    with pytest.raises(ValueError, match="native bf16"):
-        make(overlap=False, precision="bf16")
-    monkeypatch.setattr(precision, "cpu_info", lambda: {"model": "Test CPU", "arch": "x86_64", "bf16_native": True,
-                                                        "bf16_flags": ["amx_bf16"]})
-    assert precision.resolve_precision("auto") == "bf16"
-
-
-def test_cpu_info_reads_the_flags():
-    info = precision.cpu_info()
-    assert set(info) >= {"model", "arch", "bf16_native", "bf16_flags", "torch_capability"}
-    assert info["bf16_native"] == bool(info["bf16_flags"])
-
-
-def test_bf16_computes_the_networks_in_bf16_and_keeps_fp32_state(monkeypatch):
-    monkeypatch.setattr(precision, "cpu_info", lambda: {"model": "Test CPU", "arch": "x86_64", "bf16_native": True,
-                                                        "bf16_flags": ["amx_bf16"]})
-    fp32, bf16 = make(overlap=False, precision="fp32", seed=1), make(overlap=False, precision="bf16", seed=1)
-    try:
-        assert fp32.precision == "fp32" and bf16.precision == "bf16"
-        assert list(fp32.model.policy.state_dict()) == list(bf16.model.policy.state_dict())
-        assert_same_state(policy_state(fp32), policy_state(bf16))  # same initial weights
-        converted = [type(m).__name__ for m in bf16.model.policy.modules() if type(m).__name__.startswith("Bf16")]
-        assert "Bf16Sequential" in converted and "Bf16Linear" in converted
-        obs = th.as_tensor(np.random.default_rng(0).normal(size=(64, 10)), dtype=th.float32)
-        with th.no_grad():
-            a32 = fp32.model.actor(obs, deterministic=True)
-            a16 = bf16.model.actor(obs, deterministic=True)
-        assert a16.dtype == th.float32
-        assert not th.equal(a32, a16)  # rounded through bf16...
-        assert th.allclose(a32, a16, atol=0.05)  # ...but the same function
-        for agent in (fp32, bf16):
-            agent.learn(300)
-        for agent in (fp32, bf16):
-            assert all(p.dtype == th.float32 for p in agent.model.policy.parameters())
-            for optimizer in (agent.model.actor.optimizer, agent.model.critic.optimizer):
-                for state in optimizer.state.values():
-                    assert state["exp_avg"].dtype == th.float32 and state["exp_avg_sq"].dtype == th.float32
-        assert bf16.model._n_updates == fp32.model._n_updates > 0
-    finally:
-        fp32.close()
-        bf16.close()
-
-
-def test_convert_to_bf16_is_idempotent_and_keeps_parameters():
-    module = th.nn.Sequential(th.nn.Linear(4, 8), th.nn.ReLU(), th.nn.Linear(8, 2))
-    holder = th.nn.Module()
-    holder.trunk, holder.head = module, th.nn.Linear(2, 1)
-    before = {k: v.clone() for k, v in holder.state_dict().items()}
-    assert precision.convert_to_bf16(holder) == 2
-    assert precision.convert_to_bf16(holder) == 0
-    assert_same_state(before, holder.state_dict())
-    out = holder.head(holder.trunk(th.ones(3, 4)))
-    assert out.dtype == th.float32
-    out.sum().backward()
-    assert holder.trunk[0].weight.grad.dtype == th.float32
-
-
-# ------------------------------------------------------------------------------------ the update
-def trained(agent_class=SACAgent, **extra):
-    """An agent after a short run (replay filled, optimizers with state), in-process envs."""
-    agent = make(agent_class, overlap=False, seed=3, n_workers=0, gradient_steps=4, **extra)
-    agent.learn(400)
-    return agent
-
-
-def update_outcome(agent, update):
-    """(weights, optimizer states, log entropy coefficient, RNG states) after ``update()`` from the
-    agent's present state, which is restored afterwards."""
-    model = agent.model
-    optimizers = (model.actor.optimizer, model.critic.optimizer, model.ent_coef_optimizer)
-    saved = (policy_state(agent), [copy.deepcopy(o.state_dict()) for o in optimizers],
-             model.log_ent_coef.detach().clone(), np.random.get_state(), th.get_rng_state(), model._n_updates)
-    try:
-        update()
-        return (policy_state(agent), [copy.deepcopy(o.state_dict()["state"]) for o in optimizers],
-                model.log_ent_coef.detach().clone(), np.random.get_state()[1].copy(), th.get_rng_state())
-    finally:
-        model.policy.load_state_dict(saved[0])
-        for optimizer, state in zip(optimizers, saved[1]):
-            optimizer.load_state_dict(copy.deepcopy(state))
-        with th.no_grad():
-            model.log_ent_coef.copy_(saved[2])
-        np.random.set_state(saved[3])
-        th.set_rng_state(saved[4])
-        model._n_updates = saved[5]
-
-
-def assert_same_outcome(a, b, exact=True):
-    (state_a, opt_a, ent_a, np_a, th_a), (state_b, opt_b, ent_b, np_b, th_b) = a, b
-    compare = th.equal if exact else (lambda x, y: th.allclose(x, y, rtol=1e-4, atol=1e-5))
-    for key, value in state_a.items():
-        assert compare(value, state_b[key]), key
-    for states_a, states_b in zip(opt_a, opt_b):
-        for index, state in states_a.items():
-            for name, value in state.items():
-                assert compare(value, states_b[index][name]), (index, name)
-    assert compare(ent_a, ent_b)
-    np.testing.assert_array_equal(np_a, np_b)  # the same replay draws...
-    assert th.equal(th_a, th_b)  # ...and the same policy noise
-
-
-@pytest.mark.parametrize("agent_class", [SACAgent, DynSynAgent])
-def test_update_is_sb3s_train_bit_for_bit_on_sb3s_batches(monkeypatch, agent_class):
-    """With SB3's own batches, the lean update (critics detached in the actor loss, closed-form
-    log-probabilities, foreach Polyak, no per-step .item()) gives SB3's weights exactly."""
-    from stable_baselines3 import SAC
-
-    from agents.common import update
-
-    extra = dict(groups=toy_task.GROUPS, weight_start=0, weight_rate=1e-3) if agent_class is DynSynAgent else {}
-    agent = trained(agent_class, **extra)
-    try:
-        model = agent.model
-        if agent_class is DynSynAgent:
-            assert model.actor.weight_bound.item() > 0  # the corrections are live
-        stock = update_outcome(agent, lambda: SAC.train(model, gradient_steps=4, batch_size=256))
-        monkeypatch.setattr(update, "fetch_batches", update.sb3_batches)
-        lean = update_outcome(agent, lambda: model.train(gradient_steps=4, batch_size=256))
-        assert_same_outcome(stock, lean)
-        monkeypatch.undo()
-        # the float32 fetch: the same draws, observations normalized in float32 (rounding only)
-        fetched = update_outcome(agent, lambda: model.train(gradient_steps=4, batch_size=256))
-        assert_same_outcome(stock, fetched, exact=False)
-    finally:
-        agent.close()
-
-
-def test_float32_fetch_draws_sb3s_transitions():
-    from agents.common.update import sb3_batches
-
-    agent = trained()
-    try:
-        model, buffer = agent.model, agent.model.replay_buffer
-        assert buffer.timeouts[:buffer.pos].any()  # truncated transitions read the side store
-        state = np.random.get_state()
-        stock = sb3_batches(model, 64, 4)
-        after_stock = np.random.get_state()[1].copy()
-        np.random.set_state(state)
-        lean = buffer.sample_steps(64, 4, model._vec_normalize_env)
-        np.testing.assert_array_equal(np.random.get_state()[1], after_stock)
-        for ours, theirs in zip(lean, stock, strict=True):
-            for name, a, b in zip(("obs", "actions", "next_obs", "dones", "rewards"), ours[:5], theirs[:5]):
-                assert a.dtype == th.float32 and a.shape == b.shape, name
-                if name in ("obs", "next_obs"):
-                    assert th.allclose(a, b, rtol=1e-5, atol=1e-5), name
-                else:
-                    assert th.equal(a, b), name
-            assert ours[5] is None and theirs[5] is None
-    finally:
-        agent.close()
-
-
-def test_bf16_update_one_region_per_loss_is_the_per_module_computation(monkeypatch):
-    """One autocast region per loss (weights cast once per region) computes what the per-module
-    regions compute: the same weights after the update, bit for bit."""
-    import contextlib
-
-    from agents.common import update
-
-    monkeypatch.setattr(precision, "cpu_info", lambda: {"model": "Test CPU", "arch": "x86_64", "bf16_native": True,
-                                                        "bf16_flags": ["amx_bf16"]})
-    agent = trained(precision="bf16")
-    try:
-        model = agent.model
-        assert model.precision == "bf16"
-        one_region = update_outcome(agent, lambda: model.train(gradient_steps=4, batch_size=256))
-        monkeypatch.setattr(update, "autocast_region", lambda _precision: contextlib.nullcontext())
-        per_module = update_outcome(agent, lambda: model.train(gradient_steps=4, batch_size=256))
-        assert_same_outcome(one_region, per_module)
-    finally:
-        agent.close()
-
-
-def test_update_uses_fused_adam_and_detaches_the_critics():
-    from stable_baselines3.common.utils import polyak_update as sb3_polyak
-
-    from agents.common.update import polyak_update
-
-    agent = trained()
-    try:
-        model = agent.model
-        for optimizer in (model.actor.optimizer, model.critic.optimizer):
-            assert optimizer.defaults["fused"] is True
-        critic_params = list(model.critic.parameters())
-        assert all(p.requires_grad for p in critic_params)  # restored after each actor loss
-        model.train(gradient_steps=1, batch_size=64)
-        assert all(p.requires_grad for p in critic_params)
-        # the actor loss left no gradient on the critics (their last gradient is the critic loss's)
-        sources = [p.grad.clone() for p in critic_params]
-        critic_loss_grads = []
-        original = model.critic.optimizer.step
-
-        def record_step(*args, **kwargs):
-            critic_loss_grads[:] = [p.grad.clone() for p in critic_params]
-            return original(*args, **kwargs)
-
-        model.critic.optimizer.step = record_step
-        model.train(gradient_steps=1, batch_size=64)
-        assert critic_loss_grads and not all(th.equal(a, b) for a, b in zip(sources, critic_loss_grads))
-        for p, grad in zip(critic_params, critic_loss_grads, strict=True):
-            assert th.equal(p.grad, grad)
-        # the foreach Polyak update is SB3's, bit for bit
-        targets = [th.randn(5, 3) for _ in range(3)]
-        params = [th.randn(5, 3) for _ in range(3)]
-        expected = [t.clone() for t in targets]
-        sb3_polyak(params, expected, 0.02)
-        polyak_update(params, targets, 0.02)
-        assert all(th.equal(a, b) for a, b in zip(targets, expected))
-    finally:
-        agent.close()
-
-
 # ------------------------------------------------------------------------------------ the sampler's share
 def test_overlapped_sampler_takes_every_core_below_the_learner_and_changes_no_result():
     import os
@@ -525,26 +267,3 @@ def test_overlapped_sampler_takes_every_core_below_the_learner_and_changes_no_re
         assert sequential.sampler_nice() == 0  # without overlap the learner waits anyway
     finally:
         sequential.close()
-
-
-def test_bench_update_times_every_model_at_the_envs_sizes(tmp_path):
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    import benchmark_scripts
-
-    bench = benchmark_scripts.load("bench_update")
-    out = tmp_path / "update.json"
-    bench.main(["--envs", "musclebench/MyoHandReorient100-v0", "--rounds", "2", "--calls", "1", "--rows", "20",
-                "--json", str(out)])
-    data = json.loads(out.read_text())
-    (result,) = data["results"]
-    assert (result["obs_dim"], result["act_dim"]) == (200, 39)  # the registry's sizes of the env
-    expected = {"sb3-fp32", "ours-fp32"} | ({"ours-bf16"} if precision.cpu_info()["bf16_native"] else set())
-    assert set(result["ms_per_4_updates"]) == expected
-    assert all(len(w) == 2 and min(w) > 0 for w in result["windows_ms"].values())
-    assert result["ratio_to_sb3"]["sb3-fp32"] == 1.0
-    assert data["cpu"]["bf16_native"] == precision.cpu_info()["bf16_native"]
-    with pytest.raises(SystemExit, match="not a registered musclebench env"):
-        bench.env_sizes("musclebench/NoSuchEnv-v0")
