@@ -149,7 +149,6 @@ def test_a_fresh_run_on_myolegs_stores_dep_oscillations_first(shared_assets):
     assert dep["lag1"] > policy["lag1"] + 0.3
 
 
-
 # ---------------------------------------------------------------------------------------- checkpoints
 def dep_arrays(agent) -> dict:
     return {**{f"dep.{k}": v for k, v in agent.dep_switch.dep.state().items()},

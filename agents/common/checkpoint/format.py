@@ -19,6 +19,7 @@ import torch as th
 
 from musclebench.assets import sha256_file
 
+
 # 2: manifest lists every file's SHA-256; state.pt holds tensors and plain data only.
 # 3: replay arrays as chunk files, unchanged chunks hardlinked from the previous checkpoint.
 FORMAT_VERSION = 3

@@ -26,6 +26,7 @@ from agents.common.checkpoint.format import (
 from agents.common.checkpoint.store import ChunkLinker, checkpoint_candidates, none_usable, write_step_directory
 from agents.common.replay import ReplayFormatError
 
+
 def save_checkpoint(agent, directory: Path) -> Path:
     """Write a complete checkpoint of ``agent`` under ``directory``; returns the step directory."""
     agent.flush_updates()  # updates queued by ``overlap`` belong to the state being saved

@@ -33,6 +33,7 @@ from agents.common.checkpoint.format import (
 )
 from musclebench import fileio
 
+
 def write_step_directory(directory: Path, step: int, write, fields: dict[str, Any], keep: int,
                          own: set[Path] | frozenset[Path] = frozenset()) -> Path:
     """The steps of every checkpoint: ``write(tmp, linker)`` fills a temporary directory (replay
