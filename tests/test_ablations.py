@@ -21,8 +21,7 @@ from synergy import Grouping, load_default, store
 from synergy.generate import generate, generate_sweep
 from synergy.grouping import partition, random_grouping, random_groups, size_matched_groups
 
-sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parent))
-from test_synergy import toy_provider  # noqa: E402
+from test_synergy import toy_provider
 
 from agents import toy_task  # noqa: E402
 from agents.dynsyn.agent import DynSynAgent, resolve_groups  # noqa: E402

@@ -192,10 +192,8 @@ def test_each_reference_module_is_at_most_500_lines():
 # ------------------------------------------------------------------ no sys.path edits
 # The project is imported as the installed package (README: pip install -e), a worktree's
 # commands as ``python -m`` from its root, child processes of another checkout through
-# PYTHONPATH. These test files still put tests/ itself on sys.path for their helpers (not the
-# project); the tests' own reorganisation removes them.
+# PYTHONPATH. Test modules import their helpers from tests/, which pytest puts on the path.
 SYS_PATH_EDIT = re.compile(r"\bsys\.path\s*(?:\[[^\]]*\]\s*)?(?:\+?=(?!=)|\.(?:insert|append|extend)\()")
-TEST_HELPER_PATHS = {"tests/test_training_loop.py", "tests/test_behaviour_unchanged.py", "tests/test_ablations.py"}
 
 
 def test_the_planted_sys_path_edits_are_found():
@@ -205,9 +203,9 @@ def test_the_planted_sys_path_edits_are_found():
     assert not SYS_PATH_EDIT.search("first on sys.path, so") and not SYS_PATH_EDIT.search("sys.path == x")
 
 
-def test_no_file_edits_sys_path_to_import_the_project():
+def test_no_file_edits_sys_path():
     files = sorted(p for folder in (*PACKAGES, "benchmarks", "tests", ".ci") for p in (REPO / folder).rglob("*.py"))
     offending = [f"{path.relative_to(REPO).as_posix()}:{number}" for path in files
-                 if path.relative_to(REPO).as_posix() not in TEST_HELPER_PATHS and path.name != "test_architecture.py"
+                 if path.name != "test_architecture.py"
                  for number, line in enumerate(path.read_text().splitlines(), 1) if SYS_PATH_EDIT.search(line)]
     assert not offending, "these edit sys.path; import the installed package instead: " + ", ".join(offending)

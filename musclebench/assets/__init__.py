@@ -75,8 +75,7 @@ from musclebench.assets.resolve import (
     parse_errors_named,
     resolve,
 )
-# _STATUS, _VERIFIED: the process-wide records, which tests/test_trust_assets.py clears.
-from musclebench.assets.verify import _STATUS, _VERIFIED, verification_status  # noqa: F401
+from musclebench.assets.verify import verification_status
 
 __all__ = [
     "ASSET_NAMES",

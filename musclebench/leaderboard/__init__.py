@@ -45,8 +45,6 @@ recomputes; a board ranks together only entries on the env's default configurati
 """
 from __future__ import annotations
 
-from musclebench.assets import asset_tree_digest
-from musclebench.fileio import write_text_atomic  # re-exported for the harness, until it imports fileio
 from musclebench.leaderboard.boards import LOCK_NAME, init_boards, submit
 from musclebench.leaderboard.cli import main
 from musclebench.leaderboard.figures import (
@@ -66,10 +64,9 @@ from musclebench.leaderboard.paths import (
     is_shipped_boards_dir,
     shipped_boards_dir,
 )
-from musclebench.leaderboard.render import (  # noqa: F401 (_md: tests)
+from musclebench.leaderboard.render import (
     METRIC_LABELS,
     UNVERIFIED_MARK,
-    _md,
     asset_groups,
     budget_groups,
     config_groups,
@@ -138,7 +135,6 @@ __all__ = [
     "ValidationError",
     "agent_color",
     "asset_groups",
-    "asset_tree_digest",
     "board_label",
     "board_filename",
     "board_path",
@@ -166,6 +162,5 @@ __all__ = [
     "unverified_assets",
     "validate_entry",
     "validate_paths",
-    "write_text_atomic",
     "write_yaml_atomic",
 ]
