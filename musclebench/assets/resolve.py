@@ -23,7 +23,7 @@ def shipped_data_dir() -> Any:
     The ``assets/`` folder of the source tree ``musclebench`` itself was imported from, when it
     is imported from a checkout; otherwise the installed package ``musclebench_assets``. An
     editable install maps ``musclebench_assets`` to the checkout it was made from, so without
-    the first rule a ``git worktree`` of another commit (``benchmarks/reference_set.py``) would
+    the first rule a ``git worktree`` of another commit (``python -m harness.reference.set``) would
     run its own code on that other checkout's data.
     """
     source_tree = Path(__file__).resolve().parents[2] / "assets"
