@@ -56,6 +56,28 @@ def make_vec_env(env_id: str, n_envs: int, n_workers: int | None, wrappers: tupl
     return BatchedSubprocVecEnv(env_fns, n_workers=n_workers, nice=worker_nice)
 
 
+def device_problem(device: str) -> str | None:
+    """Why torch cannot train on ``device`` on this machine, in one line, or None: ``auto`` (SB3's
+    choice: the GPU where there is one), ``cpu``, or a ``cuda``/``mps`` device this machine has."""
+    if device == "auto":
+        return None
+    try:
+        parsed = th.device(device)
+    except (RuntimeError, TypeError, ValueError):
+        return f"config key 'device' must be a torch device such as cpu, auto or cuda, got {device!r}"
+    if parsed.type == "cpu":
+        return None
+    if parsed.type == "cuda":
+        present = th.cuda.is_available() and (parsed.index is None or parsed.index < th.cuda.device_count())
+    elif parsed.type == "mps":
+        present = th.backends.mps.is_available()
+    else:
+        present = False
+    if present:
+        return None
+    return f"config key 'device': this machine has no {device!r} device for torch; use cpu or auto"
+
+
 class CallEveryStep(BaseCallback):
     """A plain function as an SB3 callback, called after every vectorized step (and, with
     ``at_start``, once when training starts); ``False`` from it stops training."""
@@ -84,6 +106,8 @@ class Agent:
     model_class: ClassVar[type[MuscleSAC]] = MuscleSAC
     # True for an agent loaded with load_checkpoint(..., policy_only=True): it plays, never trains.
     policy_only: bool = False
+    # The precision the updates run in ("fp32" or "bf16"; the config may say "auto"), once built.
+    precision: str | None = None
 
     def __init__(
         self,
@@ -145,18 +169,29 @@ class Agent:
     def check_overrides(cls, env_id: str, overrides: dict[str, Any]) -> str | None:
         """The problem with ``overrides`` (an unknown key, a bad value), or None."""
         try:
-            cls.load_config(env_id, overrides)
+            config = cls.load_config(env_id, overrides)
         except KeyError as exc:
             return str(exc.args[0])
         except (TypeError, ValueError) as exc:  # a value of the wrong type or out of range
             return " ".join(str(exc).split())
-        return None
+        return device_problem(config.device)
 
     @classmethod
     def variant(cls, env_id: str, overrides: dict[str, Any] | None = None) -> str | None:
         """The variant label of a run with ``overrides`` (docs/agent_api.md): None, the agent itself.
         An agent whose configs hold ablations names them (DynSyn: ``dynsyn[groups=random]``)."""
         return None
+
+    def training_mode(self) -> dict[str, Any]:
+        """How this agent trains, for the result entry's ``protocol`` (docs/agent_api.md): the
+        precision in use (the config may say ``auto``), whether updates overlap sampling, and the
+        sampler's worker count."""
+        mode: dict[str, Any] = {}
+        if self.precision is not None:
+            mode["precision"] = str(self.precision)
+        mode["overlap"] = bool(self.config.overlap)
+        mode["sampler_workers"] = int(self.sampler_workers())
+        return mode
 
     # ------------------------------------------------------------------ construction
     def _build(self) -> None:
