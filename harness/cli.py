@@ -29,6 +29,7 @@ if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
 
 import yaml  # noqa: E402
 
+from harness.sources import AgentSource  # noqa: E402
 from harness.spec import DEFAULTS  # noqa: E402
 
 
@@ -129,28 +130,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _check_overrides(source, agent: str, env_ids: Sequence[str], overrides: dict) -> str | None:
-    """The error of a --set key the agent's config does not have, else None (the source's
-    ``check_overrides`` of ``docs/agent_api.md``; a source without it accepts any key)."""
-    check = getattr(source, "check_overrides", None)
-    if not overrides or not callable(check):
-        return None
-    for env_id in env_ids:
-        problem = check(agent, env_id, overrides)
-        if problem:
-            return f"--set: {problem}"
-    return None
-
-
 def retry_can_help(error: str) -> bool:
     """Whether rerunning a failed seed may succeed: not for a wrong request, config or installation."""
     return error.split(":", 1)[0].strip() not in PERMANENT_ERRORS
 
 
-class _VideoProgress:
+class _VideoProgress(AgentSource):
     """An agent source whose loaded agents advance a progress bar at every ``predict``."""
 
-    def __init__(self, source, bar):
+    def __init__(self, source: AgentSource, bar):
         self._source, self._bar = source, bar
 
     def names(self):
@@ -163,12 +151,12 @@ class _VideoProgress:
         return _TickingAgent(self._source.load(name, directory), self._bar)
 
     def load_policy(self, name, directory):
-        from harness.sources import load_policy
-
-        return _TickingAgent(load_policy(self._source, name, directory), self._bar)
+        return _TickingAgent(self._source.load_policy(name, directory), self._bar)
 
 
 class _TickingAgent:
+    """What the video plays: the agent's ``predict``, one bar step each, and its ``close``."""
+
     def __init__(self, agent, bar):
         self._agent, self._bar = agent, bar
 
@@ -176,8 +164,8 @@ class _TickingAgent:
         self._bar.update(1)
         return self._agent.predict(*args, **kwargs)
 
-    def __getattr__(self, name):
-        return getattr(self._agent, name)
+    def close(self):
+        self._agent.close()
 
 
 def _record_videos(spec, env_ids, source, progress: bool) -> list[Path]:
@@ -212,7 +200,7 @@ def submit_hint(steps: int) -> str:
 
 def _written_files(spec, report, videos: list[Path]) -> list[tuple[Path, str]]:
     """(path, what it is) of every file this invocation wrote or updated, in the out folder."""
-    from harness.protocol import Layout
+    from harness.spec import Layout
 
     layout = Layout(spec.out)
     files = []
@@ -231,16 +219,17 @@ def _written_files(spec, report, videos: list[Path]) -> list[tuple[Path, str]]:
 def main(argv: Sequence[str] | None = None, *, source=None) -> int:
     """The command line; ``source`` replaces the reference agents (:class:`harness.sources.RegistrySource`)."""
     args = build_parser().parse_args(argv)
-    from harness import HarnessError, RunSpec, run
-    from harness.results import paper_budget, run_kind
+    from harness.results import run_kind
+    from harness.runner import run
     from harness.sources import RegistrySource
+    from harness.spec import HarnessError, RunSpec
 
     seeds = args.seed_list or list(range(args.seeds if args.seeds is not None else DEFAULTS["seeds"]))
     env_ids = tuple(args.env or DEFAULTS["env"])
     overrides = dict(args.set)
-    source = source or RegistrySource()
+    source = source or RegistrySource()  # the one place the reference agents are chosen
     env_options = dict(args.env_set)
-    problem = _check_overrides(source, args.agent, env_ids, overrides) or _check_env_options(env_ids, env_options)
+    problem = _check_env_options(env_ids, env_options)  # the --set values: in run(), with the other checks
     if problem:
         print(f"error: {problem} (nothing was run or written)", file=sys.stderr)
         return 2
@@ -258,7 +247,6 @@ def main(argv: Sequence[str] | None = None, *, source=None) -> int:
         backend=args.backend,
         address=args.address,
         resume=args.resume,
-        video=False,  # recorded below, with progress
         progress_bar=not args.no_progress,
         notes=args.notes,
     )
@@ -276,7 +264,7 @@ def main(argv: Sequence[str] | None = None, *, source=None) -> int:
         print(f"{spec.agent} on {env_id}: final return {entry['mean']:.2f} ± {entry['std']:.2f} (SD over seeds) "
               f"over seeds {entry['seeds']} after {entry['steps']} steps; "
               f"{entry['steps_per_second']:.0f} steps/s per seed, {entry['wall_seconds']:.0f} s in seeds")
-        budget = paper_budget(spec.agent, env_id, source)
+        budget = report.resolved[env_id].paper_budget
         kind = run_kind(int(entry["steps"]), budget)
         if kind:
             paper = f" of the paper's {budget:,}" if budget else ""

@@ -1,12 +1,12 @@
-"""Where a run ran: the facts that explain its numbers (machine, compiled model, training mode).
+"""Where a run ran: the facts that explain its numbers (machine, compiled model).
 
 The harness knows no learning framework: what the agents' framework adds (torch version and
 threads, the CPU's bf16 capability that decides ``precision: auto``) comes from the agent
-source's optional ``runtime_facts()`` (``harness/sources.py``).
+source's ``runtime_facts()``, and how an agent trains (precision, overlap, sampler workers) from
+its ``training_mode(name, agent)`` (``harness/sources.py``).
 """
 from __future__ import annotations
 
-import dataclasses
 import os
 import platform
 import socket
@@ -14,6 +14,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from harness.sources import AgentSource
 
 
 def model_sha256(env: Any) -> str:
@@ -28,27 +30,10 @@ def model_sha256(env: Any) -> str:
     return hashlib.sha256(buffer.tobytes()).hexdigest()
 
 
-def training_mode(agent: Any) -> dict[str, Any]:
-    """How the agent trains, where it says (musclebench's agents do): the precision in use (the
-    config may say ``auto``), whether updates overlap sampling, and the sampler's worker count."""
-    mode: dict[str, Any] = {}
-    if getattr(agent, "precision", None) is not None:
-        mode["precision"] = str(agent.precision)
-    config = getattr(agent, "config", None)
-    if dataclasses.is_dataclass(config) and not isinstance(config, type):
-        config = dataclasses.asdict(config)
-    if isinstance(config, dict) and "overlap" in config:
-        mode["overlap"] = bool(config["overlap"])
-    if callable(getattr(agent, "sampler_workers", None)):
-        mode["sampler_workers"] = int(agent.sampler_workers())
-    return mode
-
-
-def hardware(source: Any = None) -> dict[str, Any]:
+def hardware(source: AgentSource) -> dict[str, Any]:
     """Where this process runs: the facts that explain a throughput number.
 
-    ``source``: the agent source; its ``runtime_facts()`` (if it has one) adds what the agents'
-    framework knows (musclebench's agents: torch version and threads, GPU, the CPU's bf16
+    ``source``: the agent source; its ``runtime_facts()`` adds what the agents' framework knows (musclebench's agents: torch version and threads, GPU, the CPU's bf16
     capability that decides ``precision: auto`` and that bf16 results depend on).
     """
     info: dict[str, Any] = {
@@ -63,9 +48,7 @@ def hardware(source: Any = None) -> dict[str, Any]:
         info["memory_gib"] = round(pages * page_size / 2**30, 1)
     except (ValueError, OSError, AttributeError):
         pass
-    facts = getattr(source, "runtime_facts", None)
-    if callable(facts):
-        info.update(facts())
+    info.update(source.runtime_facts())
     return info
 
 

@@ -21,18 +21,9 @@ import numpy as np
 
 from musclebench import fileio
 
-from harness.machine import hardware, model_sha256, training_mode
-from harness.spec import (  # noqa: F401  re-exported: the protocol's names in one place
-    CHECKPOINT_DIR,
-    DEFAULTS,
-    EVAL_SEED_BASE,
-    LOCK_FILE,
-    PROGRESS_FILE,
-    RUN_FILE,
-    HarnessError,
-    Layout,
-    RunSpec,
-)
+from harness.machine import hardware, model_sha256
+from harness.sources import AgentSource
+from harness.spec import CHECKPOINT_DIR, LOCK_FILE, PROGRESS_FILE, HarnessError, Layout, ResolvedConfig, RunSpec
 
 
 @contextlib.contextmanager
@@ -126,32 +117,6 @@ def evaluate_episodes(agent: Any, env_id: str, seeds: Sequence[int], env: Any = 
     return returns, lengths, metrics
 
 
-def budget_overrides(agent: str, env_id: str, steps: int, overrides: dict[str, Any] | None,
-                     source: Any = None) -> dict[str, Any]:
-    """The config overrides that make ``steps`` the whole training budget of a seed.
-
-    The agent source decides (``budget_overrides`` of ``docs/agent_api.md``): the reference
-    agents give ``total_timesteps = steps`` (the learning-rate schedule spans it, the replay
-    buffer holds at most that many transitions), and SAR splits it between its play and training
-    phases (Table A.3). A source without that call gets ``total_timesteps = steps``. ``source``
-    None: the reference agents (:class:`harness.sources.RegistrySource`).
-
-    Raises:
-        HarnessError: a budget the agent cannot take (SAR: a play phase longer than it).
-    """
-    if source is None:
-        from harness.sources import RegistrySource
-
-        source = RegistrySource()
-    split = getattr(source, "budget_overrides", None)
-    if not callable(split):
-        return {"total_timesteps": int(steps), **dict(overrides or {})}
-    try:
-        return split(agent, env_id, int(steps), dict(overrides or {}))
-    except ValueError as exc:
-        raise HarnessError(str(exc)) from None
-
-
 # ------------------------------------------------------------------------------- one seed
 
 
@@ -190,8 +155,11 @@ class _EvalLog:
             self.writer.close()
 
 
-def run_seed(spec: RunSpec, env_id: str, seed: int, source: Any, *, bar_position: int = 0) -> dict[str, Any]:
+def run_seed(spec: RunSpec, env_id: str, seed: int, source: AgentSource, resolved: ResolvedConfig) -> dict[str, Any]:
     """Train and evaluate one seed (or continue it from its checkpoint); returns its record.
+
+    ``resolved``: what the source made of the run's overrides on ``env_id``
+    (``harness.runner.prepare``); a new agent is made with its ``overrides``.
 
     The record is what ``progress.json`` holds: the curve (step, per-episode returns and
     lengths), training seconds and steps, wall seconds, the agent's config and hash, hardware,
@@ -200,7 +168,7 @@ def run_seed(spec: RunSpec, env_id: str, seed: int, source: Any, *, bar_position
     layout = Layout(spec.out)
     seed_dir = layout.seed_dir(spec.agent, env_id, seed)
     with folder_lock(seed_dir, f"the run of {spec.agent} on {env_id} seed {seed} in {seed_dir}"):
-        return _run_seed_locked(spec, env_id, seed, source, bar_position)
+        return _run_seed_locked(spec, env_id, seed, source, resolved)
 
 
 def _has_checkpoint(checkpoint_dir: Path) -> bool:
@@ -211,7 +179,8 @@ def _has_checkpoint(checkpoint_dir: Path) -> bool:
     return checkpoint_dir.is_dir() and any(not p.name.startswith(".") for p in checkpoint_dir.iterdir())
 
 
-def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_position: int) -> dict[str, Any]:
+def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
+                     resolved: ResolvedConfig) -> dict[str, Any]:
     started = time.perf_counter()
     layout = Layout(spec.out)
     seed_dir = layout.seed_dir(spec.agent, env_id, seed)
@@ -254,13 +223,9 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
         # "Determinism"), which the re-run check of an entry needs to know (check_rerun.py).
         progress["resumed_at"] = [*progress.get("resumed_at", []), int(agent.num_timesteps)]
     else:
-        # The run's budget is the training length: the learning-rate schedule spans it and the
-        # replay buffer holds at most that many transitions (both recorded in the config hash).
-        overrides = budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides, source)
-        if spec.env_options:  # the training envs take the options the evaluation env takes
-            overrides = {**overrides, "env_options": dict(spec.env_options)}
         agent = first_save if first_save is not None else source.make(
-            spec.agent, env_id, seed=seed, config_overrides=overrides, n_envs=spec.n_envs, log_dir=log_dir)
+            spec.agent, env_id, seed=seed, config_overrides=dict(resolved.overrides), n_envs=spec.n_envs,
+            log_dir=log_dir)
         progress = {
             "agent": spec.agent, "env": env_id, "seed": seed, "curve": [],
             "train_seconds": 0.0, "trained_steps": 0, "wall_seconds": 0.0,
@@ -268,7 +233,7 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
             **({"resumed_at": [0]} if first_save is not None else {}),
         }
     progress.update(agent_config=_jsonable(agent.config), agent_config_hash=agent.config_hash,
-                    hardware=hardware(source), training=training_mode(agent))
+                    hardware=hardware(source), training=source.training_mode(spec.agent, agent))
     wall_before = progress["wall_seconds"]
     import gymnasium
 
@@ -283,7 +248,7 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
     # hashes beside the model's checksum (docs/harness.md, "The env configuration").
     progress["env_config"] = task_config(eval_env)
     eval_log = _EvalLog(log_dir)
-    bar = _make_bar(spec, env_id, seed, bar_position, agent.num_timesteps)
+    bar = _make_bar(spec, env_id, seed, agent.num_timesteps)
 
     def record_evaluation() -> None:
         step = int(agent.num_timesteps)
@@ -317,9 +282,7 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
                 bar.update(max(0, agent.num_timesteps - bar.n))
             record_evaluation()
             save()
-        prune = getattr(agent, "prune_checkpoints", None)
-        if callable(prune):  # finished: one checkpoint (with its replay buffer) is enough to extend it
-            prune(checkpoint_dir, keep=1)
+        source.prune_checkpoints(spec.agent, checkpoint_dir)  # finished: the newest checkpoint extends it
     finally:
         if bar is not None:
             bar.close()
@@ -331,25 +294,20 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: Any, bar_pos
     return progress
 
 
-def _make_bar(spec: RunSpec, env_id: str, seed: int, position: int, initial: int):
+def _make_bar(spec: RunSpec, env_id: str, seed: int, initial: int):
     if not spec.progress_bar:
         return None
     from tqdm.auto import tqdm
 
-    return tqdm(total=spec.steps, initial=min(initial, spec.steps), position=position, leave=True,
+    return tqdm(total=spec.steps, initial=min(initial, spec.steps), position=0, leave=True,
                 desc=f"{spec.agent} {Layout.env_name(env_id)} seed {seed}", unit="step", dynamic_ncols=True)
 
 
-def plain_config(config: Any) -> Any:
-    """An agent's config as plain values: a dict as it is, a dataclass (a typed config) as its fields."""
-    if dataclasses.is_dataclass(config) and not isinstance(config, type):
-        return dataclasses.asdict(config)
-    return config
-
-
 def _jsonable(value: Any) -> Any:
-    """The agent's config as plain JSON (tuples to lists, numpy scalars to numbers)."""
-    value = plain_config(value)
+    """The agent's config as plain JSON: a dataclass (a typed config) as its fields, tuples to
+    lists, numpy scalars to numbers."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        value = dataclasses.asdict(value)
     return json.loads(json.dumps(value, default=lambda o: o.item() if hasattr(o, "item") else str(o)))
 
 

@@ -29,7 +29,9 @@ from musclebench.leaderboard import (
 from musclebench.envs.base import config_sha256
 from musclebench.fileio import write_text_atomic
 
-from harness.protocol import DEFAULTS, Layout, RunSpec, seed_final_return
+from harness.protocol import seed_final_return
+from harness.sources import AgentSource
+from harness.spec import DEFAULTS, Layout, ResolvedConfig, RunSpec
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 _CODE_PATHS = ("musclebench", "synergy", "agents", "harness", "assets", "pyproject.toml", "setup.py")
@@ -101,20 +103,10 @@ def model_provenance(env_id: str) -> dict[str, Any]:
     return info
 
 
-def variant_label(spec: RunSpec, env_id: str, source: Any = None) -> str | None:
-    """The variant the run's ``--set`` overrides make of its agent (e.g. ``dynsyn[groups=random]``),
-    as the agent source says (``variant`` of ``docs/agent_api.md``); None for the agent itself or
-    a source that does not say. ``source`` None: the reference agents."""
-    if source is None:
-        from harness.sources import RegistrySource
-
-        source = RegistrySource()
-    variant = getattr(source, "variant", None)
-    return variant(spec.agent, env_id, dict(spec.config_overrides)) if callable(variant) else None
-
-
-def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], source: Any = None) -> dict[str, Any]:
-    """The leaderboard entry of one (agent, env) from its seeds' records, in seed order."""
+def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]],
+                resolved: ResolvedConfig) -> dict[str, Any]:
+    """The leaderboard entry of one (agent, env) from its seeds' records, in seed order;
+    ``resolved``: what the agent source made of the run's overrides (its ``variant`` label)."""
     finals = [seed_final_return(r) for r in records]
     n_points = min(len(r["curve"]) for r in records)
     steps_of = [[int(p["step"]) for p in r["curve"][:n_points]] for r in records]
@@ -154,7 +146,7 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], s
     entry = {
         "schema_version": SCHEMA_VERSION,
         "agent": spec.agent,
-        **({"variant": variant} if (variant := variant_label(spec, env_id, source)) else {}),
+        **({"variant": resolved.variant} if resolved.variant else {}),
         "agent_config_hash": records[0]["agent_config_hash"],
         "agent_config": records[0]["agent_config"],
         "env": registry.get(env_id).id,
@@ -232,9 +224,10 @@ def _training_mode(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     return dict(modes[0])
 
 
-def write_outputs(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], source: Any = None) -> dict[str, Any]:
+def write_outputs(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]], source: AgentSource,
+                  resolved: ResolvedConfig) -> dict[str, Any]:
     layout = Layout(spec.out)
-    entry = build_entry(spec, env_id, records, source)
+    entry = build_entry(spec, env_id, records, resolved)
     write_yaml_atomic(layout.result(spec.agent, env_id), entry)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
@@ -251,18 +244,6 @@ def write_outputs(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]],
 BAND_LABEL = "mean ± SD over seeds (band)"
 
 
-def paper_budget(agent: str, env_id: str, source: Any = None) -> int | None:
-    """The training steps per seed of the paper's protocol (Tables A.3/A.4), as the agent source
-    says (``paper_budget`` of ``docs/agent_api.md``); None where it does not know one. ``source``
-    None: the reference agents."""
-    if source is None:
-        from harness.sources import RegistrySource
-
-        source = RegistrySource()
-    budget = getattr(source, "paper_budget", None)
-    return budget(agent, env_id) if callable(budget) else None
-
-
 def run_kind(steps: int, budget: int | None) -> str | None:
     """"smoke run" (the harness's default budget), "short run" (below the paper's), or None."""
     if steps == DEFAULTS["steps"] and (budget is None or steps < budget):
@@ -272,20 +253,20 @@ def run_kind(steps: int, budget: int | None) -> str | None:
     return None
 
 
-def figure_title(env_id: str, entries: Sequence[dict[str, Any]], source: Any = None) -> str:
+def figure_title(env_id: str, entries: Sequence[dict[str, Any]], source: AgentSource) -> str:
     """Task name; the longest entry's steps, against the paper's budget; what the band is."""
     title = registry.get(env_id).paper_name
     if entries:
         longest = max(entries, key=lambda e: int(e["steps"]))
         steps = int(longest["steps"])
-        budget = paper_budget(str(longest["agent"]), env_id, source)
+        budget = source.paper_budget(str(longest["agent"]), env_id)  # of any agent in the folder
         kind = run_kind(steps, budget)
         length = f"{steps:,} of {budget:,} steps" if kind and budget else f"{steps:,} steps"
         title += "\n" + (f"{kind} · {length}" if kind else length)
     return f"{title}\n{BAND_LABEL}"
 
 
-def plot_out_folder(out: Path, env_id: str, source: Any = None) -> Path:
+def plot_out_folder(out: Path, env_id: str, source: AgentSource) -> Path:
     """The figure of every agent whose result for ``env_id`` is in the out folder."""
     layout = Layout(out)
     name = Layout.env_name(env_id)

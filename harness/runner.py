@@ -21,19 +21,9 @@ from typing import Any
 
 from musclebench import registry
 
-from harness.protocol import (
-    CHECKPOINT_DIR,
-    RUN_FILE,
-    HarnessError,
-    folder_lock,
-    Layout,
-    RunSpec,
-    budget_overrides,
-    check_finite,
-    run_seed,
-    write_json_atomic,
-)
-from harness.sources import load_policy
+from harness.protocol import check_finite, folder_lock, run_seed, write_json_atomic
+from harness.sources import AgentSource
+from harness.spec import CHECKPOINT_DIR, RUN_FILE, HarnessError, Layout, ResolvedConfig, RunSpec
 
 
 @dataclasses.dataclass
@@ -52,8 +42,8 @@ class RunReport:
     entries: dict[str, dict[str, Any]]  # env id -> result entry
     failures: list[SeedFailure]
     result_paths: list[Path]
-    videos: list[Path]
     wall_seconds: float
+    resolved: dict[str, ResolvedConfig]  # env id -> what the source made of the overrides
 
     @property
     def ok(self) -> bool:
@@ -63,11 +53,13 @@ class RunReport:
 # ------------------------------------------------------------------------------- checking
 
 
-def prepare(spec: RunSpec, source: Any) -> RunSpec:
-    """Check the request before anything is written; returns the spec with canonical env ids.
+def prepare(spec: RunSpec, source: AgentSource) -> tuple[RunSpec, dict[str, ResolvedConfig]]:
+    """Check the request before anything is written; returns the spec with canonical env ids
+    and, per env, what the source makes of its overrides (:func:`resolve_config`).
 
     Raises:
-        HarnessError: unknown agent or env, a budget below one evaluation interval, or an out
+        HarnessError: unknown agent or env, a ``--set`` key or value the agent refuses, a
+            budget below one evaluation interval or one the agent cannot split, or an out
             folder holding this agent's results for an env without ``resume`` (or with a
             resume whose settings differ).
     """
@@ -98,8 +90,8 @@ def prepare(spec: RunSpec, source: Any) -> RunSpec:
     problem = _recordable_problem(spec)
     if problem:  # what the result entry could not record: refused before the work, not after it
         raise HarnessError(f"{problem}; nothing was run or written")
-    for env_id in spec.env_ids:  # a play phase that does not fit the budget, before anything runs
-        budget_overrides(spec.agent, env_id, spec.steps, spec.config_overrides, source)
+    # a --set the agent refuses, a play phase that does not fit the budget: before anything runs
+    resolved = {env_id: resolve_config(spec, env_id, source) for env_id in spec.env_ids}
     if spec.backend not in ("local", "ray"):
         raise HarnessError(f"unknown backend {spec.backend!r}; use local or ray")
     if spec.out.exists() and not spec.out.is_dir():
@@ -127,7 +119,31 @@ def prepare(spec: RunSpec, source: Any) -> RunSpec:
             if spec.steps < previous["steps"]:
                 raise HarnessError(f"--resume: --steps {spec.steps} is below the run's budget "
                                    f"{previous['steps']}; a budget can only grow")
-    return spec
+    return spec, resolved
+
+
+def resolve_config(spec: RunSpec, env_id: str, source: AgentSource) -> ResolvedConfig:
+    """What the source makes of the run's ``--set`` overrides on ``env_id``, asked once per run.
+
+    The run's budget is the training length: the source's ``budget_overrides`` makes ``steps``
+    the learning-rate schedule's span and the replay buffer's bound (both in the config hash);
+    the training envs take the ``--env-set`` options the evaluation env takes.
+
+    Raises:
+        HarnessError: a ``--set`` key or value the agent refuses (``check_overrides``), or a
+            budget it cannot take (``budget_overrides`` raised ``ValueError``).
+    """
+    overrides = dict(spec.config_overrides)
+    if overrides and (problem := source.check_overrides(spec.agent, env_id, dict(overrides))):
+        raise HarnessError(f"--set: {problem}; nothing was run or written")
+    try:
+        made_with = source.budget_overrides(spec.agent, env_id, int(spec.steps), dict(overrides))
+    except ValueError as exc:
+        raise HarnessError(str(exc)) from None
+    if spec.env_options:
+        made_with = {**made_with, "env_options": dict(spec.env_options)}
+    return ResolvedConfig(overrides=made_with, variant=source.variant(spec.agent, env_id, dict(overrides)),
+                          paper_budget=source.paper_budget(spec.agent, env_id))
 
 
 MAX_SEED = 2**31 - 1
@@ -154,54 +170,52 @@ def _recordable_problem(spec: RunSpec) -> str | None:
 # -------------------------------------------------------------------------------- running
 
 
-def run(spec: RunSpec, source: Any | None = None) -> RunReport:
+def run(spec: RunSpec, source: AgentSource) -> RunReport:
     """Check, run and write. Returns what was written and which seeds failed."""
-    from harness.sources import RegistrySource
-
-    source = source or RegistrySource()
     started = time.perf_counter()
-    spec = prepare(spec, source)
+    spec, resolved = prepare(spec, source)
     layout = Layout(spec.out)
     with contextlib.ExitStack() as locks:
         # One process per (agent, env) run folder: a second one, --resume or not, is refused.
         for env_id in spec.env_ids:
             run_dir = layout.run_dir(spec.agent, env_id)
             locks.enter_context(folder_lock(run_dir, f"the run of {spec.agent} on {env_id} in {run_dir}"))
-        return _run_locked(spec, source, layout, started)
+        return _run_locked(spec, source, resolved, layout, started)
 
 
-def _run_locked(spec: RunSpec, source: Any, layout: Layout, started: float) -> RunReport:
+def _run_locked(spec: RunSpec, source: AgentSource, resolved: dict[str, ResolvedConfig], layout: Layout,
+                started: float) -> RunReport:
     from harness.results import write_outputs
 
     for env_id in spec.env_ids:
         manifest = layout.run_dir(spec.agent, env_id) / RUN_FILE
+        # the settings --resume checks, and what this session resolved (not compared: a budget may grow)
         try:
-            write_json_atomic(manifest, spec.fingerprint(env_id))
+            write_json_atomic(manifest, {**spec.fingerprint(env_id), "resolved": resolved[env_id].as_json()})
         except OSError as exc:  # a full disk: one line, not the OSError's traceback
             raise HarnessError(f"cannot write {manifest}: {exc.strerror or exc}; free some space or choose "
                                "another --out, then rerun with --resume") from None
     tasks = [(env_id, seed) for env_id in spec.env_ids for seed in spec.seeds]
     if spec.backend == "ray":
-        records, failures = _run_ray(spec, tasks, source)
+        records, failures = _run_ray(spec, tasks, source, resolved)
     else:
-        records, failures = _run_local(spec, tasks, source)
-    entries, paths, videos = {}, [], []
+        records, failures = _run_local(spec, tasks, source, resolved)
+    entries, paths = {}, []
     failed_envs = {f.env_id for f in failures}
     for env_id in spec.env_ids:
         if env_id in failed_envs:
             continue
         env_records = [records[(env_id, seed)] for seed in spec.seeds]
-        entries[env_id] = write_outputs(spec, env_id, env_records, source)
+        entries[env_id] = write_outputs(spec, env_id, env_records, source, resolved[env_id])
         paths.append(layout.result(spec.agent, env_id))
-        if spec.video:
-            video = record_video(spec, env_id, source)
-            if video is not None:
-                videos.append(video)
-    return RunReport(entries, failures, paths, videos, time.perf_counter() - started)
+    return RunReport(entries, failures, paths, time.perf_counter() - started, resolved)
 
 
-def _run_one(spec: RunSpec, env_id: str, seed: int, source: Any, position: int) -> dict[str, Any]:
-    record = run_seed(spec, env_id, seed, source, bar_position=position)
+def _run_one(spec: RunSpec, env_id: str, seed: int, source: AgentSource, resolved: ResolvedConfig) -> dict[str, Any]:
+    """One seed, checked for non-finite returns: in this process, or as a Ray task. A Ray task
+    gets one CPU; Ray sets OMP_NUM_THREADS to it, and the reference agents set their learner's
+    threads from their config (torch_threads): the harness itself knows no learning framework."""
+    record = run_seed(spec, env_id, seed, source, resolved)
     check_finite(record)
     return record
 
@@ -211,14 +225,14 @@ def _failure(env_id: str, seed: int, exc: BaseException) -> SeedFailure:
                        "".join(traceback.format_exception(exc)))
 
 
-def _run_local(spec, tasks, source):
+def _run_local(spec, tasks, source, resolved):
     records, failures = {}, []
     for position, (env_id, seed) in enumerate(tasks):
         if not spec.progress_bar:  # no bar: say what runs, so minutes of silence do not read as a hang
             print(f"start: {spec.agent} on {env_id} seed {seed} ({position + 1} of {len(tasks)}): "
                   f"{spec.steps:,} steps, evaluation every {spec.eval_every:,}", file=sys.stderr, flush=True)
         try:
-            records[(env_id, seed)] = _run_one(spec, env_id, seed, source, 0)
+            records[(env_id, seed)] = _run_one(spec, env_id, seed, source, resolved[env_id])
             if not spec.progress_bar:
                 final = records[(env_id, seed)]["curve"][-1]
                 print(f"done: {spec.agent} on {env_id} seed {seed}: step {final['step']}, "
@@ -232,14 +246,7 @@ def _run_local(spec, tasks, source):
     return records, failures
 
 
-def _ray_task(spec: RunSpec, env_id: str, seed: int, source: Any) -> dict[str, Any]:
-    # Each task gets one CPU. Ray sets OMP_NUM_THREADS to the task's CPUs, and the reference
-    # agents set their learner's threads from their config (torch_threads); the harness itself
-    # knows no learning framework.
-    return _run_one(spec, env_id, seed, source, 0)
-
-
-def _run_ray(spec, tasks, source):
+def _run_ray(spec, tasks, source, resolved):
     try:
         import ray
     except ImportError as exc:
@@ -253,9 +260,10 @@ def _run_ray(spec, tasks, source):
         started_here = True
     records, failures = {}, []
     try:
-        remote = ray.remote(num_cpus=1, max_retries=0)(_ray_task)
+        remote = ray.remote(num_cpus=1, max_retries=0)(_run_one)
         quiet = dataclasses.replace(spec, progress_bar=False)  # bars from workers interleave
-        pending = {remote.remote(quiet, env_id, seed, source): (env_id, seed) for env_id, seed in tasks}
+        pending = {remote.remote(quiet, env_id, seed, source, resolved[env_id]): (env_id, seed)
+                   for env_id, seed in tasks}
         while pending:
             done, _ = ray.wait(list(pending), num_returns=1)
             ref = done[0]
@@ -263,7 +271,7 @@ def _run_ray(spec, tasks, source):
             try:
                 record = ray.get(ref)
             except Exception as exc:  # noqa: BLE001 - RayTaskError, worker crash, ...
-                cause = getattr(exc, "cause", None) or exc
+                cause = (exc.cause if isinstance(exc, ray.exceptions.RayTaskError) else None) or exc
                 failure = _failure(env_id, seed, cause)
                 print(f"error: {failure}", file=sys.stderr)
                 failures.append(failure)
@@ -281,7 +289,7 @@ def _run_ray(spec, tasks, source):
 # ---------------------------------------------------------------------------------- video
 
 
-def record_video(spec: RunSpec, env_id: str, source: Any, *, max_steps: int = 500,
+def record_video(spec: RunSpec, env_id: str, source: AgentSource, *, max_steps: int = 500,
                  frame_every: int = 2) -> Path | None:
     """One deterministic episode of the first seed's final policy (first evaluation seed).
 
@@ -305,7 +313,7 @@ def record_video(spec: RunSpec, env_id: str, source: Any, *, max_steps: int = 50
               f"Set MUJOCO_GL=egl (GPU/EGL) or MUJOCO_GL=osmesa (software) and rerun with --video "
               f"(MUJOCO_GL is {os.environ.get('MUJOCO_GL')!r}).", file=sys.stderr)
         return None
-    agent = load_policy(source, spec.agent, checkpoint)  # to play it: no replay buffer, no training envs
+    agent = source.load_policy(spec.agent, checkpoint)  # to play it: no replay buffer, no training envs
     frames = [np.asarray(first)]
     try:
         for step in range(max_steps):

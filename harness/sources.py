@@ -2,47 +2,81 @@
 
 The harness talks to agents only through the contract of ``docs/agent_api.md`` (``learn`` in
 chunks with a plain ``on_step`` callable, ``predict`` on raw observations,
-``save_checkpoint``/``load_checkpoint``), never through a learning framework's types. An
-:class:`AgentSource` names the agents it can build, builds one and reloads one from a
-checkpoint, and may say how a budget maps onto an agent's config, what the paper's budget is,
-which config keys exist and what the framework knows about the machine; tests pass their own
-source, the command line always uses :class:`RegistrySource`. Sources are pickled into Ray
-tasks, so they hold no open resources.
+``save_checkpoint``/``load_checkpoint``), never through a learning framework's types, and to
+the code that builds them only through an :class:`AgentSource`. Tests subclass it with their
+own learners; the command line (and only it, or a caller above the harness) constructs
+:class:`RegistrySource`, the reference agents. This module is the one of ``harness/`` that
+imports ``agents`` (``docs/design.md``). Sources are pickled into Ray tasks, so they hold no
+open resources.
 """
 from __future__ import annotations
 
+import abc
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 from harness.spec import HarnessError
 
 
-class AgentSource(Protocol):
-    def names(self) -> tuple[str, ...]: ...
+class AgentSource(abc.ABC):
+    """The agents the harness can run (``docs/agent_api.md``, "Agent sources").
 
+    A subclass implements :meth:`names`, :meth:`make` and :meth:`load`; every other call has the
+    default written here, which a subclass overrides where its agents know better. The harness
+    calls each directly, never asking whether a source has it.
+    """
+
+    @abc.abstractmethod
+    def names(self) -> tuple[str, ...]:
+        """The agent names this source builds."""
+
+    @abc.abstractmethod
     def make(self, name: str, env_id: str, *, seed: int, config_overrides: dict | None,
-             n_envs: int | None, log_dir: Path | None) -> Any: ...
+             n_envs: int | None, log_dir: Path | None) -> Any:
+        """A new agent ``name`` for ``env_id`` (``docs/agent_api.md``, "Construction")."""
 
-    def load(self, name: str, directory: Path) -> Any: ...
+    @abc.abstractmethod
+    def load(self, name: str, directory: Path) -> Any:
+        """The agent of a checkpoint, ready to train on."""
 
-    # Optional (the harness has a default for each; docs/agent_api.md):
-    # budget_overrides(name, env_id, steps, overrides) -> dict   (ValueError: the budget does not fit)
-    # paper_budget(name, env_id) -> int | None
-    # check_overrides(name, env_id, overrides) -> str | None     (the problem with a --set key)
-    # runtime_facts() -> dict                                      (recorded under ``hardware``)
-    # variant(name, env_id, overrides) -> str | None               (the entry's ``variant`` label)
-    # load_policy(name, directory) -> agent                        (to play a checkpoint's policy only,
-    #                                                               without its replay buffer; default: load)
+    def load_policy(self, name: str, directory: Path) -> Any:
+        """The agent of a checkpoint, to play its policy only (no replay buffer, no training
+        envs, where the agent can leave them out). Default: :meth:`load`."""
+        return self.load(name, directory)
+
+    def budget_overrides(self, name: str, env_id: str, steps: int, overrides: dict[str, Any]) -> dict[str, Any]:
+        """The config overrides that make ``steps`` the whole training budget of a seed;
+        ``ValueError`` for a budget the agent cannot take. Default: ``total_timesteps = steps``."""
+        return {"total_timesteps": int(steps), **overrides}
+
+    def paper_budget(self, name: str, env_id: str) -> int | None:
+        """The paper's training steps per seed (Tables A.3/A.4), shown beside shorter runs. Default: None."""
+        return None
+
+    def check_overrides(self, name: str, env_id: str, overrides: dict[str, Any]) -> str | None:
+        """The problem with a ``--set`` key or value, in one line, or None. Default: None (any key)."""
+        return None
+
+    def variant(self, name: str, env_id: str, overrides: dict[str, Any]) -> str | None:
+        """The entry's ``variant`` label for a run with ``overrides`` (an ablation of the agent,
+        ``<agent>[key=value,...]``), or None for the agent itself. Default: None."""
+        return None
+
+    def runtime_facts(self) -> dict[str, Any]:
+        """What the agents' framework knows about this machine, recorded under ``hardware``. Default: nothing."""
+        return {}
+
+    def training_mode(self, name: str, agent: Any) -> dict[str, Any]:
+        """How ``agent`` trains (precision, overlap, sampler workers), recorded in the entry's
+        ``protocol``. Default: nothing."""
+        return {}
+
+    def prune_checkpoints(self, name: str, directory: Path) -> None:
+        """Called when a seed has finished: drop what ``directory`` holds beyond the newest
+        checkpoint. Default: keep everything."""
 
 
-def load_policy(source: Any, name: str, directory: Path) -> Any:
-    """The agent of a checkpoint, to play its policy: ``source.load_policy`` where the source
-    has one (no replay buffer, no training envs), else ``source.load``."""
-    loader = getattr(source, "load_policy", None)
-    return loader(name, directory) if callable(loader) else source.load(name, directory)
-
-
-class RegistrySource:
+class RegistrySource(AgentSource):
     """``agents.registry.make_agent`` and ``AGENTS[name].load_checkpoint``."""
 
     def _registry(self):
@@ -58,6 +92,11 @@ class RegistrySource:
             raise HarnessError(f"the agents are not available (import agents.registry failed: {exc}){hint}") from exc
         return registry
 
+    def _known(self, name: str):
+        """The class of agent ``name``, or None for a name the registry lacks (a result written by
+        another source, read back to plot it), which gets the defaults of :class:`AgentSource`."""
+        return self._registry().AGENTS.get(name)
+
     def names(self) -> tuple[str, ...]:
         return tuple(self._registry().AGENTS)
 
@@ -72,29 +111,33 @@ class RegistrySource:
     def load_policy(self, name, directory):
         return self._registry().agent_class(name).load_checkpoint(directory, policy_only=True)
 
-    # An agent name the registry lacks (a result written by another source, read back to plot it)
-    # gets the harness's defaults.
     def budget_overrides(self, name, env_id, steps, overrides):
-        if name not in self.names():
-            return {"total_timesteps": int(steps), **overrides}
-        return self._registry().agent_class(name).budget_overrides(env_id, steps, overrides)
+        cls = self._known(name)
+        if cls is None:
+            return super().budget_overrides(name, env_id, steps, overrides)
+        return cls.budget_overrides(env_id, steps, overrides)
 
     def paper_budget(self, name, env_id):
-        return self._registry().agent_class(name).paper_budget(env_id) if name in self.names() else None
+        cls = self._known(name)
+        return None if cls is None else cls.paper_budget(env_id)
 
     def check_overrides(self, name, env_id, overrides):
-        if name not in self.names():
-            return None
-        return self._registry().agent_class(name).check_overrides(env_id, overrides)
+        cls = self._known(name)
+        return None if cls is None else cls.check_overrides(env_id, overrides)
 
     def variant(self, name, env_id, overrides):
-        if name not in self.names():
-            return None
-        variant = getattr(self._registry().agent_class(name), "variant", None)
-        return variant(env_id, overrides) if callable(variant) else None
+        cls = self._known(name)
+        return None if cls is None else cls.variant(env_id, overrides)
 
     def runtime_facts(self):
         return self._registry().runtime_facts()
+
+    def training_mode(self, name, agent):
+        return agent.training_mode()
+
+    def prune_checkpoints(self, name, directory):
+        # one checkpoint (with its replay buffer) is enough to extend a finished run
+        self._registry().agent_class(name).prune_checkpoints(directory, keep=1)
 
     @staticmethod
     def _harness_checkpoints_only(agent):

@@ -1,4 +1,5 @@
-"""What a harness invocation is: its request (:class:`RunSpec`), its out folder (:class:`Layout`), its errors.
+"""What a harness invocation is: its request (:class:`RunSpec`), what the agent source makes of
+it (:class:`ResolvedConfig`), its out folder (:class:`Layout`), its errors.
 
 ``DEFAULTS`` is the embedded smoke run of ``python -m agents.evaluate`` with no options.
 """
@@ -51,7 +52,6 @@ class RunSpec:
     backend: str = "local"
     address: str | None = None
     resume: bool = False
-    video: bool = False
     progress_bar: bool = True
     notes: str | None = None
 
@@ -74,6 +74,26 @@ class RunSpec:
             # Only when set: a run folder written before envs took options resumes as it was.
             **({"env_options": self.env_options} if self.env_options else {}),
         }
+
+
+@dataclasses.dataclass(frozen=True)
+class ResolvedConfig:
+    """What the agent source makes of a run's ``--set`` overrides on one env, asked once per run
+    (``harness.runner.prepare``), written into the run's ``run.json`` and handed to every seed
+    and to the result entry, so that no part of the harness asks again.
+
+    ``overrides``: what each new seed's agent is made with (the budget split of
+    ``budget_overrides``, the ``--set`` values, ``env_options`` from ``--env-set``);
+    ``variant``: the entry's ``variant`` label (None: the agent itself); ``paper_budget``: the
+    paper's steps per seed (None: unknown).
+    """
+
+    overrides: dict[str, Any]
+    variant: str | None = None
+    paper_budget: int | None = None
+
+    def as_json(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
 
 
 # ---------------------------------------------------------------------------- out folder

@@ -264,7 +264,7 @@ def test_dynsyn_with_n_groups_trains_on_a_generated_grouping(cache, shared_asset
 # ------------------------------------------------------------------- the harness and the board
 def test_a_variant_runs_through_the_harness_and_the_board_names_it(tmp_path, shared_assets):
     from harness import cli as evaluate
-    from harness.protocol import Layout
+    from harness.spec import Layout
 
     from agents.registry import load_agent
 
@@ -327,7 +327,7 @@ def test_both_random_groupings_run_through_the_harness_each_with_its_own_label(t
     """groups=random and groups=random_sized: each a harness run with its own variant label,
     the size-matched partition rebuilt from its entry, and one board with a row for each."""
     from harness import cli as evaluate
-    from harness.protocol import Layout
+    from harness.spec import Layout
 
     from agents.registry import load_agent
 

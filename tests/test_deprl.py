@@ -695,7 +695,7 @@ def _env_params():
 @pytest.mark.parametrize("env_id", _env_params())
 def test_harness_runs_deprl_end_to_end(env_id, tmp_path, shared_assets):
     from harness import cli
-    from harness.protocol import Layout
+    from harness.spec import Layout
     from musclebench import leaderboard
 
     out = tmp_path / "out"

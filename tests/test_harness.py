@@ -1,16 +1,12 @@
 """The evaluation harness (``python -m agents.evaluate``): protocol, outputs, resume, errors, Ray.
 
-Most tests drive the harness with :class:`LinearRandomSearch`, a small but real learner that
-satisfies the agent contract (docs/agent_api.md) and resumes exactly, so that the harness's own
-behaviour (chunks, checkpoints, resume, failures) is checked in seconds. The end-to-end tests
-run the real ``sac``, ``dynsyn`` and ``sar`` agents from ``agents.registry`` on a tiny budget.
+The tests drive the harness with the contract agent of ``tests/harness_sources.py``
+(:class:`LinearRandomSearch`), so that the harness's own behaviour (chunks, checkpoints, resume,
+failures) is checked in seconds; ``tests/test_harness_agents.py`` runs the real agents.
 """
 from __future__ import annotations
 
-import copy
-import hashlib
 import json
-import os
 import sys
 from pathlib import Path
 
@@ -19,160 +15,13 @@ import numpy as np
 import pytest
 import yaml
 
-import musclebench  # noqa: F401  registers the ids
+import harness_sources
+from harness_sources import ENV, LinearRandomSearch, LinearSource, curves, spec
 from musclebench import leaderboard
 
 from harness import cli as evaluate
-from harness import HarnessError, RunSpec, run
-from harness.protocol import PROGRESS_FILE, Layout
-
-ENV = "musclebench/MyoLegsWalk-v0"
-
-
-# ----------------------------------------------------------------------- a contract agent
-
-
-class LinearRandomSearch:
-    """Basic random search (antithetic perturbations) on a linear policy of normalized observations.
-
-    Honest about steps: ``learn(k)`` steps the environment exactly ``k`` times. Checkpoints hold
-    weights, observation statistics, the step counter and the RNG state, so a resumed run
-    reproduces an uninterrupted one bit for bit.
-    """
-
-    name = "linear"
-
-    def __init__(self, env_id, *, seed=0, config_overrides=None, n_envs=None, log_dir=None, _state=None):
-        self.env_id = env_id
-        self.seed = int(seed)
-        config = {"step_size": 0.05, "noise": 0.05, "rollout_steps": 40, "n_envs": int(n_envs or 1)}
-        config.update(config_overrides or {})
-        self.config = config
-        self.config_hash = hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()[:12]
-        self.env = gymnasium.make(env_id)
-        obs_size = self.env.observation_space.shape[0]
-        act_size = self.env.action_space.shape[0]
-        self.rng = np.random.default_rng(seed)
-        self.weights = np.zeros((act_size, obs_size))
-        self.obs_sum = np.zeros(obs_size)
-        self.obs_sq_sum = np.zeros(obs_size)
-        self.obs_count = 0
-        self._num_timesteps = 0
-        if _state is not None:
-            self.weights = _state["weights"]
-            self.obs_sum, self.obs_sq_sum = _state["obs_sum"], _state["obs_sq_sum"]
-            self.obs_count = int(_state["obs_count"])
-            self._num_timesteps = int(_state["num_timesteps"])
-            self.rng.bit_generator.state = json.loads(str(_state["rng"]))
-
-    @property
-    def num_timesteps(self):
-        return self._num_timesteps
-
-    def _normalize(self, observation):
-        if self.obs_count < 2:
-            return np.asarray(observation, dtype=np.float64)
-        mean = self.obs_sum / self.obs_count
-        std = np.sqrt(np.maximum(self.obs_sq_sum / self.obs_count - mean**2, 1e-8))
-        return np.clip((observation - mean) / std, -10, 10)
-
-    def _act(self, weights, observation):
-        return np.clip(weights @ self._normalize(observation), -1, 1).astype(np.float32)
-
-    def _rollout(self, weights, seed, target):
-        observation, _ = self.env.reset(seed=seed)
-        total = 0.0
-        for _ in range(self.config["rollout_steps"]):
-            if self._num_timesteps >= target:
-                break
-            observation, reward, terminated, truncated, _ = self.env.step(self._act(weights, observation))
-            self._num_timesteps += 1
-            self.obs_sum += observation
-            self.obs_sq_sum += np.square(observation, dtype=np.float64)
-            self.obs_count += 1
-            total += reward
-            if terminated or truncated:
-                break
-        return total
-
-    def learn(self, steps, *, on_step=None):
-        target = self._num_timesteps + int(steps)
-        while self._num_timesteps < target:
-            delta = self.rng.standard_normal(self.weights.shape)
-            seed = int(self.rng.integers(2**31))
-            noise = self.config["noise"]
-            plus = self._rollout(self.weights + noise * delta, seed, target)
-            minus = self._rollout(self.weights - noise * delta, seed, target)
-            self.weights += self.config["step_size"] * (plus - minus) * delta / max(abs(plus) + abs(minus), 1e-8)
-
-    def predict(self, observation, deterministic=True):
-        return self._act(self.weights, np.asarray(observation))
-
-    def save_checkpoint(self, directory):
-        directory = Path(directory)
-        directory.mkdir(parents=True, exist_ok=True)
-        tmp = directory / "state.tmp.npz"
-        np.savez(tmp, weights=self.weights, obs_sum=self.obs_sum, obs_sq_sum=self.obs_sq_sum,
-                 obs_count=self.obs_count, num_timesteps=self._num_timesteps,
-                 rng=json.dumps(self.rng.bit_generator.state), config=json.dumps(self.config), seed=self.seed,
-                 env_id=self.env_id)
-        os.replace(tmp, directory / "state.npz")
-        return directory
-
-    @classmethod
-    def load_checkpoint(cls, directory):
-        with np.load(Path(directory) / "state.npz") as data:
-            state = {k: data[k] for k in data.files}
-        config = json.loads(str(state["config"]))
-        return cls(str(state["env_id"]), seed=int(state["seed"]), config_overrides=config, _state=state)
-
-    def close(self):
-        self.env.close()
-
-
-class LinearSource:
-    """An agent source holding the contract agent; ``crash_at``/``fail_seed`` inject faults."""
-
-    def __init__(self, *, crash_at=None, fail_seed=None):
-        self.crash_at = crash_at  # (seed, n): KeyboardInterrupt in the n-th learn call of seed
-        self.fail_seed = fail_seed
-
-    def names(self):
-        return ("linear",)
-
-    def _wrap(self, agent, seed):
-        if self.crash_at is not None and self.crash_at[0] == seed:
-            learn, calls = agent.learn, [0]
-
-            def crashing_learn(steps, **kwargs):
-                calls[0] += 1
-                if calls[0] == self.crash_at[1]:
-                    raise KeyboardInterrupt("simulated interruption")
-                learn(steps, **kwargs)
-
-            agent.learn = crashing_learn
-        return agent
-
-    def make(self, name, env_id, *, seed, config_overrides, n_envs, log_dir):
-        if seed == self.fail_seed:
-            raise RuntimeError(f"simulated failure of seed {seed}")
-        return self._wrap(LinearRandomSearch(env_id, seed=seed, config_overrides=config_overrides, n_envs=n_envs), seed)
-
-    def load(self, name, directory):
-        agent = LinearRandomSearch.load_checkpoint(directory)
-        return self._wrap(agent, agent.seed)
-
-
-def spec(out, **kwargs):
-    values = dict(agent="linear", env_ids=(ENV,), steps=100, seeds=(0, 1), eval_every=50, eval_episodes=1,
-                  out=Path(out), n_envs=None, progress_bar=False)
-    values.update(kwargs)
-    return RunSpec(**values)
-
-
-def curves(out, agent="linear", env=ENV, seeds=(0, 1)):
-    layout = Layout(Path(out))
-    return {s: json.loads((layout.seed_dir(agent, env, s) / PROGRESS_FILE).read_text())["curve"] for s in seeds}
+from harness import HarnessError, run
+from harness.spec import PROGRESS_FILE, RUN_FILE, Layout
 
 
 @pytest.fixture(scope="module")
@@ -279,38 +128,6 @@ def test_reward_term_sums_add_up_to_each_episode_return(reference_run):
         assert sum(value != 0.0 for value in episode.values()) >= 2
 
 
-@pytest.mark.parametrize(
-    ("agent", "env", "steps", "overrides", "expected"),
-    [
-        ("sac", "musclebench/MyoHandReorient100-v0", 1_000_000, {}, {"total_timesteps": 1_000_000}),
-        # Table A.3: 1.5e6 + 1.5e6, so half of any budget is the play phase
-        ("sar", "musclebench/MyoHandReorient100-v0", 1_000_000, {},
-         {"play_timesteps": 500_000, "total_timesteps": 500_000}),
-        ("sar", "musclebench/MyoLegsWalk-v0", 1_000_000, {}, {"play_timesteps": 500_000, "total_timesteps": 500_000}),
-        ("sar", "musclebench/OstrichRun-v0", 1_000_000, {}, {"play_timesteps": 400_000, "total_timesteps": 600_000}),
-        ("sar", "musclebench/LegsWalkFast-v0", 3_000_000, {}, {"play_timesteps": 0, "total_timesteps": 3_000_000}),
-        ("sar", "musclebench/MyoLegsWalk-v0", 1000, {"play_timesteps": 100},
-         {"play_timesteps": 100, "total_timesteps": 900}),
-    ],
-)
-def test_the_budget_is_the_whole_run_and_sar_plays_its_share(agent, env, steps, overrides, expected):
-    from agents.registry import load_config
-    from harness.protocol import budget_overrides
-
-    result = budget_overrides(agent, env, steps, overrides)
-    assert result == {**expected, **overrides}
-    config = load_config(agent, env, result)
-    assert getattr(config, "play_timesteps", 0) + config.total_timesteps == steps
-
-
-def test_a_play_phase_longer_than_the_budget_is_refused_before_anything_runs(tmp_path, capsys):
-    argv = ["sar", "--out", str(tmp_path / "out"), "--steps", "100", "--eval-every", "50",
-            "--set", "play_timesteps=500", "--no-progress"]
-    assert evaluate.main(argv) == 2
-    assert "play_timesteps 500 does not fit the budget of 100 steps" in capsys.readouterr().err
-    assert not (tmp_path / "out").exists()
-
-
 def test_evaluation_is_the_deterministic_policy_on_fixed_seeds(reference_run):
     """Re-evaluating the saved final policy on seed 10_000 gives the recorded final return."""
     out, _ = reference_run
@@ -366,7 +183,7 @@ def test_out_folder_holds_several_agents_in_one_figure(reference_run, tmp_path):
     original = plt.Axes.plot
     plt.Axes.plot = lambda self, *a, **k: calls.append(k.get("label")) or original(self, *a, **k)
     try:
-        plot_out_folder(tmp_path / "out", ENV)
+        plot_out_folder(tmp_path / "out", ENV, LinearSource())
     finally:
         plt.Axes.plot = original
     assert sorted(calls) == ["linear (2 seeds)", "other (2 seeds)"]
@@ -379,7 +196,7 @@ def test_video_of_the_final_policy_or_a_clear_skip(reference_run, tmp_path, caps
 
     out, _ = reference_run
     shutil.copytree(out, tmp_path / "out")
-    path = record_video(spec(tmp_path / "out", video=True), ENV, LinearSource(), max_steps=20)
+    path = record_video(spec(tmp_path / "out"), ENV, LinearSource(), max_steps=20)
     if path is None:  # no offscreen GL here: the message must say what to set
         err = capsys.readouterr().err
         assert "video skipped" in err and "MUJOCO_GL=egl" in err and "MUJOCO_GL=osmesa" in err
@@ -452,6 +269,7 @@ def test_ray_backend_runs_a_task_per_seed_and_reports_failures(reference_run, tm
     ray = pytest.importorskip("ray", reason="--backend ray needs ray installed (pip install 'musclebench[ray]')")
     # Ray workers import this test module's classes by value, not from a module path they lack.
     ray.cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    ray.cloudpickle.register_pickle_by_value(harness_sources)
     reference, _ = reference_run
     report = run(spec(tmp_path, backend="ray", seeds=(0, 1, 7)), LinearSource(fail_seed=7))
     assert [(f.env_id, f.seed) for f in report.failures] == [(ENV, 7)]
@@ -461,88 +279,89 @@ def test_ray_backend_runs_a_task_per_seed_and_reports_failures(reference_run, tm
     assert not Layout(tmp_path).result("linear", ENV).exists()
 
 
-# ----------------------------------------------------------------------- the real agents
+# ------------------------------------------------------------------- the agent source
 
 
-def _real_agents():
-    try:
-        from agents import registry
-    except ImportError as exc:
-        pytest.skip(f"agents.registry is not importable yet: {exc}")
-    return registry
+class _CountingSource(LinearSource):
+    """LinearSource naming a variant and a paper budget, counting how often the harness asks."""
+
+    def __init__(self):
+        super().__init__()
+        self.asked: dict[str, int] = {}
+
+    def _ask(self, call):
+        self.asked[call] = self.asked.get(call, 0) + 1
+
+    def budget_overrides(self, name, env_id, steps, overrides):
+        self._ask("budget_overrides")
+        return super().budget_overrides(name, env_id, steps, overrides)
+
+    def variant(self, name, env_id, overrides):
+        self._ask("variant")
+        return "linear[noise=0.1]" if overrides.get("noise") == 0.1 else None
+
+    def paper_budget(self, name, env_id):
+        self._ask("paper_budget")
+        return 1_000
 
 
-# Budgets small enough for a busy 2-core machine: learning_starts below the budget so that
-# every agent takes gradient steps, a small replay buffer (allocating the configured 3e6
-# transitions alone takes about a minute) and the envs in the test process.
-SMALL = ["--set", "learning_starts=20", "--set", "batch_size=32", "--set", "buffer_size=1000",
-         "--set", "n_workers=0"]
-TINY = {
-    "sac": SMALL,
-    "dynsyn": SMALL,
-    # The budget's first half is SAR's play phase (Table A.3), so the synergies are fitted in the
-    # run: from a few rollouts instead of the tutorial's 2,000.
-    "sar": [*SMALL, "--set", "preview_episodes=3", "--set", "collection_episodes=6", "--set", "return_percentile=0"],
-    # DEP drives the first 20 steps (its prefill, which is 2e5 on the walks), SAC's updates follow.
-    "deprl": [*SMALL, "--set", "dep_warmup_steps=20"],
-}
+def test_a_source_gets_the_documented_defaults_and_must_name_make_and_load():
+    from harness.sources import AgentSource
+
+    source = LinearSource()
+    assert source.budget_overrides("linear", ENV, 100, {"noise": 0.1}) == {"total_timesteps": 100, "noise": 0.1}
+    assert source.paper_budget("linear", ENV) is None and source.variant("linear", ENV, {}) is None
+    assert source.check_overrides("linear", ENV, {"anything": 1}) is None
+    assert source.runtime_facts() == {} and source.training_mode("linear", object()) == {}
+
+    class Incomplete(AgentSource):
+        def names(self):
+            return ("x",)
+
+    with pytest.raises(TypeError, match="load"):
+        Incomplete()
 
 
-@pytest.mark.parametrize("agent", ["sac", "dynsyn", "sar", "deprl"])
-def test_real_agent_end_to_end(agent, tmp_path):
-    registry = _real_agents()
-    assert agent in registry.AGENTS, f"agent {agent!r} is not in agents.registry.AGENTS"
+def test_the_config_is_resolved_once_per_env_and_recorded_in_run_json(tmp_path):
+    source = _CountingSource()
+    report = run(spec(tmp_path, seeds=(0, 1, 2), config_overrides={"noise": 0.1}), source)
+    assert report.ok, report.failures
+    # once for the run, not once per seed or again for the entry; the paper budget once more for
+    # the figure's title, which names the longest run of any agent in the folder
+    assert source.asked == {"budget_overrides": 1, "variant": 1, "paper_budget": 2}
+    entry = report.entries[ENV]
+    assert entry["variant"] == "linear[noise=0.1]"
+    assert entry["agent_config"] == {"step_size": 0.05, "noise": 0.1, "rollout_steps": 40, "n_envs": 1,
+                                     "total_timesteps": 100}
+    assert report.resolved[ENV].paper_budget == 1_000
+    manifest = json.loads((Layout(tmp_path).run_dir("linear", ENV) / RUN_FILE).read_text())
+    assert manifest["resolved"] == {"overrides": {"total_timesteps": 100, "noise": 0.1},
+                                    "variant": "linear[noise=0.1]", "paper_budget": 1_000}
+    assert manifest["config_overrides"] == {"noise": 0.1}  # the settings --resume compares, as before
+
+
+def test_a_run_json_without_the_resolved_record_still_resumes(reference_run, tmp_path):
+    """A run folder written before run.json held the resolved config: --resume reads it as it was."""
+    import shutil
+
+    out, _ = reference_run
+    shutil.copytree(out, tmp_path / "out")
+    manifest = Layout(tmp_path / "out").run_dir("linear", ENV) / RUN_FILE
+    older = json.loads(manifest.read_text())
+    older.pop("resolved")
+    manifest.write_text(json.dumps(older))
+    report = run(spec(tmp_path / "out", resume=True), LinearSource())
+    assert report.ok and report.entries[ENV]["final_returns"] == yaml.safe_load(
+        Layout(out).result("linear", ENV).read_text())["final_returns"]
+
+
+def test_a_set_the_source_refuses_is_one_line_before_anything_runs(tmp_path, capsys):
+    class Refusing(LinearSource):
+        def check_overrides(self, name, env_id, overrides):
+            return f"unknown config keys for agent {name!r}: {sorted(overrides)}"
+
     out = tmp_path / "out"
-    argv = [agent, "--out", str(out), "--steps", "80", "--eval-every", "40", "--seeds", "1", "--n-envs", "2",
-            "--eval-episodes", "1", "--no-progress", "--set", "checkpoint_interval=16", *TINY[agent]]
-    assert evaluate.main(argv) == 0
-    # only the harness's own checkpoints, after each evaluation chunk: never a second copy of the run
-    seed_dir = Layout(out).seed_dir(agent, ENV, 0)
-    assert (seed_dir / "checkpoint").is_dir() and not (seed_dir / "logs" / "checkpoints").exists()
-    # a finished seed keeps one checkpoint (three evaluation chunks were saved, checkpoint_keep is 2)
-    assert [p.name for p in (seed_dir / "checkpoint").glob("step_*")] == ["step_000000000080"]
-    result = Layout(out).result(agent, ENV)
-    assert leaderboard.validate_paths([result]) == []
-    entry = yaml.safe_load(result.read_text())
-    assert [p["step"] for p in entry["curve"]] == [0, 40, 80]
-    assert entry["agent_config"]["n_envs"] == 2
-    # the training mode in use and the CPU capability behind precision=auto are recorded
-    from agents.common.precision import cpu_info, resolve_precision
-
-    assert entry["protocol"]["precision"] == resolve_precision(entry["agent_config"]["precision"])
-    assert entry["protocol"]["overlap"] is entry["agent_config"]["overlap"]
-    assert entry["protocol"]["sampler_workers"] == 0  # SMALL: n_workers=0, the envs in this process
-    assert entry["hardware"]["cpu_bf16_native"] is cpu_info()["bf16_native"]
-    assert entry["schema_version"] == 3 and entry["curve"][-1]["per_seed"] == entry["final_returns"]
-    assert set(entry["task_metrics"]) == {"forward_velocity", "distance", "fall_rate"}
-    if agent == "sar":  # half of the 80 steps played, the curve's second half is the training phase
-        assert entry["protocol"]["play_steps"] == 40
-        assert entry["agent_config"]["play_timesteps"] == 40 and entry["agent_config"]["total_timesteps"] == 40
-        assert leaderboard.entry_series(entry)["steps"] == [40, 80]
-    else:
-        assert "play_steps" not in entry["protocol"]
-    # resume of a finished run rewrites the same entry without training again
-    before = copy.deepcopy(entry)
-    assert evaluate.main([*argv, "--resume"]) == 0
-    after = yaml.safe_load(result.read_text())
-    assert after["final_returns"] == before["final_returns"] and after["curve"] == before["curve"]
-
-
-def test_the_harness_is_deterministic_for_a_real_agent(tmp_path):
-    """Same commit, config, seed and machine: two runs of SAC give the same curve, point for point."""
-    registry = _real_agents()
-    if "sac" not in registry.AGENTS:
-        pytest.skip("agent 'sac' is not in agents.registry.AGENTS yet")
-    overrides = dict(evaluate._override(v) for v in SMALL[1::2])
-    entries = []
-    for name in ("first", "second"):
-        report = run(RunSpec(agent="sac", env_ids=(ENV,), steps=80, seeds=(3,), eval_every=40, eval_episodes=2,
-                             out=tmp_path / name, n_envs=2, config_overrides=overrides, progress_bar=False))
-        assert report.ok, report.failures
-        entries.append(report.entries[ENV])
-    first, second = (curves(tmp_path / n, agent="sac", seeds=(3,))[3] for n in ("first", "second"))
-    assert [p["step"] for p in first] == [0, 40, 80]
-    assert first == second  # every episode's return and length, and the task metrics, bit for bit
-    assert [p["per_seed"] for p in entries[0]["curve"]] == [p["per_seed"] for p in entries[1]["curve"]]
-    # training moved the policy: the scores are not all the untrained policy's
-    assert len({tuple(p["returns"]) for p in first}) > 1
+    assert evaluate.main(["linear", "--out", str(out), "--set", "nope=1", "--no-progress"], source=Refusing()) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["error: --set: unknown config keys for agent 'linear': ['nope']; nothing was run or written"]
+    assert not out.exists()

@@ -10,7 +10,7 @@ from harness import cli as evaluate
 from harness import results
 from musclebench import assets
 
-from test_harness import LinearSource  # the harness tests' contract agent (tests/ is on sys.path)
+from harness_sources import LinearSource  # the harness tests' contract agent (tests/ is on sys.path)
 
 ENV = "musclebench/MyoLegsWalk-v0"
 TINY = ["--steps", "50", "--eval-every", "50", "--seeds", "1", "--eval-episodes", "1", "--no-progress"]
@@ -50,11 +50,15 @@ def test_the_default_run_says_it_is_a_smoke_run_and_lists_every_file(tmp_path, c
 
 
 def test_figure_title_compares_with_the_papers_budget():
-    assert results.figure_title(ENV, [{"agent": "dynsyn", "steps": 2000}]) == (
+    from harness.sources import RegistrySource
+
+    source = RegistrySource()
+    assert results.figure_title(ENV, [{"agent": "dynsyn", "steps": 2000}], source) == (
         "MyoLegs-Walk\nsmoke run · 2,000 of 3,000,000 steps\nmean ± SD over seeds (band)")
-    assert results.figure_title(ENV, [{"agent": "sac", "steps": 500_000}]).splitlines()[1] == "short run · 500,000 of 3,000,000 steps"
-    assert results.figure_title(ENV, [{"agent": "sac", "steps": 3_000_000}]).splitlines()[1] == "3,000,000 steps"
-    assert results.paper_budget("sac", "musclebench/FullBodyGait-v0") == 50_000_000  # Table A.3
+    assert results.figure_title(ENV, [{"agent": "sac", "steps": 500_000}], source).splitlines()[1] == "short run · 500,000 of 3,000,000 steps"
+    assert results.figure_title(ENV, [{"agent": "sac", "steps": 3_000_000}], source).splitlines()[1] == "3,000,000 steps"
+    assert source.paper_budget("sac", "musclebench/FullBodyGait-v0") == 50_000_000  # Table A.3
+    assert source.paper_budget("linear", ENV) is None  # an agent of another source, read back to plot it
 
 
 def test_a_bad_set_key_is_refused_before_anything_runs(tmp_path, capsys):

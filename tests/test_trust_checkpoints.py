@@ -20,7 +20,7 @@ import torch as th
 from agents import toy_task
 from agents.common.checkpoint import CheckpointError, verify_checkpoint
 from agents.registry import load_agent as load_checkpoint
-from harness.protocol import PROGRESS_FILE, HarnessError, Layout
+from harness.spec import PROGRESS_FILE, HarnessError, Layout
 from harness.runner import run
 from agents.sac import SACAgent
 from agents.sar import Synergies
@@ -178,7 +178,7 @@ def test_sar_synergies_are_stored_as_plain_data(tmp_path):
 
 
 def test_missing_progress_beside_a_checkpoint_is_an_error_not_a_restart(tmp_path):
-    from test_harness import ENV, LinearSource, spec
+    from harness_sources import ENV, LinearSource, spec
 
     with pytest.raises(KeyboardInterrupt):
         run(spec(tmp_path, seeds=(0,)), LinearSource(crash_at=(0, 2)))
@@ -201,7 +201,7 @@ with folder_lock(Path(sys.argv[1]), "the run"):
 
 
 def test_a_second_process_on_the_same_run_is_refused(tmp_path):
-    from test_harness import ENV, LinearSource, spec
+    from harness_sources import ENV, LinearSource, spec
 
     run_dir = Layout(tmp_path).run_dir("linear", ENV)
     holder = subprocess.Popen([sys.executable, "-c", HOLD_LOCK, str(run_dir)], stdout=subprocess.PIPE, text=True,
@@ -455,7 +455,8 @@ def test_a_full_disk_while_torch_writes_the_state_names_the_disk(two_checkpoints
 
 def test_a_seed_whose_first_save_was_interrupted_resumes_as_a_fresh_seed(tmp_path):
     """Killed during its first checkpoint: only a ``.tmp-*`` folder, no progress.json yet."""
-    from test_harness import ENV, SMALL
+    from harness_sources import ENV
+    from test_harness_agents import SMALL
 
     from harness import cli as evaluate
 
@@ -475,7 +476,7 @@ def test_a_seed_whose_first_save_was_interrupted_resumes_as_a_fresh_seed(tmp_pat
 def test_a_seed_killed_between_its_first_checkpoint_and_progress_resumes_from_step_0(tmp_path, monkeypatch):
     """The step-0 checkpoint is complete, progress.json never came: nothing was trained, so
     --resume goes on from that checkpoint, and the curve is the uninterrupted run's."""
-    from test_harness import ENV, LinearSource, curves, spec
+    from harness_sources import ENV, LinearSource, curves, spec
 
     from harness import protocol
 

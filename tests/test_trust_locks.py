@@ -116,9 +116,9 @@ def test_a_symlinked_submit_lock_through_the_command_line(tmp_path, capsys):
 
 
 def test_a_symlinked_run_folder_lock_is_refused_and_its_target_untouched(tmp_path):
-    from test_harness import ENV, LinearSource, spec
+    from harness_sources import ENV, LinearSource, spec
 
-    from harness.protocol import HarnessError, Layout
+    from harness.spec import HarnessError, Layout
     from harness.runner import run
 
     target = _precious(tmp_path)
@@ -134,9 +134,9 @@ def test_a_symlinked_run_folder_lock_is_refused_and_its_target_untouched(tmp_pat
 
 
 def test_a_symlinked_seed_folder_lock_fails_that_seed_and_leaves_its_target_untouched(tmp_path):
-    from test_harness import ENV, LinearSource, spec
+    from harness_sources import ENV, LinearSource, spec
 
-    from harness.protocol import Layout
+    from harness.spec import Layout
     from harness.runner import run
 
     target = _precious(tmp_path)

@@ -42,7 +42,7 @@ def test_an_out_folder_that_cannot_be_written_is_one_line(tmp_path, capsys):
 def test_a_read_only_or_full_out_folder_is_one_harness_error(tmp_path, monkeypatch, error, says):
     import os
 
-    from test_harness import LinearSource, spec
+    from harness_sources import LinearSource, spec
 
     from harness import HarnessError, runner
     from harness import protocol
