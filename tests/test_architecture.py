@@ -1,4 +1,6 @@
-"""The house is built as docs/design.md draws it: no import cycle, and each floor imports only the floors below.
+"""The house is built as docs/design.md draws it: no import cycle, each floor imports only the floors
+below, and the two doors through a wall (``agents/evaluate.py`` to the harness, ``harness/sources.py``
+to the agents) are the only ones.
 
 The imports are read from the source (``ast``), so imports inside functions count too: two modules
 that import each other are a cycle however late one of them does it.
@@ -13,16 +15,38 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 PACKAGES = ("musclebench", "synergy", "agents", "harness")
 
-# What each floor may import of the project and of the learning frameworks (docs/design.md).
+# What each floor may never import, of the project and of the learning frameworks (docs/design.md,
+# "folder | may import"). A module's floor is the longest of these prefixes its name starts with.
 FORBIDDEN = {
     "musclebench": ("synergy", "agents", "harness", "torch", "stable_baselines3"),
     "synergy": ("agents", "harness", "torch", "stable_baselines3"),
     "agents": ("harness",),
-    "harness": ("torch", "stable_baselines3"),
+    "harness": ("agents", "synergy", "harness.reference", "torch", "stable_baselines3"),
+    # the reference-set pipeline: above the harness, beside nothing of the learners
+    "harness.reference": ("agents", "synergy", "torch", "stable_baselines3"),
 }
-# ``python -m agents.evaluate`` is the harness's command under the name users know: that module
-# is the harness's entry point, holds no code, and nothing imports it.
-ENTRY_POINTS = {"agents.evaluate": ("harness",)}
+# The one door each exception has through its floor's wall, and all it may import through it:
+# ``python -m agents.evaluate`` is the harness's command under the name users know (it holds no
+# code, and nothing imports it); ``harness.sources`` is the harness's agent source.
+DOORS = {
+    "agents.evaluate": ("harness", ("harness.cli",)),
+    "harness.sources": ("agents", ("agents", "agents.registry")),
+}
+ENTRY_POINTS = ("agents.evaluate",)
+
+
+def floor(name: str) -> str:
+    return max((f for f in FORBIDDEN if name == f or name.startswith(f + ".")), key=len)
+
+
+def reaches(imported: str, forbidden: str) -> bool:
+    return imported == forbidden or imported.startswith(forbidden + ".")
+
+
+def through(imported: str, wall: str, door: tuple[str, ...]) -> bool:
+    """Whether ``imported`` is what a door lets through: one of its modules or a name in one
+    (the wall's package itself only as ``from agents import registry`` names it)."""
+    return any(imported == d or (d != wall and imported.startswith(d + ".")) for d in door)
 
 
 def module_name(path: Path) -> str:
@@ -131,17 +155,43 @@ def test_no_import_cycle_anywhere():
 
 @pytest.mark.parametrize("package", PACKAGES)
 def test_each_floor_imports_only_the_floors_below(package):
-    forbidden = FORBIDDEN[package]
     offending = []
     for name, path in MODULES.items():
         if name.split(".")[0] != package:
             continue
-        allowed = ENTRY_POINTS.get(name, ())
+        wall, door = DOORS.get(name, (None, ()))
         for imported in sorted(imported_names(path, name)):
-            top = imported.split(".")[0]
-            if top in forbidden and top not in allowed:
+            for forbidden in FORBIDDEN[floor(name)]:
+                if not reaches(imported, forbidden):
+                    continue
+                if forbidden == "harness.reference" and floor(name) == "harness.reference":
+                    continue
+                if forbidden == wall and through(imported, wall, door):
+                    continue
                 offending.append(f"{name} imports {imported}")
     assert not offending, f"{package} reaches above its floor: " + "; ".join(offending)
+
+
+def test_the_doors_are_the_only_ones():
+    """Of harness/, only the agent source imports agents (agents.registry); of agents/, only the
+    command imports the harness (harness.cli)."""
+    edges = project_edges()
+    for package, other in (("harness", "agents"), ("agents", "harness")):
+        importers = sorted(name for name, targets in edges.items()
+                           if floor(name) == package and any(reaches(t, other) for t in targets))
+        assert importers == [door for door, (wall, _) in DOORS.items() if wall == other], importers
+
+
+def test_the_walls_are_seen():
+    """A planted import through a wall is caught: the rules are not vacuous."""
+    assert floor("harness.reference.pipeline") == "harness.reference" and floor("harness.cli") == "harness"
+    assert reaches("agents.registry", "agents") and not reaches("agentsx", "agents")
+    assert any(reaches("agents.common.agent", f) for f in FORBIDDEN["harness"])
+    assert not any(reaches("harness.spec", f) for f in FORBIDDEN["harness.reference"])
+    assert through("agents.registry", "agents", DOORS["harness.sources"][1])
+    assert not through("agents.common", "agents", DOORS["harness.sources"][1])
+    assert through("harness.cli.main", "harness", DOORS["agents.evaluate"][1])
+    assert not through("harness.runner", "harness", DOORS["agents.evaluate"][1])
 
 
 def test_nothing_imports_the_entry_point():
