@@ -76,6 +76,12 @@ class AgentSource(abc.ABC):
         checkpoint. Default: keep everything."""
 
 
+def load_policy(source: AgentSource, name: str, directory: Path) -> Any:
+    """``source.load_policy(name, directory)``, for ``benchmarks/reward_breakdown.py``, which
+    imports this name; the harness itself calls the method."""
+    return source.load_policy(name, directory)
+
+
 class RegistrySource(AgentSource):
     """``agents.registry.make_agent`` and ``AGENTS[name].load_checkpoint``."""
 
