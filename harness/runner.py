@@ -63,6 +63,9 @@ def prepare(spec: RunSpec, source: AgentSource) -> tuple[RunSpec, dict[str, Reso
             folder holding this agent's results for an env without ``resume`` (or with a
             resume whose settings differ).
     """
+    if not isinstance(source, AgentSource):  # an older duck-typed source would fail mid-run instead
+        raise TypeError(f"the agent source must subclass harness.sources.AgentSource (docs/agent_api.md), "
+                        f"got {type(source).__name__}")
     known = source.names()
     if spec.agent not in known:
         raise HarnessError(f"unknown agent {spec.agent!r}; known agents: {', '.join(known)}")

@@ -322,6 +322,15 @@ def test_a_source_gets_the_documented_defaults_and_must_name_make_and_load():
         Incomplete()
 
 
+def test_a_source_that_is_no_agent_source_is_refused_before_anything_runs(tmp_path):
+    class DuckTyped:  # the calls of a source, without the base class and its defaults
+        names, make, load = LinearSource.names, LinearSource.make, LinearSource.load
+
+    with pytest.raises(TypeError, match="must subclass harness.sources.AgentSource"):
+        run(spec(tmp_path / "out"), DuckTyped())
+    assert not (tmp_path / "out").exists()
+
+
 def test_the_config_is_resolved_once_per_env_and_recorded_in_run_json(tmp_path):
     source = _CountingSource()
     report = run(spec(tmp_path, seeds=(0, 1, 2), config_overrides={"noise": 0.1}), source)
