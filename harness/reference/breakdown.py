@@ -58,7 +58,7 @@ def report(out: Path, agent: str, env: str, seed: int | None = None) -> tuple[di
     """(the JSON record, its Markdown page) of one seed's final policy."""
     from harness.protocol import evaluate_episodes
     from harness.results import git_state
-    from harness.sources import RegistrySource, load_policy
+    from harness.sources import RegistrySource
     from harness.spec import CHECKPOINT_DIR, Layout
 
     env_id, result, entry = record_best_seed.finished_result(out, agent, env)
@@ -77,7 +77,7 @@ def report(out: Path, agent: str, env: str, seed: int | None = None) -> tuple[di
         raise record_best_seed.ResultError(f"no checkpoint {checkpoint}: OUT lacks the run's checkpoints")
     import gymnasium
 
-    policy = load_policy(RegistrySource(), agent, checkpoint)  # no replay buffer, no training envs
+    policy = RegistrySource().load_policy(agent, checkpoint)  # no replay buffer, no training envs
     env = gymnasium.make(env_id)  # one env for the episodes and the weights
     episodes: list[dict[str, float]] = []
     try:
