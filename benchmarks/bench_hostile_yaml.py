@@ -1,6 +1,6 @@
 """What a hostile leaderboard file costs to refuse, against reading an ordinary full board.
 
-The unit tests (tests/test_trust_leaderboard.py) count the work a refusal does: YAML nodes
+The unit tests (tests/test_musclebench/test_trust_leaderboard.py) count the work a refusal does: YAML nodes
 composed, bytes read, nothing constructed. This benchmark times it. The baseline, measured in
 the same run, is ``validate`` of a well-formed board of ``--entries`` copies of the largest entry
 on the committed boards (``leaderboards/``; a synthetic entry with a 100-point curve when they

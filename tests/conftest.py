@@ -2,6 +2,12 @@
 
 ``MUSCLEBENCH_ASSETS`` is set (unless the caller set it) to ``../shared/assets`` relative to the
 repository root, the folder CI and developers have; nothing is downloaded during tests.
+
+The tests are a map of the code: ``tests/test_<package>/`` holds each package's tests
+(``test_reference``: ``harness/reference/``), ``tests/`` the project-wide checks and the helper
+modules the folders share (``harness_sources``, ``leaderboard_helpers``, ...), which test modules
+import by name: pytest puts this folder (the one holding this file) and each test's own folder
+on the path (``tests/test_architecture.py`` keeps the layout).
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""What the DEP-RL tests share (tests/test_deprl_dep.py, tests/test_deprl_agent.py)."""
+"""What the DEP-RL tests share (tests/test_agents/test_deprl_dep.py, tests/test_agents/test_deprl_agent.py)."""
 from __future__ import annotations
 
 import numpy as np

@@ -21,6 +21,9 @@ from harness.sources import AgentSource
 from harness.spec import PROGRESS_FILE, Layout, RunSpec
 
 ENV = "musclebench/MyoLegsWalk-v0"
+# The --set options that make a reference agent's run on ENV take seconds (the envs in this process).
+SMALL = ["--set", "learning_starts=20", "--set", "batch_size=32", "--set", "buffer_size=1000",
+         "--set", "n_workers=0"]
 
 
 class LinearRandomSearch:

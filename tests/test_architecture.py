@@ -259,3 +259,24 @@ def test_no_file_edits_sys_path():
                  if path.name != "test_architecture.py"
                  for number, line in enumerate(path.read_text().splitlines(), 1) if SYS_PATH_EDIT.search(line)]
     assert not offending, "these edit sys.path; import the installed package instead: " + ", ".join(offending)
+
+
+# ------------------------------------------------------------------ the tests as a map of the code
+# tests/test_<package>/ holds the tests of that package (test_reference: harness/reference/);
+# tests/ itself only the project-wide checks and the helpers the folders share.
+TEST_FOLDERS = {"test_musclebench", "test_synergy", "test_agents", "test_harness", "test_reference"}
+PROJECT_WIDE_TESTS = {"test_architecture.py", "test_docs_and_packaging.py", "test_behaviour_unchanged.py"}
+
+
+def test_the_tests_mirror_the_packages():
+    tests = REPO / "tests"
+    folders = {p.name for p in tests.iterdir() if p.is_dir() and p.name.startswith("test_")}
+    assert folders == TEST_FOLDERS, f"tests/ folders {sorted(folders)}: one per package, named test_<package>"
+    for name in TEST_FOLDERS:
+        package = REPO / ("harness/reference" if name == "test_reference" else name.removeprefix("test_"))
+        assert package.is_dir(), f"tests/{name} mirrors no package"
+        assert not (tests / name / "__init__.py").exists(), f"tests/{name} must stay a plain folder (no package)"
+    loose = {p.name for p in tests.glob("test_*.py")}
+    assert loose == PROJECT_WIDE_TESTS, f"tests of one package belong in its folder: {sorted(loose - PROJECT_WIDE_TESTS)}"
+    names = [p.name for p in tests.rglob("test_*.py")]
+    assert len(names) == len(set(names)), "test module names must be unique across the folders (pytest imports them by name)"

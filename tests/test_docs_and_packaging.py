@@ -272,8 +272,8 @@ def test_without_models_or_network_the_tests_that_need_them_skip(tmp_path):
     env.update(MUSCLEBENCH_ASSETS=str(empty), MUSCLEBENCH_CACHE=str(tmp_path / "cache"),
                MENAGERIE_CACHE_DIR=str(tmp_path / "menagerie"), MENAGERIE_BASE_URL="http://127.0.0.1:9",
                MUSCLEBENCH_ASSET_URL="http://127.0.0.1:9")
-    tests = ["tests/test_walk.py::test_reset_pose_satisfies_the_knee_couplings",  # LegsWalk: MS-Human-700
-             "tests/test_walk.py::test_phase_advances_per_step_and_wraps"]  # MyoLegs: from the myo-sim package
+    tests = ["tests/test_musclebench/test_walk.py::test_reset_pose_satisfies_the_knee_couplings",  # LegsWalk: MS-Human-700
+             "tests/test_musclebench/test_walk.py::test_phase_advances_per_step_and_wraps"]  # MyoLegs: from the myo-sim package
     result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-rs", "-p", "no:cacheprovider", *tests],
                             cwd=REPO, env=env, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-2000:]

@@ -1,5 +1,5 @@
-"""What the training-loop tests share (tests/test_training_loop.py, tests/test_precision.py,
-tests/test_update.py): a small agent on the toy task that falls, and exact comparisons of runs."""
+"""What the training-loop tests share (tests/test_agents/test_training_loop.py, tests/test_agents/test_precision.py,
+tests/test_agents/test_update.py): a small agent on the toy task that falls, and exact comparisons of runs."""
 from __future__ import annotations
 
 import numpy as np

@@ -12,7 +12,7 @@ order and qpos/dof addresses are those of the myo-sim MyoLegs model musclebench 
 joints, nq 35, nv 34: :data:`JOINT_NAMES`), except for the root frame: MyoSuite's root body
 carries a -90 degree yaw that myo-sim's ``Full Body`` root has built into its legs, so the root
 quaternion is composed with +90 degrees (MyoSuite's 1.57 rad, :data:`ROOT_YAW`) about z to put
-every leg body where MyoSuite has it (``tests/test_myosuite_parity.py`` checks the leg bodies).
+every leg body where MyoSuite has it (``tests/test_musclebench/test_myosuite_parity.py`` checks the leg bodies).
 
 The keys carry key 0's values for the joints that MuJoCo's joint equalities drive from the knee
 angle (the knee translations and rotations, the patella): at key 2's right knee of 1.227 rad

@@ -13,7 +13,7 @@ import torch
 import yaml
 
 from agents import registry
-from harness_sources import ENV, curves
+from harness_sources import ENV, SMALL, curves
 from musclebench import leaderboard
 
 from harness import cli as evaluate
@@ -75,8 +75,6 @@ def test_the_devices_of_this_machine_pass_the_check():
 # Budgets small enough for a busy 2-core machine: learning_starts below the budget so that
 # every agent takes gradient steps, a small replay buffer (allocating the configured 3e6
 # transitions alone takes about a minute) and the envs in the test process.
-SMALL = ["--set", "learning_starts=20", "--set", "batch_size=32", "--set", "buffer_size=1000",
-         "--set", "n_workers=0"]
 TINY = {
     "sac": SMALL,
     "dynsyn": SMALL,

@@ -11,7 +11,7 @@ import pytest
 
 from harness.reference import breakdown
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
+REPO_ROOT = Path(__file__).resolve().parents[2]
 ENV = "musclebench/MyoHandReorient100-v0"
 
 

@@ -25,7 +25,7 @@ from musclebench.assets import AssetChecksumError, AssetNotFoundError
 # MUSCLEBENCH_ASSETS already set by the caller wins.
 MIRROR = Path(
     os.environ.get("MUSCLEBENCH_ASSETS")
-    or Path(__file__).resolve().parents[2] / "shared" / "assets"
+    or Path(__file__).resolve().parents[3] / "shared" / "assets"
 )
 needs_mirror = pytest.mark.skipif(not MIRROR.is_dir(), reason=f"no asset mirror at {MIRROR}")
 

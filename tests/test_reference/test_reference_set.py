@@ -13,7 +13,7 @@ from harness.reference import checkout, runs
 from harness.reference import set as ref
 from musclebench import leaderboard
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
+REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_the_set_is_the_papers_budgets_with_four_agents():

@@ -24,7 +24,7 @@ from agents.common.replay import CompactReplayBuffer
 from agents.sac import SACAgent
 from agents.sar import SARAgent, Synergies, SynergyVecWrapper
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 TOY = toy_task.ENV_ID
 # Test-sized SAC: small nets, in-process envs, one update per env step.
 TOY_CONFIG = dict(net_arch=[64, 64], gradient_steps=1, n_workers=0, buffer_size=20_000, learning_starts=100,

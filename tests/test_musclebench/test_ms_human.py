@@ -14,7 +14,7 @@ from musclebench.envs.gait import GaitEnv, GaitReference
 from musclebench.envs.locate import LocateEnv, tilt_angles, tilt_quaternion, yaw_angle
 from musclebench.envs.walk import WalkEnv
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")

@@ -25,7 +25,7 @@ from harness.runner import run
 from agents.sac import SACAgent
 from agents.sar import Synergies
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 CONFIG = dict(net_arch=[16, 16], gradient_steps=1, n_workers=0, buffer_size=2_000, learning_starts=50,
               learning_rate_schedule="constant", torch_threads=1, checkpoint_keep=2)
 
@@ -92,7 +92,7 @@ def test_corrupt_latest_checkpoint_falls_back_to_the_previous_one(two_checkpoint
         flip_bytes(latest / "state.pt")
     elif damage == "truncated replay":
         # a chunk the second save wrote (rows 50-100 went into it), not one it hardlinked from the
-        # first: a shared chunk is damaged in both (tests/test_checkpoint_chunks.py)
+        # first: a shared chunk is damaged in both (tests/test_agents/test_checkpoint_chunks.py)
         replay = latest / "replay_main" / "observations.00000.npy"
         saved = two_checkpoints[0] / "step_000000000200" / "replay_main" / replay.name
         assert not os.path.samefile(saved, two_checkpoints[0] / "step_000000000100" / "replay_main" / replay.name)
@@ -455,8 +455,7 @@ def test_a_full_disk_while_torch_writes_the_state_names_the_disk(two_checkpoints
 
 def test_a_seed_whose_first_save_was_interrupted_resumes_as_a_fresh_seed(tmp_path):
     """Killed during its first checkpoint: only a ``.tmp-*`` folder, no progress.json yet."""
-    from harness_sources import ENV
-    from test_harness_agents import SMALL
+    from harness_sources import ENV, SMALL
 
     from harness import cli as evaluate
 

@@ -1,7 +1,7 @@
 """Ostrich-Run: the dm_control environment, the Gymnasium env, and their agreement.
 
 Bad input, determinism, instability and check_env for ``musclebench/OstrichRun-v0`` are in
-tests/test_envs_common.py (``-k Ostrich``).
+tests/test_musclebench/test_envs_common.py (``-k Ostrich``).
 """
 from __future__ import annotations
 

@@ -12,7 +12,7 @@ import pytest
 from harness.reference import rerun as check
 from musclebench import leaderboard
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
+REPO_ROOT = Path(__file__).resolve().parents[2]
 ENV = "musclebench/MyoHandReorient100-v0"
 
 

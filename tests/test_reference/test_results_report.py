@@ -11,7 +11,7 @@ from harness.reference import best_seed, report
 from leaderboard_helpers import reference_entry as fake_entry
 from musclebench import leaderboard, registry
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
+REPO_ROOT = Path(__file__).resolve().parents[2]
 ENV = "musclebench/MyoHandReorient100-v0"
 STEPS = [0, 100, 200, 300, 400]
 

@@ -1,6 +1,6 @@
 """The DEP-RL agent (agents/deprl/agent.py): DEP's interventions inside the agent, a fresh run's
 prefill on a real body, exact checkpoints, the agent suite SAC, DynSyn and SAR pass
-(tests/test_agents.py), and the harness on every env id."""
+(tests/test_agents/test_agents.py), and the harness on every env id."""
 from __future__ import annotations
 
 import json

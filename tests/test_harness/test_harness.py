@@ -2,7 +2,7 @@
 
 The tests drive the harness with the contract agent of ``tests/harness_sources.py``
 (:class:`LinearRandomSearch`), so that the harness's own behaviour (chunks, checkpoints, resume,
-failures) is checked in seconds; ``tests/test_harness_agents.py`` runs the real agents.
+failures) is checked in seconds; ``tests/test_harness/test_harness_agents.py`` runs the real agents.
 """
 from __future__ import annotations
 
