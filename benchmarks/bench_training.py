@@ -23,9 +23,13 @@ steps of warm-up), and all in the same process:
 * ``t_update``: one vectorized step's gradient updates alone (``model.train``), no sampling.
 
 The agents of one mode are built side by side (SAC with one other at a time by default,
-``--side-by-side``) and each of ``--repeats`` rounds times one window of every agent in turn, so that slow drifts of a shared machine hit them alike. An agent's
-rate and times are its best window (interference only ever slows a window down); its ratio to
-SAC is the median over the rounds of its rate divided by SAC's rate in the same round.
+``--side-by-side``) and each of ``--repeats`` rounds times one window of every agent in turn, so
+that slow drifts of a shared machine hit them alike. An agent's rate and times are its best
+window (interference only ever slows a window down); its ratio to SAC is the median over the
+rounds of its rate divided by SAC's rate in the same round. The modes themselves run one after
+another, and the VM's speed can drift by more between them than a mode changes; ``--interleave``
+builds SAC once per mode, side by side, and interleaves the windows of every mode, so that a
+mode's ratio to ``before`` is a median of same-round ratios (the comparison issue targets need).
 
 From these, the bounds the rate is judged against (C cores, t_sample[k]: with k workers):
 
@@ -43,6 +47,8 @@ time a 3e6-step run takes at each measured rate and the CPU it was measured on::
 
     python benchmarks/bench_training.py --env musclebench/LegsWalk-v0
     python benchmarks/bench_training.py --env musclebench/FullBodyGait-v0 --agents sac --steps 10
+    python benchmarks/bench_training.py --env musclebench/LegsWalk-v0 --agents sac --interleave \
+        --modes seq-fp32 before ovl-fp32-spare ovl-fp32 ovl-bf16
 
 Nothing else may run on the machine meanwhile (pause background training first).
 """
@@ -90,30 +96,29 @@ def _timed(function, repeats: int) -> float:
     return (time.perf_counter() - start) / repeats
 
 
-def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -> dict[str, dict]:
-    """Every agent of ``names`` in one training mode, built side by side, their windows interleaved.
+def measure_side_by_side(keys: list[tuple[str, str]], env_id: str, args, extras: dict) -> dict[tuple[str, str], dict]:
+    """Every (agent, mode) of ``keys``, built side by side, their windows interleaved.
 
     Each repeat times one window of every agent in turn (rate, then collection alone, then the
-    updates alone), so slow drifts of the machine hit all agents alike; an agent's ratio to SAC
-    is the median of its per-repeat ratios.
+    updates alone), so slow drifts of the machine hit all of them alike; per-round ratios of
+    their rates are therefore comparable where best rates of runs one after another are not.
     """
-    overlap, precision, sampler, update = MODES[mode]
     agents = {}
     try:
-        for name in names:
+        for name, mode in keys:
+            overlap, precision, sampler, update = MODES[mode]
             overrides = {"buffer_size": args.buffer, "overlap": overlap, "precision": precision, **extras.get(name, {})}
             if sampler == "spare":
                 overrides["n_workers"] = max(1, usable_cores() - 1)
             agent_module.SAMPLER_IDLE = {"nice": "never", "idle": "always"}.get(sampler, "capped")  # read at the start
-            agents[name] = make_agent(name, env_id, seed=0, n_envs=args.envs, config_overrides=overrides)
-            agent = agents[name]
+            agent = agents[(name, mode)] = make_agent(name, env_id, seed=0, n_envs=args.envs, config_overrides=overrides)
             if update == "sb3":  # the update before agents.common.update (its Adam fused since)
                 agent.model.train = functools.partial(SAC.train, agent.model)
             agent.learn(int(agent.config.learning_starts) + agent.config.n_envs * args.warmup)
-        windows = {name: {"rates": [], "t_samples": [], "t_updates": []} for name in names}
+        windows = {key: {"rates": [], "t_samples": [], "t_updates": []} for key in agents}
         for _ in range(args.repeats):
-            for name, agent in agents.items():
-                model, n_envs, w = agent.model, agent.config.n_envs, windows[name]
+            for key, agent in agents.items():
+                model, n_envs, w = agent.model, agent.config.n_envs, windows[key]
                 gradient_steps = model.gradient_steps
                 start, before = time.perf_counter(), agent.num_timesteps
                 agent.learn(args.steps * n_envs)
@@ -127,26 +132,53 @@ def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -
                     lambda: model.train(gradient_steps=gradient_steps, batch_size=model.batch_size),
                     args.component_steps))
         results = {}
-        for name, agent in agents.items():
-            w = windows[name]
+        for (name, mode), agent in agents.items():
+            w = windows[(name, mode)]
             # best window: interference from outside only ever slows a window down
-            results[name] = {
+            results[(name, mode)] = {
                 "rate": max(w["rates"]), "t_sample": min(w["t_samples"]), "t_update": min(w["t_updates"]), **w,
                 "workers": agent.sampler_workers(), "worker_nice": agent.sampler_nice(),
-                "worker_idle": agent.model.env.venv.venv.idle if overlap else "never",
+                "worker_idle": agent.model.env.venv.venv.idle if MODES[mode][0] else "never",
                 "n_envs": agent.config.n_envs,
                 "gradient_steps": agent.model.gradient_steps, "batch_size": agent.model.batch_size,
                 "net_arch": list(agent.config.net_arch), "precision": agent.precision,
             }
-            if "sac" in windows:
-                ratios = np.array(w["rates"]) / np.array(windows["sac"]["rates"])
-                results[name]["vs_sac"] = float(np.median(ratios))
-                results[name]["vs_sac_windows"] = ratios.tolist()
         return results
     finally:
         agent_module.SAMPLER_IDLE = "capped"
         for agent in agents.values():
             agent.close()
+
+
+def _median_ratio(windows: dict, of: tuple[str, str], to: tuple[str, str]) -> tuple[float, list[float]]:
+    ratios = np.array(windows[of]["rates"]) / np.array(windows[to]["rates"])
+    return float(np.median(ratios)), ratios.tolist()
+
+
+def measure_mode(names: list[str], env_id: str, mode: str, args, extras: dict) -> dict[str, dict]:
+    """Every agent of ``names`` in one training mode, side by side; each one's ratio to SAC is the
+    median of its per-round ratios."""
+    measured = measure_side_by_side([(name, mode) for name in names], env_id, args, extras)
+    results = {name: result for (name, _), result in measured.items()}
+    if "sac" in results:
+        for name, result in results.items():
+            result["vs_sac"], result["vs_sac_windows"] = _median_ratio(measured, (name, mode), ("sac", mode))
+    return results
+
+
+def measure_modes_interleaved(env_id: str, modes: list[str], args, extras: dict) -> dict[str, dict[str, dict]]:
+    """SAC in every mode of ``modes`` side by side (``--interleave``): each mode's ratio to
+    ``before`` (``vs_before_median``) is the median over the rounds of its rate over ``before``'s
+    rate in the same round."""
+    measured = measure_side_by_side([("sac", mode) for mode in modes], env_id, args, extras)
+    by_mode = {mode: {"sac": result} for (_, mode), result in measured.items()}
+    for mode in modes:
+        result = by_mode[mode]["sac"]
+        result["vs_sac"] = 1.0
+        if "before" in modes:
+            result["vs_before_median"], result["vs_before_windows"] = _median_ratio(
+                measured, ("sac", mode), ("sac", "before"))
+    return by_mode
 
 
 def bench_env(env_id: str, args) -> list[dict]:
@@ -169,7 +201,11 @@ def bench_env(env_id: str, args) -> list[dict]:
         size = max(1, args.side_by_side - 1)
         groups = ([["sac", *others[i:i + size]] for i in range(0, len(others), size)] or [["sac"]]
                   if "sac" in names else [names[i:i + args.side_by_side] for i in range(0, len(names), args.side_by_side)])
-        for mode in modes:
+        if args.interleave:
+            if names != ["sac"]:
+                raise SystemExit("--interleave measures SAC alone: pass --agents sac")
+            by_mode = measure_modes_interleaved(env_id, modes, args, extras)
+        for mode in ([] if args.interleave else modes):
             by_mode[mode] = {}
             for group in groups:
                 for name, result in measure_mode(group, env_id, mode, args, extras).items():
@@ -181,9 +217,12 @@ def bench_env(env_id: str, args) -> list[dict]:
                                       t_update=min(pooled["t_updates"]))
                     else:
                         by_mode[mode][name] = result
-            for name, m in by_mode[mode].items():
-                print(f"  {name:6s} {mode:14s}: {m['rate']:7.1f} steps/s  sample {m['t_sample'] * 1e3:6.1f} ms "
-                      f"({m['workers']} workers)  update {m['t_update'] * 1e3:6.1f} ms", flush=True)
+
+    for mode in modes:
+        for name, m in by_mode[mode].items():
+            median = "" if m.get("vs_before_median") is None else f"  x before (median of rounds) {m['vs_before_median']:.3f}"
+            print(f"  {name:6s} {mode:14s}: {m['rate']:7.1f} steps/s  sample {m['t_sample'] * 1e3:6.1f} ms "
+                  f"({m['workers']} workers)  update {m['t_update'] * 1e3:6.1f} ms{median}", flush=True)
     records = []
     cores = usable_cores()
     for name in args.agents:
@@ -201,7 +240,9 @@ def bench_env(env_id: str, args) -> list[dict]:
                                   else m["spare_bound"] if MODES[mode][2] == "spare" else m["shared_bound"])
             m["vs_seq"] = m["rate"] / seq["rate"]
             before = by_mode.get("before", {}).get(name)
-            m["vs_before"] = m["rate"] / before["rate"] if before else None
+            # interleaved modes: the median of the per-round ratios; else best rate over best rate
+            m["vs_before"] = (m["vs_before_median"] if m.get("vs_before_median") is not None
+                              else m["rate"] / before["rate"] if before else None)
             m["vs_overlap_bound"] = m["rate"] / m["overlap_bound"]
             m["hours_3e6"] = RUN_STEPS / m["rate"] / 3600
             records.append(m)
@@ -237,7 +278,8 @@ def write_tables(records: list[dict], meta: dict) -> None:
         "niced +5, in Linux's idle scheduling class where niceness is capped; `ovl-bf16-nice`: niced",
         "only, the default before; `ovl-bf16-idle`: always in the idle class).",
         "`before`: the default before the leaner update and the shared sampler (`precision: auto`, C - 1",
-        "workers, stock SB3 `SAC.train`); x before: the best rate over its best rate. x bound: the rate",
+        "workers, stock SB3 `SAC.train`); x before: the best rate over its best rate (modes interleaved:",
+        "the median over the rounds of the rate over `before`'s in the same round). x bound: the rate",
         "over the mode's own bound (sequential, spare core or shared).",
         "Rates and times: the best of the interleaved windows; x SAC: the median over the rounds of",
         "the agent's rate / SAC's rate in the same round (older rows: best rate / best rate).",
@@ -252,7 +294,8 @@ def write_tables(records: list[dict], meta: dict) -> None:
             f"{meta_env['date']}, {meta_env['cpu']['model']} ({meta_env['cores']} cores, bf16 native: "
             f"{meta_env['cpu']['bf16_native']}), torch {meta_env['torch']}; best of {meta_env.get('repeats', 1)} "
             f"windows of {meta_env['steps']} vectorized steps per rate and {meta_env['component_steps']} per component"
-            + (f", {meta_env['side_by_side']} agents side by side." if "side_by_side" in meta_env else "."),
+            + (", every mode side by side, windows interleaved." if meta_env.get("interleave")
+               else f", {meta_env['side_by_side']} agents side by side." if "side_by_side" in meta_env else "."),
             "",
             "| agent | mode | workers | steps/s | x seq-fp32 | x before | x SAC | t_sample ms | t_update ms "
             "| sequential bound | spare-core bound | shared bound | x bound | 3e6 steps (h) |",
@@ -288,13 +331,16 @@ def main() -> None:
     parser.add_argument("--side-by-side", type=int, default=2,
                         help="agents alive at once (SAC and side_by_side - 1 others); memory grows with it")
     parser.add_argument("--buffer", type=int, default=100_000, help="replay capacity (does not change the cost)")
+    parser.add_argument("--interleave", action="store_true",
+                        help="SAC in every mode side by side, windows interleaved across modes (ratios to "
+                             "`before` as medians of rounds; memory: one agent per mode)")
     parser.add_argument("--no-save", action="store_true", help="print only; do not update docs/figures/training")
     args = parser.parse_args()
     import torch
 
     meta = {"date": datetime.date.today().isoformat(), "cpu": cpu_info(), "cores": usable_cores(),
             "torch": torch.__version__, "steps": args.steps, "component_steps": args.component_steps,
-            "repeats": args.repeats, "side_by_side": args.side_by_side}
+            "repeats": args.repeats, "side_by_side": args.side_by_side, "interleave": bool(args.interleave)}
     print(f"{args.env}: {meta['cpu']['model']}, {meta['cores']} cores, bf16 native {meta['cpu']['bf16_native']}",
           flush=True)
     records = bench_env(args.env, args)
