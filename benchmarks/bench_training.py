@@ -29,7 +29,7 @@ window (interference only ever slows a window down); its ratio to SAC is the med
 rounds of its rate divided by SAC's rate in the same round. The modes themselves run one after
 another, and the VM's speed can drift by more between them than a mode changes; ``--interleave``
 builds SAC once per mode, side by side, and interleaves the windows of every mode, so that a
-mode's ratio to ``before`` is a median of same-round ratios (the comparison issue targets need).
+mode's ratio to ``before`` is a median of same-round ratios, the comparison a speed target needs.
 
 From these, the bounds the rate is judged against (C cores, t_sample[k]: with k workers):
 
