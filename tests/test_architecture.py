@@ -210,7 +210,7 @@ def test_nothing_imports_the_entry_point():
 # ``agents``, as that commit's harness did.
 REFERENCE = "harness.reference"
 REFERENCE_FORBIDDEN = ("agents", "synergy", "torch", "stable_baselines3")
-MAX_REFERENCE_LINES = 500
+MAX_MODULE_LINES = 500  # a module longer than this does more than one job: split it by job
 
 
 def _in_reference(name: str) -> bool:
@@ -233,10 +233,11 @@ def test_nothing_below_the_reference_pipeline_imports_it():
     assert not importers, "the floors below import the reference pipeline: " + "; ".join(importers)
 
 
-def test_each_reference_module_is_at_most_500_lines():
-    long = {name: n for name, path in MODULES.items() if _in_reference(name)
-            and (n := len(path.read_text().splitlines())) > MAX_REFERENCE_LINES}
-    assert not long, f"split these by job: {long}"
+def test_no_module_of_the_project_its_benchmarks_or_tests_is_over_500_lines():
+    files = sorted(p for folder in (*PACKAGES, "benchmarks", "tests") for p in (REPO / folder).rglob("*.py"))
+    long = {path.relative_to(REPO).as_posix(): n for path in files
+            if (n := len(path.read_text().splitlines())) > MAX_MODULE_LINES}
+    assert files and not long, f"split these by job: {long}"
 
 
 # ------------------------------------------------------------------ no sys.path edits
