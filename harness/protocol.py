@@ -226,6 +226,11 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
         agent = first_save if first_save is not None else source.make(
             spec.agent, env_id, seed=seed, config_overrides=dict(resolved.overrides), n_envs=spec.n_envs,
             log_dir=log_dir)
+        if first_save is None and resolved.config_hash is not None and agent.config_hash != resolved.config_hash:
+            agent.close()
+            raise HarnessError(f"the agent of seed {seed} was built with config hash {agent.config_hash}, not the "
+                               f"{resolved.config_hash} the run resolved (run.json): the agent source makes another "
+                               "config than it reports")
         progress = {
             "agent": spec.agent, "env": env_id, "seed": seed, "curve": [],
             "train_seconds": 0.0, "trained_steps": 0, "wall_seconds": 0.0,

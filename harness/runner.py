@@ -21,7 +21,7 @@ from typing import Any
 
 from musclebench import registry
 
-from harness.protocol import check_finite, folder_lock, run_seed, write_json_atomic
+from harness.protocol import _jsonable, check_finite, folder_lock, run_seed, write_json_atomic
 from harness.sources import AgentSource
 from harness.spec import CHECKPOINT_DIR, RUN_FILE, HarnessError, Layout, ResolvedConfig, RunSpec
 
@@ -145,8 +145,15 @@ def resolve_config(spec: RunSpec, env_id: str, source: AgentSource) -> ResolvedC
         raise HarnessError(str(exc)) from None
     if spec.env_options:
         made_with = {**made_with, "env_options": dict(spec.env_options)}
+    try:
+        built = source.config(spec.agent, env_id, dict(made_with), spec.n_envs)
+    except (KeyError, TypeError, ValueError) as exc:
+        message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc  # KeyError's str quotes it
+        raise HarnessError(f"--set: {str(message).strip().splitlines()[0]}; nothing was run or written") from None
+    config, config_hash = (None, None) if built is None else (_jsonable(built[0]), str(built[1]))
     return ResolvedConfig(overrides=made_with, variant=source.variant(spec.agent, env_id, dict(overrides)),
-                          paper_budget=source.paper_budget(spec.agent, env_id))
+                          paper_budget=source.paper_budget(spec.agent, env_id), config=config,
+                          config_hash=config_hash)
 
 
 MAX_SEED = 2**31 - 1

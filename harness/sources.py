@@ -62,6 +62,12 @@ class AgentSource(abc.ABC):
         ``<agent>[key=value,...]``), or None for the agent itself. Default: None."""
         return None
 
+    def config(self, name: str, env_id: str, overrides: dict[str, Any], n_envs: int | None) -> tuple[Any, str] | None:
+        """(config, its hash) that a new agent made with ``overrides`` and ``n_envs`` will have, asked
+        once per run and recorded in ``run.json``; every new seed's agent must report the same
+        hash. Default: None (known only once an agent is built)."""
+        return None
+
     def runtime_facts(self) -> dict[str, Any]:
         """What the agents' framework knows about this machine, recorded under ``hardware``. Default: nothing."""
         return {}
@@ -128,6 +134,15 @@ class RegistrySource(AgentSource):
     def variant(self, name, env_id, overrides):
         cls = self._known(name)
         return None if cls is None else cls.variant(env_id, overrides)
+
+    def config(self, name, env_id, overrides, n_envs):
+        cls = self._known(name)
+        if cls is None:
+            return None
+        from agents.common.config import config_hash  # the registry's agents hash their configs so
+
+        config = cls.new_config(env_id, overrides, n_envs)
+        return config, config_hash(config)
 
     def runtime_facts(self):
         return self._registry().runtime_facts()

@@ -85,12 +85,16 @@ class ResolvedConfig:
     ``overrides``: what each new seed's agent is made with (the budget split of
     ``budget_overrides``, the ``--set`` values, ``env_options`` from ``--env-set``);
     ``variant``: the entry's ``variant`` label (None: the agent itself); ``paper_budget``: the
-    paper's steps per seed (None: unknown).
+    paper's steps per seed (None: unknown); ``config`` and ``config_hash``: the config a new seed's
+    agent is built with, as plain values, and its hash (None: the source says them only once an
+    agent is built), which every new seed's agent must match.
     """
 
     overrides: dict[str, Any]
     variant: str | None = None
     paper_budget: int | None = None
+    config: dict[str, Any] | None = None
+    config_hash: str | None = None
 
     def as_json(self) -> dict[str, Any]:
         return dataclasses.asdict(self)

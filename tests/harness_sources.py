@@ -26,6 +26,13 @@ SMALL = ["--set", "learning_starts=20", "--set", "batch_size=32", "--set", "buff
          "--set", "n_workers=0"]
 
 
+def linear_config(overrides: dict | None, n_envs: int | None) -> tuple[dict, str]:
+    """(config, hash) of a new :class:`LinearRandomSearch` made with ``overrides`` and ``n_envs``."""
+    config = {"step_size": 0.05, "noise": 0.05, "rollout_steps": 40, "n_envs": int(n_envs or 1)}
+    config.update(overrides or {})
+    return config, hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()[:12]
+
+
 class LinearRandomSearch:
     """Basic random search (antithetic perturbations) on a linear policy of normalized observations.
 
@@ -39,10 +46,7 @@ class LinearRandomSearch:
     def __init__(self, env_id, *, seed=0, config_overrides=None, n_envs=None, log_dir=None, _state=None):
         self.env_id = env_id
         self.seed = int(seed)
-        config = {"step_size": 0.05, "noise": 0.05, "rollout_steps": 40, "n_envs": int(n_envs or 1)}
-        config.update(config_overrides or {})
-        self.config = config
-        self.config_hash = hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()[:12]
+        self.config, self.config_hash = linear_config(config_overrides, n_envs)
         self.env = gymnasium.make(env_id)
         obs_size = self.env.observation_space.shape[0]
         act_size = self.env.action_space.shape[0]
@@ -146,6 +150,9 @@ class LinearSource(AgentSource):
 
             agent.learn = crashing_learn
         return agent
+
+    def config(self, name, env_id, overrides, n_envs):
+        return linear_config(overrides, n_envs)
 
     def make(self, name, env_id, *, seed, config_overrides, n_envs, log_dir):
         if seed == self.fail_seed:

@@ -131,11 +131,7 @@ class Agent:
         if _config is not None:  # a checkpoint's plain values, checked again
             config = self.config_class.from_mapping(_config, agent=self.name)
         else:
-            config = self.load_config(env_id, config_overrides)
-            if n_envs is not None:
-                if int(n_envs) < 1:
-                    raise ValueError(f"n_envs must be >= 1, got {n_envs}")
-                config = config.replace(n_envs=int(n_envs))
+            config = self.new_config(env_id, config_overrides, n_envs)
         self.config = config
         self.config_hash = config_hash(config)
         spec = gym.spec(env_id) if ":" not in env_id else None
@@ -156,6 +152,17 @@ class Agent:
         """This agent's checked config on ``env_id``: its ``config_files`` resolved (Tables A.3/A.4),
         then ``overrides`` (``KeyError`` for an unknown key, ``TypeError``/``ValueError`` for a bad value)."""
         return load_config(cls.config_files, cls.config_class, cls.name, env_id, overrides)
+
+    @classmethod
+    def new_config(cls, env_id: str, overrides: dict[str, Any] | None = None, n_envs: int | None = None) -> SACConfig:
+        """The config a new agent on ``env_id`` is built with: :meth:`load_config`, then ``n_envs``
+        (the harness resolves it once per run from this, before any seed is built)."""
+        config = cls.load_config(env_id, overrides)
+        if n_envs is not None:
+            if int(n_envs) < 1:
+                raise ValueError(f"n_envs must be >= 1, got {n_envs}")
+            config = config.replace(n_envs=int(n_envs))
+        return config
 
     # ------------------------------------------------------------------ budgets (docs/agent_api.md)
     @classmethod

@@ -304,6 +304,10 @@ class _CountingSource(LinearSource):
         self._ask("paper_budget")
         return 1_000
 
+    def config(self, name, env_id, overrides, n_envs):
+        self._ask("config")
+        return super().config(name, env_id, overrides, n_envs)
+
 
 def test_a_source_gets_the_documented_defaults_and_must_name_make_and_load():
     from harness.sources import AgentSource
@@ -337,7 +341,7 @@ def test_the_config_is_resolved_once_per_env_and_recorded_in_run_json(tmp_path):
     assert report.ok, report.failures
     # once for the run, not once per seed or again for the entry; the paper budget once more for
     # the figure's title, which names the longest run of any agent in the folder
-    assert source.asked == {"budget_overrides": 1, "variant": 1, "paper_budget": 2}
+    assert source.asked == {"budget_overrides": 1, "variant": 1, "paper_budget": 2, "config": 1}
     entry = report.entries[ENV]
     assert entry["variant"] == "linear[noise=0.1]"
     assert entry["agent_config"] == {"step_size": 0.05, "noise": 0.1, "rollout_steps": 40, "n_envs": 1,
@@ -345,7 +349,8 @@ def test_the_config_is_resolved_once_per_env_and_recorded_in_run_json(tmp_path):
     assert report.resolved[ENV].paper_budget == 1_000
     manifest = json.loads((Layout(tmp_path).run_dir("linear", ENV) / RUN_FILE).read_text())
     assert manifest["resolved"] == {"overrides": {"total_timesteps": 100, "noise": 0.1},
-                                    "variant": "linear[noise=0.1]", "paper_budget": 1_000}
+                                    "variant": "linear[noise=0.1]", "paper_budget": 1_000,
+                                    "config": entry["agent_config"], "config_hash": entry["agent_config_hash"]}
     assert manifest["config_overrides"] == {"noise": 0.1}  # the settings --resume compares, as before
 
 
@@ -374,3 +379,25 @@ def test_a_set_the_source_refuses_is_one_line_before_anything_runs(tmp_path, cap
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["error: --set: unknown config keys for agent 'linear': ['nope']; nothing was run or written"]
     assert not out.exists()
+
+
+def test_a_seed_whose_agent_has_another_config_than_the_source_reported_fails_in_one_line(tmp_path):
+    class Misreporting(LinearSource):
+        def config(self, name, env_id, overrides, n_envs):
+            config, _ = super().config(name, env_id, overrides, n_envs)
+            return config, "0" * 12
+
+    report = run(spec(tmp_path / "out", seeds=(0,)), Misreporting())
+    assert not report.ok
+    (failure,) = report.failures
+    assert "config hash" in str(failure) and "0" * 12 in str(failure) and "\n" not in str(failure).strip()
+
+
+def test_a_source_without_a_config_answer_records_none_and_runs(tmp_path):
+    class Silent(LinearSource):
+        def config(self, name, env_id, overrides, n_envs):
+            return None
+
+    report = run(spec(tmp_path / "out", seeds=(0,)), Silent())
+    assert report.ok and report.resolved[ENV].config is None and report.resolved[ENV].config_hash is None
+
