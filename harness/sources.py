@@ -137,12 +137,7 @@ class RegistrySource(AgentSource):
 
     def config(self, name, env_id, overrides, n_envs):
         cls = self._known(name)
-        if cls is None:
-            return None
-        from agents.common.config import config_hash  # the registry's agents hash their configs so
-
-        config = cls.new_config(env_id, overrides, n_envs)
-        return config, config_hash(config)
+        return None if cls is None else cls.new_config_and_hash(env_id, overrides, n_envs)
 
     def runtime_facts(self):
         return self._registry().runtime_facts()

@@ -164,6 +164,13 @@ class Agent:
             config = config.replace(n_envs=int(n_envs))
         return config
 
+    @classmethod
+    def new_config_and_hash(cls, env_id: str, overrides: dict[str, Any] | None = None,
+                            n_envs: int | None = None) -> tuple[SACConfig, str]:
+        """(:meth:`new_config`, its ``config_hash``): what a new agent's ``config`` and ``config_hash`` will be."""
+        config = cls.new_config(env_id, overrides, n_envs)
+        return config, config_hash(config)
+
     # ------------------------------------------------------------------ budgets (docs/agent_api.md)
     @classmethod
     def paper_budget(cls, env_id: str) -> int:
