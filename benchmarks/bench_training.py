@@ -257,6 +257,10 @@ def _bound(value: float) -> str:
     return "" if value != value else f"{value:.0f}"  # NaN: not measured
 
 
+def _ratio(value: float) -> str:
+    return "" if value != value else f"{value:.2f}"  # NaN: its bound was not measured
+
+
 def write_tables(records: list[dict], meta: dict) -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     path = OUT / "bench_training.json"
@@ -310,7 +314,7 @@ def write_tables(records: list[dict], meta: dict) -> None:
                 f"| {r['agent']} | {r['mode']} | {r['workers']} | {r['rate']:.0f} | {r['vs_seq']:.2f} "
                 f"| {'' if r.get('vs_before') is None else format(r['vs_before'], '.2f')} | {vs_sac} "
                 f"| {r['t_sample'] * 1e3:.1f} | {r['t_update'] * 1e3:.1f} | {r['sequential_bound']:.0f} "
-                f"| {_bound(spare)} | {_bound(shared)} | {r['vs_overlap_bound']:.2f} | {r['hours_3e6']:.2f} |")
+                f"| {_bound(spare)} | {_bound(shared)} | {_ratio(r['vs_overlap_bound'])} | {r['hours_3e6']:.2f} |")
         lines.append("")
     (OUT / "bench_training.md").write_text("\n".join(lines))
 
@@ -348,7 +352,9 @@ def main() -> None:
         vs_sac = "" if r["vs_sac"] is None else f" {r['vs_sac']:.3f}x SAC"
         vs_before = "" if r.get("vs_before") is None else f" {r['vs_before']:.2f}x before,"
         print(f"{r['agent']:6s} {r['mode']}: {r['rate']:7.1f} steps/s {r['vs_seq']:.2f}x seq-fp32,{vs_before}{vs_sac}, "
-              f"{r['vs_overlap_bound']:.2f}x its bound ({r['overlap_bound']:.0f}); bounds: sequential "
+              + (f"{_ratio(r['vs_overlap_bound'])}x its bound ({_bound(r['overlap_bound'])})"
+                 if _ratio(r['vs_overlap_bound']) else "its bound not measured")
+              + f"; bounds: sequential "
               f"{r['sequential_bound']:.0f}, spare core {r['spare_bound']:.0f}, shared {r['shared_bound']:.0f}; "
               f"3e6 steps in {r['hours_3e6']:.2f} h")
     if not args.no_save:
