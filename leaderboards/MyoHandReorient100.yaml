@@ -229,7 +229,7 @@ entries:
       mean: 0.3
       std: 0.08164965809277261
       per_seed: [0.3, 0.4, 0.2]
-  notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4'
+  notes: 'first reference set: paper configuration, Tables A.3/A.4'
 - schema_version: 2
   agent: sar
   agent_config_hash: 24afd1f7f8a2
@@ -467,7 +467,7 @@ entries:
       mean: 0.30000000000000004
       std: 0.08164965809277261
       per_seed: [0.2, 0.4, 0.3]
-  notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4; play phase = half of the budget
+  notes: 'first reference set: paper configuration, Tables A.3/A.4; play phase = half of the budget
     (Table A.3''s split), protocol.play_steps'
 - schema_version: 2
   agent: dynsyn
@@ -707,5 +707,5 @@ entries:
       mean: 0.5333333333333333
       std: 0.04714045207910316
       per_seed: [0.5, 0.6, 0.5]
-  notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4; the weight bound opens at weight_start
+  notes: 'first reference set: paper configuration, Tables A.3/A.4; the weight bound opens at weight_start
     = 1e6 steps, so up to 1e6 steps DynSyn acts through its group actions only'

@@ -236,5 +236,5 @@ task_metrics:
     mean: 0.5333333333333333
     std: 0.04714045207910316
     per_seed: [0.5, 0.6, 0.5]
-notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4; the weight bound opens at weight_start
+notes: 'first reference set: paper configuration, Tables A.3/A.4; the weight bound opens at weight_start
   = 1e6 steps, so up to 1e6 steps DynSyn acts through its group actions only'

@@ -227,4 +227,4 @@ task_metrics:
     mean: 0.3
     std: 0.08164965809277261
     per_seed: [0.3, 0.4, 0.2]
-notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4'
+notes: 'first reference set: paper configuration, Tables A.3/A.4'

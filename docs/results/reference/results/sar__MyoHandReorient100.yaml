@@ -235,5 +235,5 @@ task_metrics:
     mean: 0.30000000000000004
     std: 0.08164965809277261
     per_seed: [0.2, 0.4, 0.3]
-notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4; play phase = half of the budget
+notes: 'first reference set: paper configuration, Tables A.3/A.4; play phase = half of the budget
   (Table A.3''s split), protocol.play_steps'

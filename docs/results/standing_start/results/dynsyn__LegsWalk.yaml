@@ -346,5 +346,5 @@ task_metrics:
     mean: 0.005923578575812578
     std: 0.0018060526817660384
     per_seed: [0.0038765028282865023, 0.00826993544584433, 0.005624297453306903]
-notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4; the weight bound opens at weight_start
+notes: 'first reference set: paper configuration, Tables A.3/A.4; the weight bound opens at weight_start
   = 1e6 steps, so up to 1e6 steps DynSyn acts through its group actions only'

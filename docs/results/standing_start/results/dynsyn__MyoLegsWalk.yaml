@@ -181,5 +181,5 @@ task_metrics:
     mean: 1.0
     std: 0.0
     per_seed: [1.0, 1.0, 1.0]
-notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4; the weight bound opens at weight_start
+notes: 'first reference set: paper configuration, Tables A.3/A.4; the weight bound opens at weight_start
   = 1e6 steps, so up to 1e6 steps DynSyn acts through its group actions only'

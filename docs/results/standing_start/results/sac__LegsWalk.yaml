@@ -333,4 +333,4 @@ task_metrics:
     mean: 0.009240750142788669
     std: 0.004349047713473553
     per_seed: [0.010698455834981663, 0.013686609328034149, 0.0033371852653501935]
-notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4'
+notes: 'first reference set: paper configuration, Tables A.3/A.4'

@@ -172,4 +172,4 @@ task_metrics:
     mean: 1.0
     std: 0.0
     per_seed: [1.0, 1.0, 1.0]
-notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4'
+notes: 'first reference set: paper configuration, Tables A.3/A.4'

@@ -180,5 +180,5 @@ task_metrics:
     mean: 1.0
     std: 0.0
     per_seed: [1.0, 1.0, 1.0]
-notes: 'reference set (issue 12): paper configuration, Tables A.3/A.4; play phase = half of the budget
+notes: 'first reference set: paper configuration, Tables A.3/A.4; play phase = half of the budget
   (Table A.3''s split), protocol.play_steps'
