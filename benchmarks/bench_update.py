@@ -23,6 +23,19 @@ median of the per-round ratios to ``sb3-fp32`` (the ratio that the interleaving 
 
 The learner runs on one torch thread (``torch_threads: 1``, as in training). It prints the CPU
 model (``lscpu``) and whether bf16 is native, and with ``--json`` writes the numbers to a file.
+
+``--floor`` adds where each model's time goes against the matrix products it cannot do without:
+each model's calls are profiled once (``torch.profiler`` with FLOP counts) after the timed
+rounds, and the benchmark prints, per model, the time of its matrix products (``aten::mm``,
+``addmm``, ``bmm``, ``baddbmm``) per call, their share of the profiled time, their GFLOP per call
+and rate, and the rate of one 1024 x 1024 x 1024 product in the same precision, measured in the
+same run (the rate this core reaches on a large product). Two floors follow, as ratios to
+stock SB3's measured time: ``gemm floor``, the ratio the model would reach if everything but its
+matrix products took no time, and ``peak floor``, if its products also ran at the large
+product's rate. A target below the ``gemm floor`` can only be reached with fewer FLOPs or faster
+products, not by trimming the rest of the update::
+
+    OMP_NUM_THREADS=1 python benchmarks/bench_update.py --floor
 """
 from __future__ import annotations
 
@@ -44,6 +57,8 @@ from agents.common.precision import cpu_info
 
 DEFAULT_ENVS = ("musclebench/LegsWalk-v0", "musclebench/MyoHandReorient100-v0")
 N_ENVS, BATCH, GRADIENT_STEPS, NET_ARCH = 80, 256, 4, [256, 256]
+GEMM_OPS = frozenset({"aten::mm", "aten::addmm", "aten::bmm", "aten::baddbmm", "aten::_addmm_activation"})
+PEAK_SIZE = 1024
 
 
 class SizedEnv(gym.Env):
@@ -124,6 +139,69 @@ def build_ours(obs_dim: int, act_dim: int, rows: int, precision: str):
     return agent
 
 
+def profile_gemms(model, calls: int) -> dict:
+    """The matrix products of ``calls`` calls of ``train(4 updates)``: their self time and FLOPs per
+    call, and the profiled total (``torch.profiler``, CPU activity, FLOP counts from the shapes)."""
+    from torch.profiler import ProfilerActivity, profile
+
+    with profile(activities=[ProfilerActivity.CPU], with_flops=True) as prof:
+        for _ in range(calls):
+            model.train(gradient_steps=GRADIENT_STEPS, batch_size=BATCH)
+    gemm_us = total_us = flops = 0.0
+    for event in prof.key_averages():
+        total_us += event.self_cpu_time_total
+        if event.key in GEMM_OPS:
+            gemm_us += event.self_cpu_time_total
+            flops += event.flops
+    if gemm_us <= 0 or flops <= 0:
+        raise RuntimeError("bench_update --floor: the profiler recorded no matrix product of the update")
+    return {"gemm_ms": gemm_us / 1e3 / calls, "gflop": flops / 1e9 / calls, "profiled_ms": total_us / 1e3 / calls,
+            "gemm_share": gemm_us / total_us, "gemm_gflops": flops / gemm_us / 1e3}
+
+
+def peak_rate(precision: str, windows: int = 10, calls: int = 3) -> float:
+    """GFLOP/s of one ``PEAK_SIZE``-cubed ``linear`` on this thread, fp32 or under bf16 autocast: the
+    best of ``windows`` windows (the rate this core reaches where a product is large)."""
+    gen = th.Generator().manual_seed(0)
+    a = th.randn(PEAK_SIZE, PEAK_SIZE, generator=gen)
+    w = th.randn(PEAK_SIZE, PEAK_SIZE, generator=gen)
+    region = (th.autocast("cpu", dtype=th.bfloat16) if precision == "bf16"
+              else th.autocast("cpu", enabled=False))
+    best = float("inf")
+    with region, th.no_grad():
+        th.nn.functional.linear(a, w)
+        for _ in range(windows):
+            start = time.perf_counter()
+            for _ in range(calls):
+                th.nn.functional.linear(a, w)
+            best = min(best, (time.perf_counter() - start) / calls)
+    return 2 * PEAK_SIZE ** 3 / best / 1e9
+
+
+def add_floors(result: dict, profiles: dict[str, dict], peaks: dict[str, float]) -> None:
+    """Per model: its products' profile, the large product's rate in its precision, and the floors
+    as ratios to stock SB3's measured ms per 4 updates (module docstring)."""
+    stock_ms = result["ms_per_4_updates"]["sb3-fp32"]
+    result["floor"] = {}
+    for name, prof in profiles.items():
+        peak = peaks["bf16" if name.endswith("bf16") else "fp32"]
+        result["floor"][name] = {
+            **prof, "peak_gflops": peak,
+            "flop_ratio_to_sb3": prof["gflop"] / profiles["sb3-fp32"]["gflop"],
+            "gemm_floor_x_sb3": prof["gemm_ms"] / stock_ms,
+            "peak_floor_x_sb3": prof["gflop"] / peak * 1e3 / stock_ms}
+
+
+def print_floors(result: dict) -> None:
+    print("  where the time goes (profiled once per model; floors as ratios to sb3-fp32's ms):")
+    print(f"  {'model':10s} {'GEMM ms':>8s} {'share':>6s} {'GFLOP':>6s} {'GFLOP/s':>8s} {'large':>6s} "
+          f"{'FLOPs x sb3':>11s} {'gemm floor':>10s} {'peak floor':>10s}")
+    for name, f in result["floor"].items():
+        print(f"  {name:10s} {f['gemm_ms']:8.1f} {f['gemm_share']:6.0%} {f['gflop']:6.2f} {f['gemm_gflops']:8.1f} "
+              f"{f['peak_gflops']:6.1f} {f['flop_ratio_to_sb3']:11.3f} {f['gemm_floor_x_sb3']:10.3f} "
+              f"{f['peak_floor_x_sb3']:10.3f}", flush=True)
+
+
 def lscpu_model() -> str:
     try:
         out = subprocess.run(["lscpu"], capture_output=True, text=True, timeout=10).stdout
@@ -157,6 +235,8 @@ def bench_size(env_id: str, args) -> dict:
                 for _ in range(args.calls):
                     model.train(gradient_steps=GRADIENT_STEPS, batch_size=BATCH)
                 windows[name].append((time.perf_counter() - start) / args.calls * 1e3)
+        profiles = ({name: profile_gemms(model, args.calls) for name, model in models.items()}
+                    if args.floor else None)
     finally:
         for agent in agents.values():
             agent.close()
@@ -166,6 +246,8 @@ def bench_size(env_id: str, args) -> dict:
     for name, times in windows.items():
         result["ms_per_4_updates"][name] = statistics.median(times)
         result["ratio_to_sb3"][name] = float(np.median(np.array(times) / stock))
+    if profiles is not None:
+        add_floors(result, profiles, args.peaks)
     return result
 
 
@@ -176,6 +258,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--calls", type=int, default=5, help="train(4 updates) calls per window")
     parser.add_argument("--rows", type=int, default=2_000, help="filled replay rows (x 80 envs)")
     parser.add_argument("--json", type=Path, default=None, help="also write the results to this file")
+    parser.add_argument("--floor", action="store_true",
+                        help="also profile each model's matrix products and print the floors they set")
     args = parser.parse_args(argv)
     if args.rounds < 1 or args.calls < 1 or args.rows < 10:
         parser.error("--rounds and --calls must be >= 1 and --rows >= 10")
@@ -185,6 +269,10 @@ def main(argv: list[str] | None = None) -> None:
     flags = ", ".join(info["bf16_flags"]) or "none"
     print(f"CPU: {lscpu_model()} ({info['arch']}); native bf16: {info['bf16_native']} (flags: {flags}); "
           f"torch {th.__version__}, {th.get_num_threads()} thread", flush=True)
+    args.peaks = {}
+    if args.floor:  # once per run, before the models (the best window: the rate this core reaches)
+        args.peaks = {p: peak_rate(p) for p in ("fp32", "bf16") if p == "fp32" or info["bf16_native"]}
+        print("large product (" + ", ".join(f"{p} {rate:.1f} GFLOP/s" for p, rate in args.peaks.items()) + ")")
     results = []
     for env_id in args.envs:
         result = bench_size(env_id, args)
@@ -193,10 +281,13 @@ def main(argv: list[str] | None = None) -> None:
               f"{args.rounds} interleaved windows of {args.calls} calls")
         for name, ms in result["ms_per_4_updates"].items():
             print(f"  {name:10s} {ms:7.1f} ms   x sb3-fp32 {result['ratio_to_sb3'][name]:.3f}", flush=True)
+        if args.floor:
+            print_floors(result)
     if args.json is not None:
         args.json.write_text(json.dumps({"date": datetime.datetime.now(datetime.timezone.utc).isoformat(),
                                          "cpu": {**info, "lscpu_model": lscpu_model()}, "torch": th.__version__,
-                                         "rounds": args.rounds, "calls": args.calls, "results": results}, indent=1))
+                                         "rounds": args.rounds, "calls": args.calls, "large_product_gflops": args.peaks,
+                                         "results": results}, indent=1))
 
 
 if __name__ == "__main__":

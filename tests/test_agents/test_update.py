@@ -187,3 +187,39 @@ def test_bench_update_times_every_model_at_the_envs_sizes(tmp_path):
     assert data["cpu"]["bf16_native"] == precision.cpu_info()["bf16_native"]
     with pytest.raises(SystemExit, match="not a registered musclebench env"):
         bench.env_sizes("musclebench/NoSuchEnv-v0")
+
+
+def test_bench_update_floor_counts_the_products_the_update_cannot_do_without(tmp_path):
+    import benchmark_scripts
+
+    bench = benchmark_scripts.load("bench_update")
+    out = tmp_path / "floor.json"
+    bench.main(["--envs", "musclebench/MyoHandReorient100-v0", "--rounds", "1", "--calls", "1", "--rows", "20",
+                "--floor", "--json", str(out)])
+    (result,) = json.loads(out.read_text())["results"]
+    floor = result["floor"]
+    assert set(floor) == set(result["ms_per_4_updates"])
+    for name, f in floor.items():
+        assert 0 < f["gemm_share"] <= 1 and f["gemm_ms"] > 0 and f["peak_gflops"] > 0, name
+        assert f["gemm_floor_x_sb3"] == pytest.approx(f["gemm_ms"] / result["ms_per_4_updates"]["sb3-fp32"])
+    # the critics detached in the actor loss: a ninth fewer FLOPs than SB3's update at these sizes
+    assert floor["sb3-fp32"]["flop_ratio_to_sb3"] == 1.0
+    assert 0.85 < floor["ours-fp32"]["flop_ratio_to_sb3"] < 0.9
+    if "ours-bf16" in floor:  # the same products, in bf16
+        assert floor["ours-bf16"]["gflop"] == pytest.approx(floor["ours-fp32"]["gflop"])
+
+
+def test_bench_twin_critics_batches_sb3s_two_critics_to_the_same_values():
+    import benchmark_scripts
+
+    bench = benchmark_scripts.load("bench_twin_critics")
+    critic = bench.build_critic(30, 7)
+    obs, actions = th.randn(16, 30), th.rand(16, 7)
+    (sep_q, sep_g), (bat_q, bat_g) = (bench.forward_backward(critic, way, obs, actions)
+                                      for way in (bench.separate_q, bench.batched_q))
+    assert all(th.allclose(a, b, atol=1e-6) for a, b in zip(sep_q, bat_q))
+    assert len(sep_g) == len(bat_g) == 12 and all(th.allclose(a, b, atol=1e-5) for a, b in zip(sep_g, bat_g))
+    result = bench.compare(30, 7, "fp32", rounds=1, calls=1)
+    assert result["separate_ms"] > 0 and result["batched_ms"] > 0 and result["ratio"] > 0
+    with pytest.raises(SystemExit, match="not a registered musclebench env"):
+        bench.main(["--env", "musclebench/NoSuchEnv-v0"])
