@@ -81,6 +81,12 @@ class AgentSource(abc.ABC):
         """Called when a seed has finished: drop what ``directory`` holds beyond the newest
         checkpoint. Default: keep everything."""
 
+    def drop_replay(self, name: str, directory: Path) -> int:
+        """Called for a finished, published seed (``harness.reference.publish --drop-replay``): delete
+        the replay buffers of the checkpoints in ``directory``, keep what plays the policy; the
+        bytes freed. Default: keep everything (0)."""
+        return 0
+
 
 class RegistrySource(AgentSource):
     """``agents.registry.make_agent`` and ``AGENTS[name].load_checkpoint``."""
@@ -148,6 +154,9 @@ class RegistrySource(AgentSource):
     def prune_checkpoints(self, name, directory):
         # one checkpoint (with its replay buffer) is enough to extend a finished run
         self._registry().agent_class(name).prune_checkpoints(directory, keep=1)
+
+    def drop_replay(self, name, directory):
+        return self._registry().agent_class(name).drop_replay(directory)
 
     @staticmethod
     def _harness_checkpoints_only(agent):

@@ -385,6 +385,14 @@ class Agent:
         """Keep only the ``keep`` newest checkpoints in ``directory`` (the harness does it when a seed finishes)."""
         return store.prune_checkpoints(Path(directory), keep)
 
+    @staticmethod
+    def drop_replay(directory: str | Path) -> int:
+        """Delete the replay buffers of every checkpoint in ``directory`` (a finished run's; its
+        policy still plays, it can no longer be trained further); the bytes freed
+        (``agents.common.checkpoint.store.drop_replay``)."""
+        return sum(store.drop_replay(step_dir) for step_dir in sorted(Path(directory).glob("step_*"))
+                   if step_dir.is_dir() and not step_dir.is_symlink())
+
     @classmethod
     def load_checkpoint(cls, directory: str | Path, *, policy_only: bool = False) -> Agent:
         """The agent of a checkpoint of this class (``CheckpointError`` for another agent's:

@@ -26,7 +26,12 @@ after a failure halfway, or after success, finishes the work and changes nothing
    ``docs/results/reference/reward_breakdown/`` through ``harness.reference.breakdown``, and
    the tables of step 6 again with it.
    Steps 7 and 8 play the final checkpoint (policy only: no replay buffer, so they fit beside a
-   training run) and are skipped with ``--no-rollouts``.
+   training run) and are skipped with ``--no-rollouts``;
+9. with ``--drop-replay``, once everything before has succeeded: deletes the replay buffers of
+   every seed's checkpoints (``AgentSource.drop_replay``: the policy stays and still plays, the
+   seeds can no longer be trained further). A reference run keeps about 7 GB of replay per
+   Legs-Walk seed at 3e6 steps; the set's 39 seeds would hold several times the disk of the
+   machine it runs on, so the set drops them as each entry is published (docs/results.md).
 
 What stays with a person is printed at the end: the re-run check of seed 0
 (``python -m harness.reference.rerun``, which needs a worktree at the entry's commit and runs minutes to
@@ -49,7 +54,8 @@ from harness.reference import breakdown as reward_breakdown
 from harness.reference import report as results_report
 from harness.reference.checkout import ROOT
 from harness.reference.rerun import resume_problem  # what the re-run check compares
-from harness.spec import Layout
+from harness.sources import RegistrySource
+from harness.spec import CHECKPOINT_DIR, Layout
 from musclebench import leaderboard, registry
 
 KEPT = Path("docs/results/reference")  # the kept result files, relative to the repository root
@@ -123,7 +129,20 @@ def write_tables(root: Path) -> None:
         raise PublishError(f"harness.reference.report failed (exit {status}) on {root / KEPT}")
 
 
-def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, allow_resumed: bool = False) -> int:
+def drop_replays(out: Path, agent: str, env_id: str, seeds: list[int], source=None) -> int:
+    """Step 9: the replay buffers of the entry's seeds' checkpoints deleted; the bytes freed."""
+    source = source if source is not None else RegistrySource()
+    freed = 0
+    for seed in seeds:
+        checkpoint = Layout(out).seed_dir(agent, env_id, seed) / CHECKPOINT_DIR
+        if checkpoint.is_dir():
+            freed += source.drop_replay(agent, checkpoint)
+    print(f"replay buffers dropped for seeds {', '.join(map(str, seeds))}: {freed / 2**30:.2f} GiB freed")
+    return freed
+
+
+def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, allow_resumed: bool = False,
+            drop_replay: bool = False) -> int:
     env_id, result, curve, entry = read_result(out, agent, env)
     if not allow_resumed and (problem := resume_problem(entry)) is not None:
         raise PublishError(f"{problem}; or pass --allow-resumed to publish it as it is")
@@ -159,6 +178,13 @@ def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, 
                   f"everything else is published", file=sys.stderr)
             return 1
         write_tables(root)  # again, with the new breakdown's table
+    if drop_replay:
+        try:
+            drop_replays(out, agent, env_id, [int(seed) for seed in entry["seeds"]])
+        except Exception as exc:  # noqa: BLE001 - a checkpoint that does not verify: named, nothing else lost
+            print(f"error: the replay buffers were not dropped: {type(exc).__name__}: {exc}; everything else is "
+                  "published", file=sys.stderr)
+            return 1
     commit = str(entry["git_commit"])
     name = result.stem
     print("left to do by hand:")
@@ -182,10 +208,13 @@ def main(argv: list[str] | None = None) -> int:
                         help="skip the best seed's video and reward breakdown (both need OUT's checkpoints)")
     parser.add_argument("--allow-resumed", action="store_true",
                         help="publish also an entry whose seed 0 resumed before its first re-run-checked point")
+    parser.add_argument("--drop-replay", action="store_true",
+                        help="last: delete the seeds' replay buffers (the policies stay; the seeds cannot be "
+                             "trained further)")
     args = parser.parse_args(argv)
     try:
         return publish(args.out, args.agent, args.env, args.root, rollouts=not args.no_rollouts,
-                       allow_resumed=args.allow_resumed)
+                       allow_resumed=args.allow_resumed, drop_replay=args.drop_replay)
     except PublishError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -162,6 +162,45 @@ def hours_left(out: Path, run: Run, since: tuple[float, int] | None = None) -> t
     return left * seconds / trained / 3600, "at the recorded pace"
 
 
+REPLAY_MARGIN = 1.05  # the terminal observations, the two kept checkpoints' unshared chunks
+
+
+def replay_bytes(run: Run) -> int:
+    """What one seed's final checkpoint holds at the run's budget: the compact replay buffer
+    stores per step the observation and the action (float32) and a few flags (measured: 6.7 GiB
+    for a Legs-Walk seed at 3e6 steps, where this gives 6.6 before the margin)."""
+    from musclebench import registry
+
+    entry = registry.get(run.env)
+    return int(run.steps * (4 * (int(entry.observation_size) + int(entry.n_muscles)) + 16) * REPLAY_MARGIN)
+
+
+def _held_bytes(folder: Path) -> int:
+    """The bytes of the files under ``folder``, each inode once (checkpoints share chunks by hardlinks)."""
+    seen, total = set(), 0
+    for path in folder.rglob("*") if folder.is_dir() else ():
+        try:
+            stat = path.stat(follow_symlinks=False)
+        except OSError:
+            continue
+        if path.is_file() and not path.is_symlink() and (stat.st_dev, stat.st_ino) not in seen:
+            seen.add((stat.st_dev, stat.st_ino))
+            total += stat.st_size
+    return total
+
+
+def disk_needed(out: Path, run: Run) -> int:
+    """The bytes the run's unfinished seeds will still write into their checkpoints."""
+    _, run_dir = _paths(out, run)
+    needed = 0
+    for seed in SEEDS:
+        record = _record(out, run, seed)
+        step = int(record["curve"][-1]["step"]) if record and record["curve"] else 0
+        if step < run.steps:
+            needed += max(0, replay_bytes(run) - _held_bytes(run_dir / f"seed_{seed}" / "checkpoint"))
+    return needed
+
+
 def progress_line(out: Path, run: Run, since: tuple[float, int] | None = None) -> str:
     """The seeds' progress and, once a seed has trained, the hours left (:func:`hours_left`)."""
     line = "; ".join(seed_progress(out, run))

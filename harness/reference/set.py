@@ -31,6 +31,11 @@ reference set")::
     nice -n 19 python -m harness.reference.set --out ../reference-out --resume \
         --only MyoLegsWalk/sar --train-again MyoLegsWalk/sar/0     # seed 0 again, from step 0
 
+Before each run starts, the disk of the out folder must hold what its unfinished seeds' replay
+buffers will still take (``runs.disk_needed``: about 6.7 GiB a Legs-Walk seed at 3e6 steps);
+otherwise the set stops with exit status 2 and names the fix: publish the finished entries with
+``python -m harness.reference.publish ... --drop-replay``, which keeps their policies.
+
 Exit status: 0 when every selected result is written; 1 when a run failed (the others went on;
 rerun with ``--resume``); 2 for a request that cannot start; 130 when interrupted (Ctrl-C, or
 ``kill -INT``/``kill`` of this command's process id, also when it runs in the background; the
@@ -40,6 +45,7 @@ from __future__ import annotations
 
 import argparse
 import shlex
+import shutil
 import signal
 import subprocess
 import sys
@@ -54,6 +60,7 @@ from harness.reference.runs import (
     check_entry,
     check_state,
     command,
+    disk_needed,
     parse_train_again,
     progress_line,
     seed_progress,
@@ -119,6 +126,21 @@ def _watch(out: Path, run: Run, stop: threading.Event, every_s: float) -> None:
 
 
 # ------------------------------------------------------------------------------------ CLI
+
+
+def free_bytes(out: Path) -> int:
+    return shutil.disk_usage(out).free
+
+
+def disk_problem(out: Path, run: Run) -> str | None:
+    """Why ``run`` cannot start for lack of disk (its seeds' replay buffers would fill it), or None."""
+    needed, free = disk_needed(out, run), free_bytes(out)
+    if needed <= free:
+        return None
+    return (f"{run.name} would write about {needed / 2**30:.1f} GiB of replay buffers into {out}, which has "
+            f"{free / 2**30:.1f} GiB free; publish the finished entries with python -m harness.reference.publish "
+            "... --drop-replay (their policies stay), or free the space, then rerun with --resume; nothing of this "
+            "run was started")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -193,6 +215,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if states[run] == "done":
             _log(f"[{index}/{len(runs)}] {run.name}: done, skipped")
             continue
+        if (problem := disk_problem(out, run)) is not None:
+            print(f"error: {problem}", file=sys.stderr)
+            return 2
         argv_run = command(run, out, args.python, resume=states[run] == "started")
         _log(f"[{index}/{len(runs)}] {run.name}: {'resuming' if states[run] == 'started' else 'starting'}: "
              + shlex.join(argv_run[1:]))

@@ -135,3 +135,33 @@ def test_an_entry_whose_seed_0_resumed_before_its_checked_points_is_refused(tmp_
     leaderboard.write_yaml_atomic(path, dict(entry, protocol={**entry["protocol"], "resumed_at": [[100], [0], [50]]}))
     assert publish.main(argv) == 0
     assert len(board_entries(repo)) == 1
+
+
+def test_drop_replay_deletes_every_seeds_replay_last_and_keeps_the_policies(tmp_path, repo, capsys):
+    """Step 9: with --drop-replay, after everything else succeeded, each seed's checkpoint keeps
+    ``state.pt`` (what the video and the breakdown play) and loses its replay buffer."""
+    import shutil
+
+    from agents import toy_task
+    from agents.sac import SACAgent
+    from harness.spec import CHECKPOINT_DIR, Layout
+
+    out = tmp_path / "out"
+    entry = finished_run(out)
+    source = tmp_path / "toy"
+    agent = SACAgent(toy_task.ENV_ID, seed=0, n_envs=2, config_overrides=dict(
+        net_arch=[8], n_workers=0, buffer_size=500, learning_starts=20, torch_threads=1))
+    try:
+        agent.learn(60)
+        agent.save_checkpoint(source)
+    finally:
+        agent.close()
+    roots = [Layout(out).seed_dir("sac", ENV, seed) / CHECKPOINT_DIR for seed in entry["seeds"]]
+    for root in roots:
+        shutil.copytree(source, root)
+    assert publish.main([str(out), "sac", ENV, "--root", str(repo), "--no-rollouts", "--drop-replay"]) == 0
+    assert "GiB freed" in capsys.readouterr().out
+    for root in roots:
+        [step_dir] = list(root.glob("step_*"))
+        assert (step_dir / "state.pt").is_file() and not list(step_dir.glob("replay_*"))
+    assert len(board_entries(repo)) == 1

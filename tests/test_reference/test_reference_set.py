@@ -16,6 +16,12 @@ from musclebench import leaderboard
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
+@pytest.fixture(autouse=True)
+def ample_disk(monkeypatch):
+    """The set's tests do not depend on the disk of the machine that runs them."""
+    monkeypatch.setattr(ref, "free_bytes", lambda out: 10**15)
+
+
 def test_the_set_is_the_papers_budgets_with_four_agents():
     table = {(r.env, r.agent): (r.steps, r.eval_every, r.eval_episodes) for r in runs.REFERENCE_SET}
     hand, myolegs, legs, arm = ("musclebench/MyoHandReorient100-v0", "musclebench/MyoLegsWalk-v0",
@@ -268,3 +274,23 @@ def test_train_again_refuses_what_it_cannot_do_and_moves_nothing(tmp_path, monke
     err = capsys.readouterr().err
     assert err.startswith("error: ") and message in err and err.count("\n") == 1, err
     assert seed_0.is_dir() and not (out / "set-aside").exists()
+
+
+def test_a_run_whose_replay_buffers_would_fill_the_disk_is_not_started(tmp_path, monkeypatch, capsys):
+    run = next(r for r in runs.REFERENCE_SET if r.env == "musclebench/LegsWalk-v0" and r.agent == "sac")
+    # 3e6 steps x (488 observations + 100 actions) float32 and flags, with the margin: 6.6-7 GiB a seed
+    assert 6.6 * 2**30 < runs.replay_bytes(run) < 7.0 * 2**30
+    out = tmp_path / "out"
+    assert runs.disk_needed(out, run) == 3 * runs.replay_bytes(run)  # nothing written yet
+    finished, running = _seed_folder(out, "sac", "LegsWalk", 0), _seed_folder(out, "sac", "LegsWalk", 1)
+    (finished / "progress.json").write_text(json.dumps({"curve": [{"step": run.steps, "returns": [1.0]}]}))
+    (running / "checkpoint" / "chunk").write_bytes(b"x" * 1000)
+    (running / "checkpoint" / "link").hardlink_to(running / "checkpoint" / "chunk")  # counted once
+    assert runs.disk_needed(out, run) == 2 * runs.replay_bytes(run) - 1000
+    monkeypatch.setattr(ref, "free_bytes", lambda out: runs.replay_bytes(run))
+    monkeypatch.setattr(ref, "run_child", lambda argv, cwd, env: pytest.fail("nothing may run"))
+    monkeypatch.setattr(ref, "source_commit", lambda root, allow_dirty=False: "c" * 40)
+    monkeypatch.setattr(ref, "imported_roots", lambda root, python: {"agents": str(ref.ROOT / "agents")})
+    assert ref.main(["--out", str(out), "--only", "LegsWalk/sac", "--resume"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "GiB of replay buffers" in err and "--drop-replay" in err

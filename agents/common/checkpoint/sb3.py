@@ -108,6 +108,10 @@ def policy_config(config: dict[str, Any]) -> dict[str, Any]:
 
 def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any], policy_only: bool = False):
     manifest = verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,) if policy_only else None)
+    if not policy_only and manifest.get("replay_dropped"):
+        raise CheckpointError(f"{step_dir}: its replay buffer was dropped after the run finished "
+                              "(harness.reference.publish --drop-replay); its policy can be played or evaluated, "
+                              "not trained further")
     if manifest["agent"] != agent_class.name:
         raise WrongAgentError(f"checkpoint {step_dir} holds a {manifest['agent']!r} agent, not {agent_class.name!r}: "
                               f"load it with agents.registry.load_agent, or the {manifest['agent']!r} agent's "

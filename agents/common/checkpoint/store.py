@@ -213,6 +213,48 @@ def prune_checkpoints(directory: Path, keep: int = 1) -> list[Path]:
     return removed
 
 
+REPLAY_PREFIX = "replay_"
+
+
+def drop_replay(step_dir: Path) -> int:
+    """Delete the replay buffers of a finished run's checkpoint ``step_dir``, keep its policy.
+
+    A reference run at the paper's budget keeps one checkpoint per seed whose replay buffer is
+    gigabytes (about 7 GB for Legs-Walk at 3e6 steps); a published result plays its policy
+    (``state.pt``) and never needs the buffer, which only extending the run's budget would. Its
+    ``state.pt`` is verified first; the manifest is then rewritten (atomically) without the
+    replay files and with ``replay_dropped`` (their number and bytes), and the ``replay_*``
+    folders are deleted. A load for training refuses such a checkpoint in one line; a policy-only
+    load reads it as before. Safe to repeat: a second call (or one after a crash between the
+    manifest and the deletion) deletes what is left and changes nothing else. Returns the bytes
+    freed by this call.
+
+    Raises:
+        CheckpointError: ``step_dir`` is not a checkpoint whose ``state.pt`` verifies.
+    """
+    step_dir = Path(step_dir)
+    manifest = verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,))
+    files = manifest["files"]
+    replay = {name: entry for name, entry in files.items() if name.split("/", 1)[0].startswith(REPLAY_PREFIX)}
+    if replay:
+        dropped = dict(manifest.get("replay_dropped") or {"files": 0, "bytes": 0})
+        dropped["files"] = int(dropped["files"]) + len(replay)
+        dropped["bytes"] = int(dropped["bytes"]) + sum(int(entry.get("size", 0)) for entry in replay.values())
+        manifest = {**manifest, "files": {n: e for n, e in files.items() if n not in replay},
+                    "replay_dropped": dropped}
+        fileio.write_text_atomic(step_dir / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True, default=str))
+    freed = 0
+    for folder in sorted(step_dir.glob(REPLAY_PREFIX + "*")):
+        if folder.is_symlink() or not folder.is_dir():
+            continue  # only the checkpoint's own folders; a link is left for verify_checkpoint to name
+        for path in folder.rglob("*"):
+            if path.is_file() and not path.is_symlink():
+                stat = path.stat()
+                freed += stat.st_size if stat.st_nlink == 1 else 0  # a hardlinked chunk frees nothing yet
+        shutil.rmtree(folder)
+    return freed
+
+
 def checkpoint_candidates(directory: Path) -> list[Path]:
     """Step directories to try, best first: the one ``latest.json`` names, then the other kept
     ones from the newest. A step directory given directly is the only candidate."""
