@@ -188,6 +188,9 @@ def bench_env(env_id: str, args) -> list[dict]:
     n_muscles = env.action_space.shape[0]
     env.close()
     modes = [m for m in args.modes if MODES[m][1] != "bf16" or cpu_info()["bf16_native"]]
+    if "seq-fp32" not in modes:  # the baseline of every ratio and bound: measured in the same run
+        print("  seq-fp32 added: every mode's ratio and bounds are taken against it", flush=True)
+        modes.insert(0, "seq-fp32")
     by_mode: dict[str, dict[str, dict]] = {}
     with tempfile.TemporaryDirectory() as tmp:
         synergy_path = os.path.join(tmp, "synergies.npz")
