@@ -97,7 +97,10 @@ def test_the_reference_tables_regenerate_from_the_harness_files(tmp_path, folder
 def test_the_standing_start_walks_left_the_boards_and_the_others_stayed():
     kept = {folder: [leaderboard.load_yaml(p) for p in sorted((folder / "results").glob("*.yaml"))] for folder in KEPT}
     assert {registry.get(e["env"]).name for e in kept[STANDING_START]} == {"LegsWalk", "MyoLegsWalk"}
-    assert all("Walk" not in e["env"] for e in kept[REFERENCE])
+    for entry in kept[REFERENCE]:  # a walk kept there is of this revision: recorded configuration, stride start
+        if "Walk" in entry["env"]:
+            assert entry["schema_version"] >= leaderboard.ENV_CONFIG_VERSION
+            assert entry["env_config"]["start"] == "stride" and leaderboard.env_config_status(entry)[0] == "default"
     for entry in kept[STANDING_START]:  # the earlier revision's: before the env configuration was recorded
         assert entry["schema_version"] < leaderboard.ENV_CONFIG_VERSION
         board = leaderboard.load_yaml(leaderboard.board_path(entry["env"], REPO_ROOT / "leaderboards"))
