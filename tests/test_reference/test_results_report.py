@@ -167,7 +167,10 @@ def test_every_reward_breakdown_reproduces_its_entry_and_adds_up():
 def test_every_number_on_the_results_page_is_quoted_from_the_harness_files():
     import re
 
-    committed = {env: rows for path in KEPT.values() for env, rows in json.loads(path.read_text()).items()}
+    committed: dict[str, list] = {}  # an env of both folders (the walks) keeps the rows of both
+    for path in KEPT.values():
+        for env, rows in json.loads(path.read_text()).items():
+            committed.setdefault(env, []).extend(rows)
     page = (REPO_ROOT / "docs" / "results.md").read_text()
     tables = "\n".join(path.with_suffix(".md").read_text() for path in KEPT.values())
     for line in page.splitlines():  # the page's table rows are the generated ones, verbatim
