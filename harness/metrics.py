@@ -6,9 +6,15 @@ has no such metric. Per episode:
 ==================  ===================================================================  ================
 metric              per episode                                                          info keys read
 ==================  ===================================================================  ================
-success_rate        1 when ``info["is_success"]`` is true at the last step (MyoHand)     ``is_success``
+success_rate        1 when ``info["is_success"]`` is true at the last step (MyoHand;     ``is_success``
+                    Arm-Locate: the bottle within 0.025 m and 0.262 rad of the target)
 drop_rate           1 when the episode ends on the drop term (the object farther than    ``drop``
-                    the drop threshold from its start; MyoHand)
+                    the drop threshold from its start, MyoHand; the bottle off the
+                    table, Arm-Locate)
+position_error      the object's distance to the target position at the last step (m;   ``position_distance``
+                    Arm-Locate)
+orientation_error   the norm of the object's wrapped tilt error at the last step (rad;   ``orientation_distance``
+                    Arm-Locate)
 forward_velocity    mean over the episode's steps of the COM's forward velocity (m/s)    ``forward_velocity``
 distance            COM position along the forward heading at the last step minus at     ``com_forward_position``
                     reset (m; the walks)
@@ -32,6 +38,8 @@ METRICS: dict[str, str] = {
     "forward_velocity": "mean forward COM velocity over the episode (m/s)",
     "distance": "forward COM displacement from reset to the last step (m)",
     "fall_rate": "fraction of episodes ending in a fall",
+    "position_error": "distance of the object to the target position at the last step (m)",
+    "orientation_error": "tilt error of the object at the last step (rad)",
 }
 
 
@@ -64,6 +72,10 @@ class EpisodeMetrics:
             out["distance"] = float(last["com_forward_position"]) - float(self.start_position)
         if "fallen" in last:
             out["fall_rate"] = float(self.terminated and bool(last["fallen"]))
+        if "position_distance" in last:
+            out["position_error"] = float(last["position_distance"])
+        if "orientation_distance" in last:
+            out["orientation_error"] = float(last["orientation_distance"])
         return out
 
 

@@ -170,7 +170,11 @@ ENVIRONMENTS: tuple[EnvironmentEntry, ...] = (
                   "empty): the orientation in R_o and in the observation is the bottle's tilt, invariant to "
                   "rotation about the world vertical (paper, Appendix B), and the target's two offsets are "
                   "drawn on the two tilt angles; it was the bottle's x and y hinge angles, of which the y "
-                  "hinge turns the lying bottle about the vertical."),),
+                  "hinge turns the lying bottle about the vertical. Then, also in place (the board still "
+                  "empty), `info` gained `is_success` (the bottle within 0.025 m and 0.262 rad of the target) "
+                  "and `drop` (the bottle off the table), which the harness's task metrics read; observation, "
+                  "reward, termination and reset are unchanged (the env's behaviour record is bit-identical "
+                  "apart from the two keys)."),),
     ),
     EnvironmentEntry(
         name="FullBodyGait",

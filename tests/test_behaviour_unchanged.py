@@ -6,7 +6,9 @@ was pinned to one BLAS thread (docs/decisions.md, "SAR's fit on one BLAS thread"
 intended change of behaviour since; before it, SAR's record held only with the BLAS threads of
 the recording (the 2-core default), not under ``OMP_NUM_THREADS=1``; and every agent's record when
 the SAC update's replay fetch moved to float32 and Adam to its fused kernel (docs/agents.md, "The
-learner's update"), each taken on its own machine kind (the entry's ``machine``). On the machine kind of
+learner's update"), each taken on its own machine kind (the entry's ``machine``); and Arm-Locate's
+env record when its ``info`` gained ``is_success`` and ``drop`` (docs/decisions.md, "Arm-Locate's
+success"), every other value of the new record equal to the old one's bit for bit. On the machine kind of
 the recording (same SIMD flags, numpy and MuJoCo) every observation and weight must match bit
 for bit; elsewhere, within a tolerance that only rounding explains.
 """

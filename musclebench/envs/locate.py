@@ -18,6 +18,13 @@ POSITION_WEIGHT = 50.0
 ORIENTATION_WEIGHT = 5.0
 """The paper's weights of the two factors R_p and R_o; their product weighs the product term."""
 
+SUCCESS_POSITION = 0.025
+SUCCESS_TILT = 0.262
+"""A step is a success when the bottle is within 0.025 m of the target position and 0.262 rad
+(15 degrees) of its tilt: the paper defines no success for Arm-Locate; these are the thresholds
+of MyoSuite's relocate task (``pos_th``, ``rot_th``), the closest published task of the same kind
+(docs/decisions.md, "Arm-Locate's success")."""
+
 
 def _wrap_angle(angle: np.ndarray) -> np.ndarray:
     return np.mod(angle + np.pi, 2.0 * np.pi) - np.pi
@@ -104,6 +111,14 @@ class LocateEnv(MuscleEnv):
 
     Termination: the bottle below ``min_object_height`` (0.8 m; the table top is at 0.92 m),
     i.e. it fell off the table. There is no other termination; episodes last 200 steps.
+
+    ``info`` (besides every term's value and contribution): ``position`` and ``orientation`` (the
+    factors R_p and R_o), ``position_distance`` (‖p_target - p_object‖, m),
+    ``orientation_distance`` (the norm of the wrapped tilt error, rad), ``palm_distance`` (m),
+    ``drop`` (1.0 once the bottle is below ``min_object_height``) and ``is_success``: the bottle
+    within ``success_position`` (0.025 m) of the target position and ``success_tilt``
+    (0.262 rad) of its tilt. The harness's task metrics read them (``harness/metrics.py``):
+    the final position and tilt errors, the success and the drop of each evaluation episode.
     """
 
     reward_terms = (
@@ -127,6 +142,8 @@ class LocateEnv(MuscleEnv):
         target_orientation_high: tuple[float, float] = (0.4, 0.4),
         min_object_height: float = 0.8,
         reset_noise_scale: float = 0.0,
+        success_position: float = SUCCESS_POSITION,
+        success_tilt: float = SUCCESS_TILT,
         **options,
     ):
         """``options``: the reward weights ``reach_weight``, ``action_regularization_weight`` and
@@ -152,6 +169,11 @@ class LocateEnv(MuscleEnv):
                 raise ValueError(f"{name}_low must not exceed {name}_high, got {low.tolist()} and {high.tolist()}")
         if reset_noise_scale < 0:
             raise ValueError(f"reset_noise_scale must be non-negative, got {reset_noise_scale}")
+        for name, value in (("success_position", success_position), ("success_tilt", success_tilt)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a positive finite threshold (m or rad), got {value!r}")
+        self.success_position = float(success_position)
+        self.success_tilt = float(success_tilt)
         self.position_weight = checked_weight("LocateEnv", "position_weight", position_weight)
         self.orientation_weight = checked_weight("LocateEnv", "orientation_weight", orientation_weight)
         self.min_object_height = min_object_height
@@ -242,12 +264,18 @@ class LocateEnv(MuscleEnv):
         return bool(self._object_position[2] < self.min_object_height)
 
     def _step_info(self) -> dict:
+        position_distance = float(math.sqrt(self._position_error @ self._position_error))
+        orientation_distance = float(math.sqrt(self._tilt_error @ self._tilt_error))
+        dropped = bool(self._object_position[2] < self.min_object_height)
         return {
             "position": self._position_factor,
             "orientation": self._orientation_factor,
-            "position_distance": float(math.sqrt(self._position_error @ self._position_error)),
-            "orientation_distance": float(math.sqrt(self._tilt_error @ self._tilt_error)),
+            "position_distance": position_distance,
+            "orientation_distance": orientation_distance,
             "palm_distance": float(math.sqrt(self._palm_to_object @ self._palm_to_object)),
+            "drop": float(dropped),
+            "is_success": bool(not dropped and position_distance < self.success_position
+                               and orientation_distance < self.success_tilt),
         }
 
     # ------------------------------------------------------------------ reset

@@ -84,7 +84,8 @@ _CONFIG_LINES = {
 
 
 METRIC_LABELS = {"success_rate": "success", "drop_rate": "drop", "forward_velocity": "velocity m/s",
-                 "distance": "distance m", "fall_rate": "fall"}
+                 "distance": "distance m", "fall_rate": "fall", "position_error": "position error m",
+                 "orientation_error": "tilt error rad"}
 
 
 def _metrics_cell(entry: Mapping[str, Any]) -> str:

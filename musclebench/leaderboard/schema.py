@@ -36,7 +36,8 @@ curve                   list of ``{step, mean, std, per_seed, metrics}``: evalua
                         optional ``metrics`` maps a task metric to its per-seed values
 task_metrics            optional (version 2): task metric -> ``{mean, std, per_seed}`` at the final
                         evaluation (``harness/metrics.py``: success_rate, drop_rate,
-                        forward_velocity, distance, fall_rate)
+                        forward_velocity, distance, fall_rate, position_error,
+                        orientation_error)
 protocol                ``{eval_every, eval_episodes, eval_seeds, n_envs, deterministic, backend}``;
                         optional ``play_steps``: steps of a play phase before the agent's training
                         phase (SAR, Table A.3), where its curve starts in figures; optional

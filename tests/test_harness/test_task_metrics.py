@@ -66,6 +66,33 @@ def test_episode_metrics_from_infos():
     assert mean_over_episodes([]) == {}
 
 
+def test_locate_metrics_are_the_last_step_errors_success_and_drop():
+    arm = EpisodeMetrics({"position_distance": 0.3, "orientation_distance": 0.2, "is_success": False, "drop": 0.0})
+    arm.step({"position_distance": 0.02, "orientation_distance": 0.1, "is_success": True, "drop": 0.0}, False)
+    assert arm.result() == {"success_rate": 1.0, "drop_rate": 0.0, "position_error": 0.02, "orientation_error": 0.1}
+    arm.step({"position_distance": 0.4, "orientation_distance": 0.5, "is_success": False, "drop": 1.0}, True)
+    assert arm.result() == {"success_rate": 0.0, "drop_rate": 1.0, "position_error": 0.4, "orientation_error": 0.5}
+
+
+def test_locate_info_has_the_keys_of_its_metrics():
+    import gymnasium
+
+    env = gymnasium.make("musclebench/ArmLocate-v0")
+    try:
+        _, info = env.reset(seed=0)
+        episode = EpisodeMetrics(info)
+        for _ in range(5):
+            _, _, terminated, _, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+            episode.step(info, terminated)
+        result = episode.result()
+        assert set(result) == {"success_rate", "drop_rate", "position_error", "orientation_error"}
+        assert result["position_error"] == info["position_distance"] > 0.1  # the target is 0.1-0.3 m above
+        assert result["orientation_error"] == info["orientation_distance"]
+        assert result["success_rate"] == 0.0 and result["drop_rate"] == 0.0
+    finally:
+        env.close()
+
+
 def test_reorient_info_has_the_keys_of_its_metrics():
     import gymnasium
 

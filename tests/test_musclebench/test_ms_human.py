@@ -300,6 +300,53 @@ def test_arm_terminates_when_the_bottle_falls_off(arm):
     assert arm._is_terminated()
 
 
+def _place_bottle(arm, offset, tilt_offset) -> None:
+    """The target at ``offset`` (m) and ``tilt_offset`` (rad, on alpha and beta) from the bottle as it is."""
+    arm.set_target(arm.data.xpos[arm._object_id] + np.asarray(offset, dtype=float),
+                   np.add(tilt_angles(arm.data.xmat[arm._object_id]), tilt_offset))
+    _refresh(arm)
+
+
+def test_arm_success_is_the_bottle_within_both_thresholds_of_the_target(arm):
+    arm.reset(seed=0)
+    assert arm.success_position == 0.025 and arm.success_tilt == 0.262
+    cases = [  # (position offset, tilt offset, success)
+        ((0.0, 0.0, 0.02), (0.0, 0.0), True),
+        ((0.0, 0.015, 0.015), (0.15, -0.15), True),  # 0.0212 m, 0.212 rad
+        ((0.0, 0.0, 0.03), (0.0, 0.0), False),  # too far
+        ((0.0, 0.0, 0.01), (0.2, 0.2), False),  # 0.283 rad: tilted too much
+    ]
+    for offset, tilt, success in cases:
+        arm.reset(seed=0)
+        _place_bottle(arm, offset, tilt)
+        info = arm._step_info()
+        assert info["position_distance"] == pytest.approx(np.linalg.norm(offset), abs=1e-9)
+        assert info["orientation_distance"] == pytest.approx(np.linalg.norm(tilt), abs=1e-9)
+        assert info["is_success"] is success and info["drop"] == 0.0, (offset, tilt)
+
+
+def test_arm_a_bottle_off_the_table_is_a_drop_and_never_a_success(arm):
+    arm.reset(seed=0)
+    arm.data.qpos[arm.model.jnt_qposadr[arm.model.joint("objTz").id]] = -0.3  # 0.64 m: below the table top
+    _refresh(arm)
+    _place_bottle(arm, (0.0, 0.0, 0.0), (0.0, 0.0))  # even with the target moved onto it
+    info = arm._step_info()
+    assert info["drop"] == 1.0 and info["is_success"] is False and arm._is_terminated()
+
+
+def test_arm_success_thresholds_are_options_and_bad_ones_are_refused():
+    env = LocateEnv(success_position=0.05, success_tilt=0.5)
+    try:
+        env.reset(seed=0)
+        _place_bottle(env, (0.0, 0.0, 0.04), (0.3, 0.0))
+        assert env._step_info()["is_success"] is True
+    finally:
+        env.close()
+    for name, value in (("success_position", 0.0), ("success_tilt", float("nan")), ("success_position", "1")):
+        with pytest.raises(ValueError, match=f"{name} must be a positive finite threshold"):
+            LocateEnv(**{name: value})
+
+
 def test_arm_rejects_inverted_target_bounds():
     with pytest.raises(ValueError, match="target_position_low must not exceed"):
         LocateEnv(target_position_low=(0.1, 0.0, 0.0), target_position_high=(0.0, 0.0, 0.0))
