@@ -1,6 +1,7 @@
 """Re-run seed 0 of a result entry to its first evaluation points and compare the scores.
 
     python -m harness.reference.rerun RESULT_YAML --code WORKTREE [--points 2] [--keep DIR] [--report FILE]
+                                      [--later-commit]
 
 The re-run check of a reference result: the same commit, config, seed and kind of machine give
 the same curve (docs/harness.md, "Determinism"). The entry names its commit (``git_commit``);
@@ -18,6 +19,12 @@ phase, so SAR's re-run goes to the end of its play phase and compares every poin
 keeps every float's repr). Prints a table; exit status 0 when every point matches, 1 when one
 differs, 2 for a request that cannot run. ``--report`` also writes the comparison as Markdown
 (docs/results/reference/rerun/ for the reference set), with the command and the machine.
+
+``--later-commit`` asks another question: does a *later* commit still give the entry's scores?
+WORKTREE may then be a clean checkout at any commit that descends from the entry's; the re-run
+runs that code and compares the same points. The reference set uses it when its runs continue at a
+later commit than an entry already on a board: identical points say that the later code trains
+that agent on that env as the entry's did, so the entries of one board compare like with like.
 """
 from __future__ import annotations
 
@@ -52,17 +59,26 @@ def load_entry(path: Path) -> dict:
     return entry
 
 
-def check_code(code: Path, commit: str) -> None:
+def check_code(code: Path, commit: str, later: bool = False) -> str:
+    """WORKTREE's HEAD commit: the entry's, or with ``later`` one that descends from it."""
     try:
         head = git(code, "rev-parse", "HEAD")
         dirty = git(code, "status", "--porcelain", "--untracked-files=no")
     except (OSError, subprocess.SubprocessError) as exc:
         raise RequestError(f"--code {code} is not a git checkout ({exc})") from None
-    if head != commit:
+    if later and head != commit:
+        try:
+            git(code, "merge-base", "--is-ancestor", commit, head)
+        except (OSError, subprocess.SubprocessError):
+            raise RequestError(f"--code {code} is at {head[:12]}, which does not descend from the entry's commit "
+                               f"{commit[:12]}") from None
+    elif head != commit:
         raise RequestError(f"--code {code} is at {head[:12]}, the entry was run at {commit[:12]}: "
-                           f"git worktree add --detach DIR {commit[:12]}, then --code DIR")
+                           f"git worktree add --detach DIR {commit[:12]}, then --code DIR "
+                           "(or --later-commit to ask whether that later code reproduces the entry)")
     if dirty:
         raise RequestError(f"--code {code} has uncommitted changes ({dirty.splitlines()[0]} ...)")
+    return head
 
 
 def pinned_config(entry: dict, code: Path) -> dict[str, object]:
@@ -163,18 +179,20 @@ def main(argv: list[str] | None = None) -> int:
                         help="evaluation points to compare, the step-0 point included (default 2)")
     parser.add_argument("--keep", type=Path, help="out folder of the re-run (default: a temporary one, deleted)")
     parser.add_argument("--report", type=Path, help="also write the comparison to this Markdown file")
+    parser.add_argument("--later-commit", action="store_true",
+                        help="--code may be at a commit descending from the entry's: does that code reproduce it?")
     args = parser.parse_args(argv)
     try:
         entry = load_entry(args.result)
         if (problem := resume_problem(entry, args.points)) is not None:
             raise RequestError(problem)
-        check_code(args.code.resolve(), entry["git_commit"])
+        code_commit = check_code(args.code.resolve(), entry["git_commit"], args.later_commit)
         pinned = pinned_config(entry, args.code.resolve())
         with tempfile.TemporaryDirectory(prefix="check-rerun-") as scratch:
             out = args.keep or Path(scratch)
             command, steps = rerun_command(entry, args.points, out, pinned)
             print(f"re-running seed 0 of {entry['agent']} on {entry['env']} to step {steps[-1]:,} at "
-                  f"{entry['git_commit'][:12]} (pinned: {pinned})", flush=True)
+                  f"{code_commit[:12]} (pinned: {pinned})", flush=True)
             done = subprocess.run(command, cwd=args.code.resolve(), env=child_env(args.code.resolve()))
             if done.returncode != 0:
                 raise RequestError(f"the re-run failed (exit {done.returncode}): {' '.join(command)}")
@@ -182,9 +200,9 @@ def main(argv: list[str] | None = None) -> int:
     except RequestError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    if rerun.get("git_commit") != entry["git_commit"] or rerun.get("agent_config_hash") != entry["agent_config_hash"]:
+    if rerun.get("git_commit") != code_commit or rerun.get("agent_config_hash") != entry["agent_config_hash"]:
         print(f"error: the re-run is of commit {rerun.get('git_commit')} and config {rerun.get('agent_config_hash')}, "
-              f"not the entry's {entry['git_commit']} and {entry['agent_config_hash']}", file=sys.stderr)
+              f"not {code_commit} and the entry's {entry['agent_config_hash']}", file=sys.stderr)
         return 2
     rows = compare(entry, rerun, steps)
     print(f"{'step':>10} {'entry, seed 0':>22} {'re-run, seed 0':>22}  same")
@@ -195,17 +213,25 @@ def main(argv: list[str] | None = None) -> int:
     verdict = "every compared point is identical" if same else "the re-run differs from the entry"
     print(verdict)
     if args.report is not None:
-        write_report(args.report, args.result, entry, rerun, rows, verdict)
+        write_report(args.report, args.result, entry, rerun, rows, verdict, later=args.later_commit)
         print(f"wrote {args.report}")
     return 0 if same else 1
 
 
-def write_report(path: Path, result: Path, entry: dict, rerun: dict, rows, verdict: str) -> None:
+def write_report(path: Path, result: Path, entry: dict, rerun: dict, rows, verdict: str, later: bool = False) -> None:
     from musclebench.fileio import write_text_atomic
 
     cpu = (rerun.get("hardware") or {}).get("cpu", "unknown CPU")
-    lines = [f"# Re-run of seed 0: {entry['agent']} on {entry['env']}", "",
-             f"`python -m harness.reference.rerun {result.name} --code <worktree at {entry['git_commit'][:12]}>` "
+    code = str(rerun.get("git_commit") or "")[:12]
+    if later:
+        title = f"# Re-run of seed 0 at a later commit: {entry['agent']} on {entry['env']}"
+        invocation = (f"`python -m harness.reference.rerun {result.name} --later-commit --code <worktree at {code}>` "
+                      f"(the entry ran at {entry['git_commit'][:12]}) ")
+    else:
+        title = f"# Re-run of seed 0: {entry['agent']} on {entry['env']}"
+        invocation = f"`python -m harness.reference.rerun {result.name} --code <worktree at {code}>` "
+    lines = [title, "",
+             invocation +
              f"re-ran seed 0 to step {rows[-1][0]:,} on {cpu} ({rerun.get('date', 'date unknown')}; the entry ran on "
              f"{(entry.get('hardware') or {}).get('cpu', 'unknown CPU')}, {entry.get('date', 'date unknown')}).", "",
              "| step | entry, seed 0 | re-run, seed 0 | same |", "|---|---|---|---|"]

@@ -80,6 +80,43 @@ def test_a_checkout_at_another_commit_is_refused_with_the_fix():
     assert "\n" not in message and "git worktree add --detach DIR 000000000000" in message
 
 
+def _repo_with_history(root: Path) -> dict[str, str]:
+    """A git repository whose main line has commits first -> second, and a side commit on first."""
+    def git(*args):
+        return subprocess.run(["git", "-C", str(root), "-c", "user.name=t", "-c", "user.email=t@t", *args],
+                              capture_output=True, text=True, check=True, timeout=60).stdout.strip()
+
+    root.mkdir()
+    git("init", "-q")
+    commits = {}
+    for name in ("first", "second"):
+        (root / "f.txt").write_text(name)
+        git("add", "f.txt")
+        git("commit", "-q", "-m", name)
+        commits[name] = git("rev-parse", "HEAD")
+    git("checkout", "-q", "-b", "side", commits["first"])
+    (root / "f.txt").write_text("side")
+    git("commit", "-q", "-am", "side")
+    commits["side"] = git("rev-parse", "HEAD")
+    git("checkout", "-q", "-")
+    return commits
+
+
+def test_a_later_commit_is_taken_only_with_later_commit_and_only_if_it_descends(tmp_path):
+    repo = tmp_path / "repo"
+    commits = _repo_with_history(repo)  # checked out at second
+    assert check.check_code(repo, commits["second"]) == commits["second"]
+    with pytest.raises(check.RequestError, match="--later-commit"):
+        check.check_code(repo, commits["first"])  # the entry's commit is older: refused by default
+    assert check.check_code(repo, commits["first"], later=True) == commits["second"]
+    with pytest.raises(check.RequestError) as info:
+        check.check_code(repo, commits["side"], later=True)  # not an ancestor of the checkout
+    assert "does not descend from the entry's commit" in str(info.value) and "\n" not in str(info.value)
+    (repo / "f.txt").write_text("edited")
+    with pytest.raises(check.RequestError, match="uncommitted changes"):
+        check.check_code(repo, commits["first"], later=True)
+
+
 @pytest.mark.slow
 def test_a_real_entry_is_reproduced_and_an_altered_one_is_not(tmp_path):
     """A tiny SAC run from a worktree of HEAD, then the check against it: identical; then against
