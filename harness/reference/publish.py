@@ -19,7 +19,9 @@ after a failure halfway, or after success, finishes the work and changes nothing
    ``docs/results/reference/curves/``;
 5. renders ``docs/leaderboards.md`` and its figures (``musclebench.leaderboard.render``);
 6. writes ``docs/results/tables.md``, ``tables.json`` and ``docs/figures/results/<Env>.png`` anew
-   from every kept result (``harness.reference.report``);
+   from every kept result (``harness.reference.report``), and copies the tables' choice section
+   ("Which agent, for which task") into ``docs/results.md`` between its markers
+   ``<!-- choice:begin -->`` and ``<!-- choice:end -->`` (a page without them is left alone);
 7. records the best seed's final policy into ``docs/figures/results/`` through
    ``harness.reference.best_seed``;
 8. writes what that policy's return is made of, term by term, into
@@ -57,6 +59,7 @@ from harness.reference.rerun import resume_problem  # what the re-run check comp
 from harness.sources import RegistrySource
 from harness.spec import CHECKPOINT_DIR, Layout
 from musclebench import leaderboard, registry
+from musclebench.fileio import write_text_atomic
 
 KEPT = Path("docs/results/reference")  # the kept result files, relative to the repository root
 
@@ -120,13 +123,48 @@ def board_state(entry: dict, env_id: str, boards: Path) -> bool:
     return False
 
 
+CHOICE_BEGIN, CHOICE_END = "<!-- choice:begin -->", "<!-- choice:end -->"
+CHOICE_HEADING = "## Which agent, for which task"
+
+
+def choice_section(tables_md: str) -> str:
+    """The body of the report's choice section (the page gives it its own heading), without the
+    envs' sections that follow it."""
+    start = tables_md.find(CHOICE_HEADING)
+    if start < 0:
+        return ""
+    start += len(CHOICE_HEADING)
+    end = tables_md.find("\n## ", start)
+    return tables_md[start:end if end >= 0 else len(tables_md)].strip()
+
+
+def write_choice(page: Path, tables_md: str) -> bool:
+    """Replace the block between the page's choice markers with the tables' choice section; False
+    (nothing written) when the page has no such block."""
+    if not page.is_file():
+        return False
+    text = page.read_text()
+    begin, end = text.find(CHOICE_BEGIN), text.find(CHOICE_END)
+    if begin < 0 or end < begin:
+        return False
+    block = f"{CHOICE_BEGIN}\n{choice_section(tables_md)}\n{CHOICE_END}"
+    new = text[:begin] + block + text[end + len(CHOICE_END):]
+    if new != text:
+        write_text_atomic(page, new)
+    return True
+
+
 def write_tables(root: Path) -> None:
-    """docs/results/tables.md, tables.json and the figures anew from every kept result."""
+    """docs/results/tables.md, tables.json and the figures anew from every kept result, and the
+    choice section of docs/results.md."""
     with contextlib.chdir(root):  # tables.json names its sources relative to the repository
         status = results_report.main([str(KEPT), "--markdown", "docs/results/tables.md",
-                                      "--figures", "docs/figures/results"])
+                                      "--figures", "docs/figures/results", "--set-plan"])
     if status != 0:
         raise PublishError(f"harness.reference.report failed (exit {status}) on {root / KEPT}")
+    page = root / "docs" / "results.md"
+    if write_choice(page, (root / "docs" / "results" / "tables.md").read_text()):
+        print(f"choice: {page}'s table of which agent for which task written anew")
 
 
 def drop_replays(out: Path, agent: str, env_id: str, seeds: list[int], source=None) -> int:

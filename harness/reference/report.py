@@ -22,8 +22,19 @@ env gives each agent's reward per step by term over those episodes, with the epi
 what each return is made of. A breakdown that does not reproduce its entry (another entry's
 commit, another seed's return) is refused.
 
-Every number also goes to ``--json`` (default: beside the markdown) with the file it is quoted
-from, so that a page quoting the tables can be checked against it.
+Above the envs' tables, for a reader who wants a choice, one table of every env: the agent with
+the highest final return, the runner-up and whether every seed of the first ends above every seed
+of the second (with three seeds against three, the only order a rank test at the 5 % level
+accepts), the first's task metrics, the hardware and the wall time a seed took (the entry's
+``wall_seconds``, summed over its seeds and sessions, over its seeds); then the paper's claim
+(Section 5.2, Figure 6) asked of each env: DynSyn's rank in final return and in area under the
+curve among the agents given, and the steps DynSyn and SAC each need to reach SAC's final
+return. With ``--set-plan`` an env of the reference set (``harness.reference.runs.REFERENCE_SET``)
+also names the agents still to come.
+
+Every number also goes to ``--json`` (default: beside the markdown: ``{"envs": {env: rows},
+"choice": rows}``) with the file it is quoted from, so that a page quoting the tables can be
+checked against it.
 """
 from __future__ import annotations
 
@@ -46,7 +57,7 @@ from musclebench.leaderboard import (
 )
 from musclebench.fileio import write_text_atomic  # noqa: E402
 
-AGENT_ORDER = ("dynsyn", "sac", "sar")
+AGENT_ORDER = ("dynsyn", "sac", "sar", "deprl")
 
 
 class ReportError(Exception):
@@ -140,6 +151,8 @@ def summarize(env_id: str, results: Sequence[tuple[Path, Mapping[str, Any]]],
             "auc": area_under_curve(series["steps"], series["mean"]),
             "sac_final_mean": target,
             "steps_to_sac_final": None if target is None else steps_to_reach(series["steps"], series["mean"], target),
+            "wall_seconds": float(entry.get("wall_seconds") or 0.0),
+            "hardware": {k: (entry.get("hardware") or {}).get(k) for k in ("cpu", "logical_cores", "gpu")},
         })
         record = (explained or {}).get((env_id, entry["agent"]))
         if record is not None:
@@ -152,6 +165,112 @@ def summarize(env_id: str, results: Sequence[tuple[Path, Mapping[str, Any]]],
                 "return_per_step": sum(e["return"] for e in record["episodes"]) / steps,
             }
     return rows
+
+
+def _planned_agents(env_id: str) -> list[str]:
+    from harness.reference.runs import REFERENCE_SET
+
+    return [run.agent for run in REFERENCE_SET if run.env == env_id]
+
+
+def _env_order(env_ids: Sequence[str]) -> list[str]:
+    """The reference set's envs in its order, then any other in the given order."""
+    from harness.reference.runs import REFERENCE_SET
+
+    planned = list(dict.fromkeys(run.env for run in REFERENCE_SET))
+    return sorted(env_ids, key=lambda e: (planned.index(e) if e in planned else len(planned), list(env_ids).index(e)))
+
+
+def _rank(rows: Sequence[Mapping[str, Any]], agent: str, key: str) -> int:
+    """1 + the number of agents strictly above ``agent`` in ``key`` (ties share a rank)."""
+    mine = next(r[key] for r in rows if r["agent"] == agent)
+    return 1 + sum(1 for r in rows if r[key] > mine)
+
+
+def choice(tables: Mapping[str, Sequence[Mapping[str, Any]]], plan: bool = False) -> list[dict[str, Any]]:
+    """One row per env: which agent ends highest, by how much over the seeds, what its policies
+    do (task metrics), on what hardware and in what wall time a seed; and DynSyn against the
+    paper's claim. Every value is one of the env's table rows' or computed from them."""
+    out = []
+    for env_id in _env_order(list(tables)):
+        rows = list(tables[env_id])
+        ranked = sorted(rows, key=lambda r: (-r["final_mean"], r["agent"]))
+        best = ranked[0]
+        second = ranked[1] if len(ranked) > 1 else None
+        present = [r["agent"] for r in rows]
+        row: dict[str, Any] = {
+            "env": env_id,
+            "task": registry.get(env_id).paper_name,
+            "steps": sorted({r["steps"] for r in rows}),
+            "agents": present,
+            "to_come": [a for a in _planned_agents(env_id) if a not in present] if plan else [],
+            "best": {k: best[k] for k in ("agent", "final_mean", "final_std", "task_metrics", "hardware")},
+            "best_wall_hours_per_seed": best["wall_seconds"] / len(best["seeds"]) / 3600.0,
+            "runner_up": None if second is None else {k: second[k] for k in ("agent", "final_mean", "final_std")},
+            # every seed of the best above every seed of the runner-up: with 3 against 3 seeds the
+            # one order a one-sided Mann-Whitney test at p = 0.05 accepts
+            "apart": None if second is None else min(best["final_per_seed"]) > max(second["final_per_seed"]),
+            "dynsyn": None,
+        }
+        dynsyn = next((r for r in rows if r["agent"] == "dynsyn"), None)
+        sac = next((r for r in rows if r["agent"] == "sac"), None)
+        if dynsyn is not None and len(rows) > 1:
+            row["dynsyn"] = {
+                "final_rank": _rank(rows, "dynsyn", "final_mean"),
+                "auc_rank": _rank(rows, "dynsyn", "auc"),
+                "of": len(rows),
+                "steps_to_sac_final": dynsyn["steps_to_sac_final"],
+                "sac_steps_to_sac_final": None if sac is None else sac["steps_to_sac_final"],
+            }
+        out.append(row)
+    return out
+
+
+def _metrics_text(metrics: Mapping[str, Mapping[str, float]]) -> str:
+    names = [n for n in METRIC_LABELS if n in metrics] + sorted(n for n in metrics if n not in METRIC_LABELS)
+    return ", ".join(f"{METRIC_LABELS.get(n, n)} {metrics[n]['mean']:.2f} ± {metrics[n]['std']:.2f}" for n in names) or "–"
+
+
+def _hardware_text(hardware: Mapping[str, Any]) -> str:
+    text = str(hardware.get("cpu") or "unknown CPU")
+    if hardware.get("logical_cores"):
+        text += f", {hardware['logical_cores']} cores"
+    return text + (f", {hardware['gpu']}" if hardware.get("gpu") else ", no GPU")
+
+
+def choice_markdown(rows: Sequence[Mapping[str, Any]]) -> list[str]:
+    if not rows:
+        return []
+    lines = ["## Which agent, for which task", "",
+             "The highest final return at each env's budget (mean ± SD over seeds), the runner-up, whether every "
+             "seed of the first ends above every seed of the second, what the first's final policies do, and the "
+             "hardware and wall time a seed of it took (training and evaluations):", "",
+             "| task | steps per seed | agents | highest final return | runner-up | every seed above | "
+             "its task metrics | hardware | wall time per seed |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        agents = ", ".join(r["agents"]) + (f" ({', '.join(r['to_come'])} to come)" if r["to_come"] else "")
+        best, second = r["best"], r["runner_up"]
+        cells = [r["task"], " / ".join(f"{s:,}" for s in r["steps"]), agents,
+                 f"{best['agent']}: {best['final_mean']:.2f} ± {best['final_std']:.2f}",
+                 "–" if second is None else f"{second['agent']}: {second['final_mean']:.2f} ± {second['final_std']:.2f}",
+                 "–" if r["apart"] is None else ("yes" if r["apart"] else "no"),
+                 _metrics_text(best["task_metrics"]), _hardware_text(best["hardware"]),
+                 f"{r['best_wall_hours_per_seed']:.2f} h"]
+        lines.append("| " + " | ".join(cells) + " |")
+    lines += ["", "The paper's claim (Section 5.2, Figure 6: DynSyn reaches higher returns in fewer steps), asked of "
+              "each env with DynSyn and another agent:", "",
+              "| task | agents | DynSyn's rank in final return | DynSyn's rank in area under curve | "
+              "steps to SAC's final return: dynsyn | and sac |", "|---|---|---|---|---|---|"]
+    asked = [r for r in rows if r["dynsyn"] is not None]
+    for r in asked:
+        d = r["dynsyn"]
+        cells = [r["task"], ", ".join(r["agents"]), f"{d['final_rank']} of {d['of']}", f"{d['auc_rank']} of {d['of']}",
+                 _fmt_steps(d["steps_to_sac_final"], "sac" in r["agents"]),
+                 _fmt_steps(d["sac_steps_to_sac_final"], "sac" in r["agents"])]
+        lines.append("| " + " | ".join(cells) + " |")
+    if not asked:
+        lines.append("| – | no env has DynSyn beside another agent yet | – | – | – | – |")
+    return lines + [""]
 
 
 def plot_reward_per_step(rows: Sequence[Mapping[str, Any]], path: Path, title: str) -> Path:
@@ -204,8 +323,8 @@ def _fmt_steps(value: int | None, has_target: bool) -> str:
 
 
 def markdown(tables: Mapping[str, list[dict[str, Any]]], figures: Mapping[str, Path], relative_to: Path,
-             term_figures: Mapping[str, Path] | None = None) -> str:
-    lines = []
+             term_figures: Mapping[str, Path] | None = None, chosen: Sequence[Mapping[str, Any]] = ()) -> str:
+    lines = choice_markdown(chosen)
     for env_id, rows in tables.items():
         entry = registry.get(env_id)
         lines += [f"## {entry.paper_name} (`{env_id}`)", ""]
@@ -249,6 +368,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--markdown", type=Path, required=True, help="the tables and figure links, as Markdown")
     parser.add_argument("--figures", type=Path, required=True, help="folder of the figures, one <Env>.png per env")
     parser.add_argument("--json", type=Path, default=None, help="every number with its source (default: beside --markdown)")
+    parser.add_argument("--set-plan", action="store_true",
+                        help="name the agents of the reference set's plan (harness.reference.runs) still to come per env")
     args = parser.parse_args(argv)
     try:
         results = collect(args.outs)
@@ -278,9 +399,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             entry = registry.get(env_id)
             term_figures[env_id] = plot_reward_per_step(rows, args.figures / f"{entry.name}_reward_per_step.png",
                                                         f"{entry.paper_name}: what the return is made of")
-    write_text_atomic(args.markdown, markdown(tables, figures, args.markdown.parent, term_figures))
+    chosen = choice(tables, plan=args.set_plan)
+    write_text_atomic(args.markdown, markdown(tables, figures, args.markdown.parent, term_figures, chosen))
     json_path = args.json or args.markdown.with_suffix(".json")
-    write_text_atomic(json_path, json.dumps({env: rows for env, rows in tables.items()}, indent=1) + "\n")
+    write_text_atomic(json_path, json.dumps({"envs": {env: rows for env, rows in tables.items()}, "choice": chosen},
+                                            indent=1) + "\n")
     print(f"wrote {args.markdown}, {json_path} and {len(figures) + len(term_figures)} figure(s) in {args.figures}")
     return 0
 

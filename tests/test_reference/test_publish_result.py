@@ -50,7 +50,10 @@ def test_publishes_board_files_tables_and_is_safe_to_repeat(tmp_path, repo, caps
     assert leaderboard.entry_identity(on_board) == leaderboard.entry_identity(entry)
     assert on_board["mean"] == entry["mean"]
     assert "sac" in (repo / "docs" / "leaderboards.md").read_text()
-    [row] = json.loads((repo / "docs" / "results" / "tables.json").read_text())[ENV]
+    tables = json.loads((repo / "docs" / "results" / "tables.json").read_text())
+    [row] = tables["envs"][ENV]
+    [chosen] = tables["choice"]  # the set's plan names the agents still to come
+    assert chosen["best"]["agent"] == "sac" and chosen["to_come"] == ["dynsyn", "sar", "deprl"]
     assert row["agent"] == "sac" and row["final_per_seed"] == entry["final_returns"]
     assert row["source"] == "docs/results/reference/results/sac__MyoLegsWalk.yaml"  # no machine path
     assert (repo / "docs" / "figures" / "results" / "MyoLegsWalk.png").is_file()
@@ -165,3 +168,32 @@ def test_drop_replay_deletes_every_seeds_replay_last_and_keeps_the_policies(tmp_
         [step_dir] = list(root.glob("step_*"))
         assert (step_dir / "state.pt").is_file() and not list(step_dir.glob("replay_*"))
     assert len(board_entries(repo)) == 1
+
+
+def test_the_results_page_choice_block_is_written_from_the_tables_and_nothing_else(tmp_path, repo):
+    out = tmp_path / "out"
+    finished_run(out)
+    page = repo / "docs" / "results.md"
+    page.write_text("# Results\n\nintro\n\n<!-- choice:begin -->\nstale\n<!-- choice:end -->\n\n## Later\n\nkept\n")
+    assert publish.main([str(out), "sac", ENV, "--root", str(repo), "--no-rollouts"]) == 0
+    text = page.read_text()
+    assert "stale" not in text and text.startswith("# Results\n\nintro\n\n<!-- choice:begin -->\nThe highest final return")
+    assert text.endswith("<!-- choice:end -->\n\n## Later\n\nkept\n")
+    block = text[text.index("<!-- choice:begin -->"):text.index("<!-- choice:end -->")]
+    tables = (repo / "docs" / "results" / "tables.md").read_text()
+    rows = [line for line in block.splitlines() if line.startswith("| ")]
+    assert rows and all(line in tables.splitlines() for line in rows)
+    assert "## MyoLegs-Walk (" not in block  # the envs' own tables stay out
+    assert "| MyoLegs-Walk | 200 | sac (dynsyn, sar, deprl to come) |" in block
+    before = page.read_text()
+    assert publish.main([str(out), "sac", ENV, "--root", str(repo), "--no-rollouts"]) == 0
+    assert page.read_text() == before  # again: the same page
+
+
+def test_a_results_page_without_the_choice_markers_is_left_alone(tmp_path, repo):
+    out = tmp_path / "out"
+    finished_run(out)
+    page = repo / "docs" / "results.md"
+    page.write_text("# Results\n\nno markers here\n")
+    assert publish.main([str(out), "sac", ENV, "--root", str(repo), "--no-rollouts"]) == 0
+    assert page.read_text() == "# Results\n\nno markers here\n"

@@ -34,7 +34,7 @@ def test_tables_and_figure_from_the_result_files(outs):
     md, figures = (tmp / "docs" / "results_tables").with_suffix(".md"), tmp / "docs" / "figures" / "results"
     assert report.main([*map(str, folders), "--markdown", str(md), "--figures", str(figures)]) == 0
     assert (figures / "MyoHandReorient100.png").stat().st_size > 1000
-    rows = {r["agent"]: r for r in json.loads(md.with_suffix(".json").read_text())[ENV]}
+    rows = {r["agent"]: r for r in json.loads(md.with_suffix(".json").read_text())["envs"][ENV]}
     assert list(rows) == ["dynsyn", "sac", "sar"]
     sac_final = entries["sac"]["mean"]
     for agent, entry in entries.items():
@@ -54,6 +54,47 @@ def test_tables_and_figure_from_the_result_files(outs):
     assert f"{entries['dynsyn']['mean']:.2f} ± {entries['dynsyn']['std']:.2f}" in line and "| 100 |" in line
     assert "| sar (play 200) |" in text and "not reached" in text
     assert "figures/results/MyoHandReorient100.png" in text
+
+
+def test_the_choice_names_the_best_agent_its_margin_and_dynsyn_against_the_claim(outs):
+    tmp, folders, entries = outs
+    md = (tmp / "docs" / "tables").with_suffix(".md")
+    assert report.main([*map(str, folders), "--markdown", str(md), "--figures", str(tmp / "f"), "--set-plan"]) == 0
+    tables = json.loads(md.with_suffix(".json").read_text())
+    [row] = tables["choice"]
+    assert row["task"] == "MyoHand-Reorient100" and row["agents"] == ["dynsyn", "sac", "sar"]
+    assert row["to_come"] == ["deprl"]  # the set's plan for this env
+    assert row["best"]["agent"] == "dynsyn" and row["runner_up"]["agent"] == "sac"
+    assert row["apart"] is True  # dynsyn's seeds 15, 16, 17 against sac's 10, 11, 12
+    assert row["best_wall_hours_per_seed"] == pytest.approx(10.0 / 3 / 3600)
+    aucs = {r["agent"]: r["auc"] for r in tables["envs"][ENV]}
+    assert row["dynsyn"] == {"final_rank": 1, "auc_rank": 1 + sum(a > aucs["dynsyn"] for a in aucs.values()), "of": 3,
+                             "steps_to_sac_final": 100, "sac_steps_to_sac_final": 400}
+    text = md.read_text()
+    assert text.index("## Which agent, for which task") < text.index("## MyoHand-Reorient100")
+    line = next(l for l in text.splitlines() if l.startswith("| MyoHand-Reorient100 | 400 |"))
+    assert f"dynsyn: {entries['dynsyn']['mean']:.2f} ± {entries['dynsyn']['std']:.2f}" in line
+    assert "(deprl to come)" in line and "| yes |" in line and "success 0.40 ± 0.16" in line and "| 0.00 h |" in line
+    claim = next(l for l in text.splitlines() if l.startswith("| MyoHand-Reorient100 | dynsyn, sac, sar |"))
+    assert "| 1 of 3 |" in claim and claim.endswith("| 100 | 400 |")
+    # without the plan nothing is to come; the runner-up's seeds overlapping the best's: "no"
+    sac = entries["sac"]
+    overlap = fake_entry("sac", [(0, 1, 2), (3, 4, 5), (5, 6, 7), (8, 9, 10), (10, 11, 16)], STEPS)
+    leaderboard.write_yaml_atomic(folders[0] / "results" / "sac__MyoHandReorient100.yaml", overlap)
+    assert report.main([*map(str, folders), "--markdown", str(md), "--figures", str(tmp / "f")]) == 0
+    [row] = json.loads(md.with_suffix(".json").read_text())["choice"]
+    assert row["to_come"] == [] and row["apart"] is False and sac["mean"] != overlap["mean"]
+
+
+def test_the_choice_of_one_agent_has_no_runner_up_and_no_claim(tmp_path):
+    out = tmp_path / "out"
+    leaderboard.write_yaml_atomic(out / "results" / "sac__MyoHandReorient100.yaml",
+                                  fake_entry("sac", [(0, 1, 2), (3, 4, 5)], STEPS[:2]))
+    md = tmp_path / "t.md"
+    assert report.main([str(out), "--markdown", str(md), "--figures", str(tmp_path / "f")]) == 0
+    [row] = json.loads(md.with_suffix(".json").read_text())["choice"]
+    assert row["runner_up"] is None and row["apart"] is None and row["dynsyn"] is None
+    assert "no env has DynSyn beside another agent yet" in md.read_text()
 
 
 def test_a_folder_without_results_is_refused(tmp_path, capsys):
@@ -82,9 +123,12 @@ def test_the_reference_tables_regenerate_from_the_harness_files(tmp_path, folder
     """docs/results/tables.{md,json} (and the standing-start folder's own) are what results_report
     writes from the kept result files."""
     markdown, figures = tmp_path / "tables.md", tmp_path / "figures"
-    assert report.main([str(folder), "--markdown", str(markdown), "--figures", str(figures)]) == 0
+    plan = ["--set-plan"] if folder == REFERENCE else []  # as harness.reference.publish writes them
+    assert report.main([str(folder), "--markdown", str(markdown), "--figures", str(figures), *plan]) == 0
     committed = json.loads(KEPT[folder].read_text())
     regenerated = json.loads((tmp_path / "tables.json").read_text())
+    assert committed["choice"] == regenerated["choice"]
+    committed, regenerated = committed["envs"], regenerated["envs"]
     assert sorted(committed) == sorted(regenerated)
     for env_id, rows in committed.items():
         assert [{k: v for k, v in r.items() if k != "source"} for r in rows] == \
@@ -169,13 +213,20 @@ def test_every_number_on_the_results_page_is_quoted_from_the_harness_files():
 
     committed: dict[str, list] = {}  # an env of both folders (the walks) keeps the rows of both
     for path in KEPT.values():
-        for env, rows in json.loads(path.read_text()).items():
+        for env, rows in json.loads(path.read_text())["envs"].items():
             committed.setdefault(env, []).extend(rows)
     page = (REPO_ROOT / "docs" / "results.md").read_text()
     tables = "\n".join(path.with_suffix(".md").read_text() for path in KEPT.values())
+    agents = {r["agent"] for rows in committed.values() for r in rows}
     for line in page.splitlines():  # the page's table rows are the generated ones, verbatim
-        if line.startswith("| ") and line.split("|")[1].strip() in {r["agent"] for rows in committed.values() for r in rows}:
+        if line.startswith("| ") and line.split("|")[1].strip() in agents:
             assert line in tables.splitlines(), f"docs/results.md row not in tables.md: {line}"
+    # the choice block at the top is the tables' choice section, as harness.reference.publish writes it
+    from harness.reference.publish import CHOICE_BEGIN, CHOICE_END, choice_section
+
+    block = page[page.index(CHOICE_BEGIN) + len(CHOICE_BEGIN):page.index(CHOICE_END)].strip()
+    assert block == choice_section((REPO_ROOT / "docs" / "results" / "tables.md").read_text()), \
+        "docs/results.md's choice block is not docs/results/tables.md's: run harness.reference.publish, or write_choice"
     quotable = _quotable(committed)
     pairs = re.findall(r"-?\d[\d,]*\.\d+ ± \d+\.\d+", page)  # a velocity or distance may be negative
     assert pairs, "the page quotes no result"
@@ -224,7 +275,7 @@ def test_a_reward_breakdown_beside_a_result_becomes_its_table_and_a_wrong_one_is
     final = entries["sac"]["final_returns"][-1]
     assert f"| sac | {entries['sac']['seeds'][-1]} | 10.0 | -0.050 | {(final + 0.5) / 10:.3f} | {final / 10:.3f} |" \
         in md.read_text().splitlines()
-    rows = {r["agent"]: r for r in json.loads(md.with_suffix(".json").read_text())[ENV]}
+    rows = {r["agent"]: r for r in json.loads(md.with_suffix(".json").read_text())["envs"][ENV]}
     assert rows["sac"]["breakdown"]["per_step"] == {"position": -0.05, "bonus": (final + 0.5) / 10}
     assert "breakdown" not in rows["dynsyn"]
     assert (tmp / "fig" / "MyoHandReorient100_reward_per_step.png").stat().st_size > 1000
