@@ -90,7 +90,7 @@ def test_the_choice_of_one_agent_has_no_runner_up_and_no_claim(tmp_path):
     out = tmp_path / "out"
     leaderboard.write_yaml_atomic(out / "results" / "sac__MyoHandReorient100.yaml",
                                   fake_entry("sac", [(0, 1, 2), (3, 4, 5)], STEPS[:2]))
-    md = tmp_path / "t.md"
+    md = (tmp_path / "one_agent_tables").with_suffix(".md")
     assert report.main([str(out), "--markdown", str(md), "--figures", str(tmp_path / "f")]) == 0
     [row] = json.loads(md.with_suffix(".json").read_text())["choice"]
     assert row["runner_up"] is None and row["apart"] is None and row["dynsyn"] is None
