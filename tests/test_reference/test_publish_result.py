@@ -170,12 +170,21 @@ def test_drop_replay_deletes_every_seeds_replay_last_and_keeps_the_policies(tmp_
     assert len(board_entries(repo)) == 1
 
 
-def test_the_results_page_choice_block_is_written_from_the_tables_and_nothing_else(tmp_path, repo):
+def publish_beside_a_page(tmp_path, repo, page_text: str):
+    """A finished SAC run published into ``repo``, whose docs/results.md holds ``page_text``; the
+    page after publishing, and the run's argv for a second call."""
     out = tmp_path / "out"
     finished_run(out)
     page = repo / "docs" / "results.md"
-    page.write_text("# Results\n\nintro\n\n<!-- choice:begin -->\nstale\n<!-- choice:end -->\n\n## Later\n\nkept\n")
-    assert publish.main([str(out), "sac", ENV, "--root", str(repo), "--no-rollouts"]) == 0
+    page.write_text(page_text)
+    argv = [str(out), "sac", ENV, "--root", str(repo), "--no-rollouts"]
+    assert publish.main(argv) == 0
+    return page, argv
+
+
+def test_the_results_page_choice_block_is_written_from_the_tables_and_nothing_else(tmp_path, repo):
+    page, argv = publish_beside_a_page(
+        tmp_path, repo, "# Results\n\nintro\n\n<!-- choice:begin -->\nstale\n<!-- choice:end -->\n\n## Later\n\nkept\n")
     text = page.read_text()
     assert "stale" not in text and text.startswith("# Results\n\nintro\n\n<!-- choice:begin -->\nThe highest final return")
     assert text.endswith("<!-- choice:end -->\n\n## Later\n\nkept\n")
@@ -186,14 +195,10 @@ def test_the_results_page_choice_block_is_written_from_the_tables_and_nothing_el
     assert "## MyoLegs-Walk (" not in block  # the envs' own tables stay out
     assert "| MyoLegs-Walk | 200 | sac (dynsyn, sar, deprl to come) |" in block
     before = page.read_text()
-    assert publish.main([str(out), "sac", ENV, "--root", str(repo), "--no-rollouts"]) == 0
+    assert publish.main(argv) == 0
     assert page.read_text() == before  # again: the same page
 
 
 def test_a_results_page_without_the_choice_markers_is_left_alone(tmp_path, repo):
-    out = tmp_path / "out"
-    finished_run(out)
-    page = repo / "docs" / "results.md"
-    page.write_text("# Results\n\nno markers here\n")
-    assert publish.main([str(out), "sac", ENV, "--root", str(repo), "--no-rollouts"]) == 0
+    page, _ = publish_beside_a_page(tmp_path, repo, "# Results\n\nno markers here\n")
     assert page.read_text() == "# Results\n\nno markers here\n"
