@@ -110,6 +110,14 @@ def _record(out: Path, run: Run, seed: int) -> dict | None:
     return record if isinstance(record, dict) and isinstance(record.get("curve"), list) else None
 
 
+def _last_step(record: dict | None) -> int:
+    """The step of a seed's last evaluation; 0 without one, or for a record that does not read."""
+    try:
+        return int(record["curve"][-1]["step"]) if record and record["curve"] else 0
+    except (ValueError, KeyError, TypeError, IndexError):
+        return 0
+
+
 def seed_progress(out: Path, run: Run) -> list[str]:
     """One line per seed: the step and return of its last evaluation (``progress.json``)."""
     lines = []
@@ -122,9 +130,13 @@ def seed_progress(out: Path, run: Run) -> list[str]:
         if not curve:
             lines.append(f"seed {seed}: no evaluation yet")
             continue
-        last = curve[-1]
-        score = sum(last["returns"]) / len(last["returns"])
-        lines.append(f"seed {seed}: step {last['step']:,} of {run.steps:,} ({100 * last['step'] / run.steps:.0f} %), "
+        try:
+            last = curve[-1]
+            step, score = int(last["step"]), sum(map(float, last["returns"])) / len(last["returns"])
+        except (ValueError, KeyError, TypeError, ZeroDivisionError):
+            lines.append(f"seed {seed}: its progress.json does not read as a curve")
+            continue
+        lines.append(f"seed {seed}: step {step:,} of {run.steps:,} ({100 * step / run.steps:.0f} %), "
                      f"return {score:.2f}")
     return lines
 
@@ -134,8 +146,8 @@ def totals(out: Path, run: Run) -> tuple[int, float, int]:
     done, seconds, trained = 0, 0.0, 0
     for seed in SEEDS:
         record = _record(out, run, seed)
+        step = _last_step(record)
         try:
-            step = int(record["curve"][-1]["step"]) if record and record["curve"] else 0
             if record:
                 seconds, trained = seconds + float(record["wall_seconds"]), trained + int(record["trained_steps"])
         except (ValueError, KeyError, TypeError):
@@ -194,9 +206,7 @@ def disk_needed(out: Path, run: Run) -> int:
     _, run_dir = _paths(out, run)
     needed = 0
     for seed in SEEDS:
-        record = _record(out, run, seed)
-        step = int(record["curve"][-1]["step"]) if record and record["curve"] else 0
-        if step < run.steps:
+        if _last_step(_record(out, run, seed)) < run.steps:
             needed += max(0, replay_bytes(run) - _held_bytes(run_dir / f"seed_{seed}" / "checkpoint"))
     return needed
 

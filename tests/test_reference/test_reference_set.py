@@ -287,6 +287,12 @@ def test_a_run_whose_replay_buffers_would_fill_the_disk_is_not_started(tmp_path,
     (running / "checkpoint" / "chunk").write_bytes(b"x" * 1000)
     (running / "checkpoint" / "link").hardlink_to(running / "checkpoint" / "chunk")  # counted once
     assert runs.disk_needed(out, run) == 2 * runs.replay_bytes(run) - 1000
+    # a progress record that does not read as one (a point without its step) counts as not started
+    (finished / "progress.json").write_text(json.dumps({"curve": [{"returns": [1.0]}]}))
+    assert runs.disk_needed(out, run) == 3 * runs.replay_bytes(run) - 1000
+    assert runs.totals(out, run)[0] == 0
+    assert "seed 0: its progress.json does not read as a curve" in runs.progress_line(out, run)
+    (finished / "progress.json").write_text(json.dumps({"curve": [{"step": run.steps, "returns": [1.0]}]}))
     monkeypatch.setattr(ref, "free_bytes", lambda out: runs.replay_bytes(run))
     monkeypatch.setattr(ref, "run_child", lambda argv, cwd, env: pytest.fail("nothing may run"))
     monkeypatch.setattr(ref, "source_commit", lambda root, allow_dirty=False: "c" * 40)
