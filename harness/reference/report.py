@@ -27,7 +27,7 @@ the highest final return, the runner-up and whether every seed of the first ends
 of the second (with three seeds against three, the only order a rank test at the 5 % level
 accepts), the first's task metrics, the hardware and the wall time a seed took (the entry's
 ``wall_seconds``, summed over its seeds and sessions, over its seeds); then the paper's claim
-(Section 5.2, Figure 6) asked of each env: DynSyn's rank in final return and in area under the
+(Section 6.1, "Efficient Learning", Figure 6) asked of each env: DynSyn's rank in final return and in area under the
 curve among the agents given, and the steps DynSyn and SAC each need to reach SAC's final
 return. With ``--set-plan`` an env of the reference set (``harness.reference.runs.REFERENCE_SET``)
 also names the agents still to come.
@@ -257,7 +257,7 @@ def choice_markdown(rows: Sequence[Mapping[str, Any]]) -> list[str]:
                  _metrics_text(best["task_metrics"]), _hardware_text(best["hardware"]),
                  f"{r['best_wall_hours_per_seed']:.2f} h"]
         lines.append("| " + " | ".join(cells) + " |")
-    lines += ["", "The paper's claim (Section 5.2, Figure 6: DynSyn reaches higher returns in fewer steps), asked of "
+    lines += ["", "The paper's claim (Section 6.1, Figure 6: DynSyn reaches higher returns in fewer steps), asked of "
               "each env with DynSyn and another agent:", "",
               "| task | agents | DynSyn's rank in final return | DynSyn's rank in area under curve | "
               "steps to SAC's final return: dynsyn | and sac |", "|---|---|---|---|---|---|"]
