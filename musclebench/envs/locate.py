@@ -214,6 +214,8 @@ class LocateEnv(MuscleEnv):
         self._tilt_error = np.zeros(2)
         self._palm_position = np.zeros(3)
         self._palm_to_object = np.zeros(3)
+        self._position_distance = 0.0
+        self._tilt_distance = 0.0
         self._position_factor = 0.0
         self._orientation_factor = 0.0
         self._reach = 0.0
@@ -252,8 +254,10 @@ class LocateEnv(MuscleEnv):
         error = self._position_error
         tilt_error = self._tilt_error
         reach = self._palm_to_object
-        self._position_factor = math.exp(-10.0 * math.sqrt(math.sqrt(error @ error)))
-        self._orientation_factor = math.exp(-2.0 * math.sqrt(tilt_error @ tilt_error))
+        self._position_distance = math.sqrt(error @ error)
+        self._tilt_distance = math.sqrt(tilt_error @ tilt_error)
+        self._position_factor = math.exp(-10.0 * math.sqrt(self._position_distance))
+        self._orientation_factor = math.exp(-2.0 * self._tilt_distance)
         self._reach = math.exp(-10.0 * math.sqrt(reach @ reach))
 
     # ------------------------------------------------------------------ reward, termination
@@ -264,9 +268,9 @@ class LocateEnv(MuscleEnv):
         return bool(self._object_position[2] < self.min_object_height)
 
     def _step_info(self) -> dict:
-        position_distance = float(math.sqrt(self._position_error @ self._position_error))
-        orientation_distance = float(math.sqrt(self._tilt_error @ self._tilt_error))
-        dropped = bool(self._object_position[2] < self.min_object_height)
+        position_distance = float(self._position_distance)
+        orientation_distance = float(self._tilt_distance)
+        dropped = self._is_terminated()
         return {
             "position": self._position_factor,
             "orientation": self._orientation_factor,
