@@ -23,6 +23,8 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
+from musclebench.envs.state import SimStateError, generator_state, plain_attributes, restore_attributes, set_generator_state
+
 GROUPS = [[0, 3], [1, 4], [2, 5]]
 ENV_ID = "agents.toy_task:PointMassMuscles-v0"
 FALL_ENV_ID = "agents.toy_task:PointMassMusclesFall-v0"
@@ -52,6 +54,18 @@ class PointMassMuscles(gym.Env):
         self._state[:] = 0.0
         self._state[:2] = self.np_random.uniform(-1.0, 1.0, 2)
         return self._state.astype(np.float32), {}
+
+    def get_sim_state(self) -> dict:
+        """The episode in progress as plain data (as ``MuscleEnv.get_sim_state``): a checkpoint resumes it."""
+        return {"env": type(self).__qualname__, "rng": generator_state(self._np_random),
+                "attributes": plain_attributes(self)}
+
+    def set_sim_state(self, state: dict) -> None:
+        if state.get("env") != type(self).__qualname__:
+            raise SimStateError(f"the saved episode state is of a {state.get('env')!r} env, not a PointMassMuscles")
+        restore_attributes(self, state["attributes"], type(self).__qualname__)
+        if state["rng"] is not None:
+            set_generator_state(self.np_random, state["rng"], type(self).__qualname__)
 
     def step(self, action):
         action = np.asarray(action, dtype=np.float64)

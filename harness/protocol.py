@@ -163,7 +163,8 @@ def run_seed(spec: RunSpec, env_id: str, seed: int, source: AgentSource, resolve
 
     The record is what ``progress.json`` holds: the curve (step, per-episode returns and
     lengths), training seconds and steps, wall seconds, the agent's config and hash, hardware,
-    and ``resumed_at``, the step of each continuation from a checkpoint (none: absent).
+    and ``resumed_at``, the step of each continuation from a checkpoint (none: absent), with
+    ``resumed_exactly``, whether each continued the episodes in progress there.
     """
     layout = Layout(spec.out)
     seed_dir = layout.seed_dir(spec.agent, env_id, seed)
@@ -218,10 +219,14 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
         # The checkpoint is written before progress.json; a session that died between the two
         # has a checkpoint ahead of the curve (evaluated again below) -- never behind it.
         progress["curve"] = [p for p in progress["curve"] if p["step"] <= agent.num_timesteps]
-        # Where this seed continued from a checkpoint: the curve up to that step is the
-        # uninterrupted run's, the points after it are not bit-identical to one (docs/harness.md,
-        # "Determinism"), which the re-run check of an entry needs to know (check_rerun.py).
+        # Where this seed continued from a checkpoint, and whether the agent put back the
+        # episodes in progress there (agent.episodes_continued, docs/agent_api.md): the curve up
+        # to that step is the uninterrupted run's; after it, only if the episodes continued
+        # (docs/harness.md, "Determinism"), which the re-run check of an entry needs to know
+        # (harness.reference.rerun.resume_problem). An agent that does not say counts as not.
         progress["resumed_at"] = [*progress.get("resumed_at", []), int(agent.num_timesteps)]
+        exact = progress.get("resumed_exactly", [False] * (len(progress["resumed_at"]) - 1))
+        progress["resumed_exactly"] = [*exact, getattr(agent, "episodes_continued", False) is True]
     else:
         agent = first_save if first_save is not None else source.make(
             spec.agent, env_id, seed=seed, config_overrides=dict(resolved.overrides), n_envs=spec.n_envs,
@@ -235,7 +240,8 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
             "agent": spec.agent, "env": env_id, "seed": seed, "curve": [],
             "train_seconds": 0.0, "trained_steps": 0, "wall_seconds": 0.0,
             # nothing was trained, but the run goes on from a loaded agent, not a made one
-            **({"resumed_at": [0]} if first_save is not None else {}),
+            # (from step 0, before any episode: the same as the uninterrupted run)
+            **({"resumed_at": [0], "resumed_exactly": [True]} if first_save is not None else {}),
         }
     progress.update(agent_config=_jsonable(agent.config), agent_config_hash=agent.config_hash,
                     hardware=hardware(source), training=source.training_mode(spec.agent, agent))

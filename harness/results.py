@@ -177,11 +177,20 @@ def _play_steps(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
 
 
 def _resumes(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
-    """``{"resumed_at": [[steps], ...]}``, one list per seed (seed order), when a seed continued
-    from a checkpoint: its curve after the first such step is not an uninterrupted run's
-    (docs/harness.md, "Determinism"). Absent when no seed's record names a resume."""
+    """``{"resumed_at": [[steps], ...], "resumed_exactly": [[bools], ...]}``, one list per seed
+    (seed order), when a seed continued from a checkpoint: its curve after such a step is an
+    uninterrupted run's only where the agent put back the episodes in progress there
+    (docs/harness.md, "Determinism"; a record from before this was kept counts as not). Absent
+    when no seed's record names a resume."""
     resumed = [[int(step) for step in r.get("resumed_at", [])] for r in records]
-    return {"resumed_at": resumed} if any(resumed) else {}
+    if not any(resumed):
+        return {}
+    exactly = []
+    for record, steps in zip(records, resumed, strict=True):
+        flags = record.get("resumed_exactly")
+        flags = flags if isinstance(flags, list) and len(flags) == len(steps) else [False] * len(steps)
+        exactly.append([flag is True for flag in flags])
+    return {"resumed_at": resumed, "resumed_exactly": exactly}
 
 
 def _training_mode(records: Sequence[dict[str, Any]]) -> dict[str, Any]:

@@ -110,6 +110,9 @@ class Agent:
     model_class: ClassVar[type[MuscleSAC]] = MuscleSAC
     # True for an agent loaded with load_checkpoint(..., policy_only=True): it plays, never trains.
     policy_only: bool = False
+    # True for an agent loaded from a checkpoint whose training envs' episodes in progress were
+    # put back (agents.common.sampler_state): it continues the uninterrupted run, bit for bit.
+    episodes_continued: bool = False
     # The precision the updates run in ("fp32" or "bf16"; the config may say "auto"), once built.
     precision: str | None = None
 

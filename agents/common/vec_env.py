@@ -21,6 +21,9 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper, VecEnv, VecEnvIndices, VecEnvWrapper
 
+from agents.common.sampler_state import NotRestorable, env_state, restore_env_state
+from musclebench.envs.state import SimStateError
+
 
 def usable_cores() -> int:
     try:
@@ -60,6 +63,15 @@ def lower_priority(nice: int, idle: str = "never") -> None:
             os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
         except OSError:  # refused by a sandbox: niceness alone then
             pass
+
+
+def _guarded(work: Callable[[], Any]) -> tuple[str, Any]:
+    """("ok", the result) or ("error", a one-line reason): a worker answers the state commands
+    with the reason rather than dying, so the learner can resume from fresh episodes or say why not."""
+    try:
+        return "ok", work()
+    except (NotRestorable, SimStateError) as exc:
+        return "error", f"{type(exc).__name__}: {exc}"
 
 
 def _worker(remote, parent_remote, env_fns_wrapper, start, buffers, layout, nice: int = 0,
@@ -118,6 +130,11 @@ def _worker(remote, parent_remote, env_fns_wrapper, start, buffers, layout, nice
             elif cmd == "env_method":
                 index, name, args, kwargs = data
                 remote.send(envs[index].get_wrapper_attr(name)(*args, **kwargs))
+            elif cmd == "get_states":
+                remote.send(_guarded(lambda: [env_state(env) for env in envs]))
+            elif cmd == "set_states":
+                remote.send(_guarded(lambda: [restore_env_state(env, state)
+                                              for env, state in zip(envs, data, strict=True)]))
             elif cmd == "is_wrapped":
                 index, wrapper_class = data
                 remote.send(is_wrapped(envs[index], wrapper_class))
@@ -320,6 +337,26 @@ class BatchedSubprocVecEnv(VecEnv):
 
     def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices: VecEnvIndices = None) -> list[bool]:
         return self._ask(indices, lambda local: ("is_wrapped", (local, wrapper_class)))
+
+    def get_env_states(self) -> list[dict[str, Any]]:
+        """Every env's episode in progress (``agents.common.sampler_state.env_state``), in env order."""
+        return [state for worker_states in self._all("get_states", [None] * len(self.remotes)) for state in worker_states]
+
+    def set_env_states(self, states: Sequence[dict[str, Any]]) -> None:
+        """Continue each env's episode from ``states`` (:meth:`get_env_states`'s, of a vec env built the same way)."""
+        self._all("set_states", [list(states[start:stop]) for start, stop in self._slices])
+
+    def _all(self, command: str, payloads: Sequence[Any]) -> list[Any]:
+        """Send ``command`` with one payload to each worker; their answers in worker order, or
+        the first worker's reason for refusing, raised as the error it was."""
+        for k, payload in enumerate(payloads):
+            self._send(k, (command, payload))
+        answers = [self._recv(k) for k in range(len(self.remotes))]
+        for status, value in answers:
+            if status != "ok":
+                kind, _, message = value.partition(": ")
+                raise (SimStateError if kind == "SimStateError" else NotRestorable)(message)
+        return [value for _, value in answers]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         return self._ask(None, lambda local: ("render", local))

@@ -130,17 +130,24 @@ def rerun_budget(entry: dict, points: int, play: object = None) -> int:
 def resume_problem(entry: dict, points: int = 2) -> str | None:
     """Why no re-run of seed 0 can match the entry's first ``points`` points, or None.
 
-    A seed that continued from a checkpoint at step r (``protocol.resumed_at``) has the
-    uninterrupted run's curve up to r only (docs/harness.md, "Determinism"): a resume before
-    the last compared step makes the check fail whatever the code does. An entry written before
-    resumes were recorded says nothing, and the check then runs.
+    A seed that continued from a checkpoint at step r (``protocol.resumed_at``) without its
+    episodes in progress (``protocol.resumed_exactly`` false or absent: a checkpoint of format 3
+    or older) has the uninterrupted run's curve up to r only (docs/harness.md, "Determinism"):
+    such a resume before the last compared step makes the check fail whatever the code does. A
+    resume that continued the episodes is the uninterrupted run and is no problem. An entry
+    written before resumes were recorded says nothing, and the check then runs.
     """
-    resumed = (entry.get("protocol") or {}).get("resumed_at")
+    protocol = entry.get("protocol") or {}
+    resumed = protocol.get("resumed_at")
     if not resumed:
         return None
-    steps = resumed[entry["seeds"].index(0)]
+    index = entry["seeds"].index(0)
+    steps = resumed[index]
+    exactly = (protocol.get("resumed_exactly") or [[]] * len(resumed))[index]
+    if not isinstance(exactly, list) or len(exactly) != len(steps):
+        exactly = [False] * len(steps)
     budget = rerun_budget(entry, points)
-    early = [s for s in steps if s < budget]
+    early = [s for s, exact in zip(steps, exactly, strict=True) if s < budget and exact is not True]
     if not early:
         return None
     return (f"seed 0 of {entry['agent']} on {entry['env']} continued from a checkpoint at step {early[0]:,}, before "

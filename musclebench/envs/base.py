@@ -21,6 +21,9 @@ The base owns what the tasks share (see ``docs/design.md``):
   :class:`UnstableEpisodeError`;
 * seeding and rendering (the keyword arguments ``render_mode``, ``width``, ``height`` and
   ``camera_name``, taken here once for every task; drawing in :mod:`musclebench.envs.rendering`);
+* the episode in progress as plain data (``get_sim_state``, ``set_sim_state``: the mixin
+  :class:`musclebench.envs.state.EpisodeState`), so that a checkpoint resumes training
+  mid-episode exactly where it stopped;
 * the configuration record (:meth:`MuscleEnv.env_config`, :func:`task_config`): every
   constructor option with the value the env was built with, defaults included, render options
   aside, and its hash (:func:`config_sha256`), which every result entry records (``docs/harness.md``).
@@ -51,6 +54,7 @@ from musclebench.envs.observation import ObservationBlock, ObservationBuffer
 from musclebench.envs.options import check_render_options, check_reset_options
 from musclebench.envs.rendering import Rendering, human_render_error, human_render_problem
 from musclebench.envs.rewards import ACTION_REGULARIZATION, DONE, RewardSum, RewardTerm, weights_from_keywords
+from musclebench.envs.state import EpisodeState
 
 __all__ = [
     "CONTROL_DT", "RENDER_OPTIONS", "MuscleEnv", "UnstableEpisodeError", "config_sha256", "default_task_config",
@@ -78,7 +82,7 @@ class UnstableEpisodeError(RuntimeError):
     """``step()`` was called after an unstable termination without ``reset()``."""
 
 
-class MuscleEnv(CommonBlocks, Rendering, gymnasium.Env):
+class MuscleEnv(CommonBlocks, Rendering, EpisodeState, gymnasium.Env):
     """Base class of the musclebench environments (see the module docstring).
 
     Subclasses build their model, then call ``super().__init__(model, **options)``, where

@@ -235,6 +235,14 @@ class ReorientEnv(MuscleEnv):
         mujoco.mj_kinematics(model, data)
         model.site_pos[scene.eps_ball_site] = data.xpos[scene.object_body]
 
+    def _model_state(self) -> dict:
+        # The object's shape follows from object_index (an attribute); the start marker does not.
+        return {"eps_ball": self.model.site_pos[self.scene.eps_ball_site].copy()}
+
+    def _restore_model(self, saved) -> None:
+        myohand.apply_object_shape(self.scene, self.data, self.object_index)  # uses data as scratch
+        self.model.site_pos[self.scene.eps_ball_site] = saved["eps_ball"]
+
     def set_object(self, index: int) -> None:
         """Switch to object ``index`` of the 100 and put it back on the palm (for tests, demos).
 

@@ -15,12 +15,7 @@ from musclebench.envs.observation import ObservationBlock
 from musclebench.envs.rewards import RewardTerm, action_regularization_term, done_term
 from musclebench.envs import walk_keyframes
 from musclebench.envs.walk_bodies import (
-    BODIES,
-    STANDING_CLEARANCE,
-    WalkBody,
-    satisfy_joint_coupling_velocities,
-    satisfy_joint_couplings,
-    standing_qpos,
+    BODIES, STANDING_CLEARANCE, satisfy_joint_coupling_velocities, satisfy_joint_couplings, standing_qpos,
 )
 from musclebench.models import ground
 from musclebench.models import terrain as terrain_module
@@ -488,6 +483,11 @@ class WalkEnv(MuscleEnv):
                 and j not in driven
             ], dtype=int)
         return self._joint_qpos_cache
+
+    def _restore_model(self, saved) -> None:  # the terrain: a rough one's heights are drawn at reset
+        if self.terrain != "flat":
+            terrain_module.write_heightfield(self.model, self._heights)
+            self._upload_heightfield()
 
     def _upload_heightfield(self) -> None:
         viewer = getattr(self._renderer, "viewer", None) if self._renderer is not None else None

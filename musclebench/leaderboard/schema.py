@@ -41,8 +41,10 @@ task_metrics            optional (version 2): task metric -> ``{mean, std, per_s
 protocol                ``{eval_every, eval_episodes, eval_seeds, n_envs, deterministic, backend}``;
                         optional ``play_steps``: steps of a play phase before the agent's training
                         phase (SAR, Table A.3), where its curve starts in figures; optional
-                        ``resumed_at``: per seed, the steps where it continued from a checkpoint
-                        (its curve after the first is not an uninterrupted run's)
+                        ``resumed_at``: per seed, the steps where it continued from a checkpoint,
+                        and optional ``resumed_exactly``: per seed, whether each of those
+                        continued the episodes in progress (its curve after a resume is an
+                        uninterrupted run's only where it did)
 steps_per_second        training throughput of one seed: env steps / seconds inside ``learn``,
                         averaged over seeds
 wall_seconds            wall-clock seconds spent on the seeds (setup, training, evaluation,

@@ -213,6 +213,9 @@ def validate_entry(entry: Any, *, path: str = "<entry>", index: int | None = Non
     resumed = protocol.get("resumed_at")
     if resumed is not None and (message := _resumed_problem(resumed, len(entry["seeds"]), entry["steps"])):
         problems.append(problem("protocol.resumed_at", message))
+    exactly = protocol.get("resumed_exactly")
+    if exactly is not None and (message := _resumed_exactly_problem(exactly, resumed)):
+        problems.append(problem("protocol.resumed_exactly", message))
     for key in _PROTOCOL_INTS:
         if not _is_int(protocol.get(key)) or protocol[key] <= 0:
             problems.append(problem(f"protocol.{key}", f"must be a positive integer, got {_short(protocol.get(key))}"))
@@ -280,6 +283,19 @@ def _resumed_problem(resumed: Any, n_seeds: int, steps: int) -> str | None:
         if (not isinstance(seed_steps, list) or not all(_is_int(s) and 0 <= s <= steps for s in seed_steps)
                 or seed_steps != sorted(seed_steps)):
             return f"must hold ascending integer steps from 0 to steps ({steps}), got {_short(seed_steps, 80)}"
+    return None
+
+
+def _resumed_exactly_problem(exactly: Any, resumed: Any) -> str | None:
+    """Why ``protocol.resumed_exactly`` is not one list of booleans per seed, as long as that
+    seed's ``resumed_at``, or None."""
+    if not isinstance(resumed, list):
+        return "needs protocol.resumed_at beside it"
+    shape = [len(steps) if isinstance(steps, list) else None for steps in resumed]
+    if (not isinstance(exactly, list) or len(exactly) != len(resumed)
+            or any(not isinstance(flags, list) or len(flags) != n or not all(isinstance(f, bool) for f in flags)
+                   for flags, n in zip(exactly, shape, strict=False))):
+        return f"must be one list of true/false per seed, as long as its resumed_at, got {_short(exactly, 80)}"
     return None
 
 

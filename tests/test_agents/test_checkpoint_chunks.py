@@ -22,7 +22,7 @@ import torch as th
 from agents import toy_task
 from agents.common import replay as replay_module
 from agents.common.checkpoint import store as checkpoint_store
-from agents.common.checkpoint.format import CheckpointError, verify_checkpoint
+from agents.common.checkpoint.format import FORMAT_VERSION, CheckpointError, verify_checkpoint
 from agents.common.checkpoint.store import prune_checkpoints
 from agents.common.replay import CompactReplayBuffer, ReplayFormatError
 from agents.deprl import NStepCompactReplayBuffer
@@ -308,7 +308,7 @@ def test_checkpoints_write_only_the_dirty_chunks_and_load_after_prune(tmp_path, 
         assert 0 < len(final_dirty) < len(chunks)
         # the manifest carries the linked entries, and they are the files' real size and sha256
         m1, m2 = verify_checkpoint(first), verify_checkpoint(second)
-        assert m2["format"] == 3
+        assert m2["format"] == FORMAT_VERSION
         linked = [n for n, p in new.items() if p.stat().st_nlink > 1]
         assert linked and all(m2["files"][f"replay_main/{n}"] == m1["files"][f"replay_main/{n}"] for n in linked)
         # bytes written by the second save: the new chunks, not the whole replay
@@ -458,7 +458,7 @@ def test_a_format_2_checkpoint_loads_and_resumes_exactly(tmp_path):
             runs[-1] |= {k: v.clone() for k, v in restored.model.policy.state_dict().items()}
             # the first save after an old-layout load writes every chunk, in the new format
             resaved = restored.save_checkpoint(tmp_path / f"resaved-{len(runs)}")
-            assert verify_checkpoint(resaved)["format"] == 3
+            assert verify_checkpoint(resaved)["format"] == FORMAT_VERSION
         finally:
             restored.close()
     a, b = runs

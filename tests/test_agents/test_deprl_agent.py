@@ -175,18 +175,15 @@ def assert_same(a: dict, b: dict) -> None:
 
 
 def test_checkpoint_and_resume_are_exact(tmp_path):
-    """N steps = N/2 + save + load + N/2: replay, weights, DEP and schedule state, bit for bit.
-    Resuming restarts the episodes in progress (checkpoints hold no MuJoCo state), so the
-    uninterrupted run restarts its episodes at N/2 the way a resume does."""
+    """N/2 + save + N/2 = N/2 + save + load + N/2: replay, weights, DEP and schedule state, bit for
+    bit. The checkpoint holds the episodes in progress (in a sampler worker), so the resumed run
+    goes on with them, as the uninterrupted one does."""
     config = {**TOY_CONFIG, "intervention_proba": 0.05, "n_workers": 1, "learning_starts": 40}
     first = DepRLAgent(TOY, seed=4, config_overrides=config, n_envs=4)
     try:
         first.learn(400)
         first.save_checkpoint(tmp_path)
         at_save = snapshot(first)
-        first.model._last_obs = None  # what loading does: fresh episodes, seeded by seed + step
-        first.model._last_original_obs = None
-        first.vec_env.seed(first.seed + first.num_timesteps)
         first.learn(400)
         straight = snapshot(first)
     finally:

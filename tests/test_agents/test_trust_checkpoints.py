@@ -496,4 +496,5 @@ def test_a_seed_killed_between_its_first_checkpoint_and_progress_resumes_from_st
     assert run(spec(tmp_path / "whole", seeds=(0,)), LinearSource()).ok
     resumed, whole = curves(tmp_path / "killed", seeds=(0,)), curves(tmp_path / "whole", seeds=(0,))
     assert [p["step"] for p in resumed[0]] == [0, 50, 100] and resumed == whole
-    assert json.loads((seed_dir / PROGRESS_FILE).read_text())["resumed_at"] == [0]
+    progress = json.loads((seed_dir / PROGRESS_FILE).read_text())
+    assert progress["resumed_at"] == [0] and progress["resumed_exactly"] == [True]  # nothing had run yet

@@ -158,6 +158,9 @@ def test_resume_after_interruption_reproduces_the_uninterrupted_run(reference_ru
     # The entry says where a seed continued from a checkpoint (seed 0 at 50; seed 1 never
     # stopped); the uninterrupted run's entry says nothing of resumes.
     assert report.entries[ENV]["protocol"]["resumed_at"] == [[50], []]
+    # this contract agent does not say that it continued its episodes (episodes_continued), so the
+    # entry does not claim it
+    assert report.entries[ENV]["protocol"]["resumed_exactly"] == [[False], []]
     assert "resumed_at" not in yaml.safe_load(Layout(reference).result("linear", ENV).read_text())["protocol"]
     assert leaderboard.validate_entry(report.entries[ENV]) == []
 

@@ -141,3 +141,47 @@ def test_the_harness_is_deterministic_for_a_real_agent(tmp_path):
     assert [p["per_seed"] for p in entries[0]["curve"]] == [p["per_seed"] for p in entries[1]["curve"]]
     # training moved the policy: the scores are not all the untrained policy's
     assert len({tuple(p["returns"]) for p in first}) > 1
+
+
+class _StopsOnce(RegistrySource):
+    """The reference agents, with seed 3's second ``learn`` call interrupted once (a session's end)."""
+
+    def __init__(self):
+        super().__init__()
+        self.stopped = False
+
+    def make(self, name, env_id, **kwargs):
+        agent = super().make(name, env_id, **kwargs)
+        learn, calls = agent.learn, [0]
+
+        def learn_until_stopped(steps, **learn_kwargs):
+            calls[0] += 1
+            if calls[0] == 2 and not self.stopped:
+                self.stopped = True
+                raise KeyboardInterrupt("simulated end of a session")
+            return learn(steps, **learn_kwargs)
+
+        agent.learn = learn_until_stopped
+        return agent
+
+
+def test_a_real_agent_resumed_mid_run_gives_the_uninterrupted_curve(tmp_path):
+    """Interrupted after its first evaluation chunk and resumed from the checkpoint there: the
+    training envs' episodes in progress come back with it (checkpoint format 4), so the curve is
+    the uninterrupted run's, point for point, and the entry says the resume was exact."""
+    overrides = dict(evaluate._override(v) for v in SMALL[1::2])
+
+    def spec(name, resume=False):
+        return RunSpec(agent="sac", env_ids=(ENV,), steps=120, seeds=(3,), eval_every=40, eval_episodes=2,
+                       out=tmp_path / name, n_envs=2, config_overrides=overrides, progress_bar=False, resume=resume)
+
+    straight = run(spec("straight"), RegistrySource())
+    source = _StopsOnce()
+    with pytest.raises(KeyboardInterrupt):
+        run(spec("stopped"), source)
+    resumed = run(spec("stopped", resume=True), source)
+    assert straight.ok and resumed.ok, (straight.failures, resumed.failures)
+    assert curves(tmp_path / "stopped", agent="sac", seeds=(3,)) == curves(tmp_path / "straight", agent="sac", seeds=(3,))
+    protocol = resumed.entries[ENV]["protocol"]
+    assert protocol["resumed_at"] == [[40]] and protocol["resumed_exactly"] == [[True]]
+    assert leaderboard.validate_entry(resumed.entries[ENV]) == []

@@ -152,6 +152,14 @@ def _with_point(index, **point_changes):
          "protocol.resumed_at': must hold ascending integer steps from 0 to steps (4000)"),
         (make_v2_entry(protocol={**make_v2_entry()["protocol"], "resumed_at": [[9000], []]}),
          "protocol.resumed_at': must hold ascending integer steps"),
+        (make_v2_entry(protocol={**make_v2_entry()["protocol"], "resumed_at": [[2000], []],
+                                 "resumed_exactly": [[True, True], []]}),
+         "protocol.resumed_exactly': must be one list of true/false per seed, as long as its resumed_at"),
+        (make_v2_entry(protocol={**make_v2_entry()["protocol"], "resumed_at": [[2000], []],
+                                 "resumed_exactly": [["yes"], []]}),
+         "protocol.resumed_exactly': must be one list of true/false per seed"),
+        (make_v2_entry(protocol={**make_v2_entry()["protocol"], "resumed_exactly": [[], []]}),
+         "protocol.resumed_exactly': needs protocol.resumed_at beside it"),
     ],
 )
 def test_version_2_problems_name_the_field(tmp_path, entry, message):
@@ -163,6 +171,8 @@ def test_version_2_problems_name_the_field(tmp_path, entry, message):
 
 def test_resume_steps_of_each_seed_are_a_valid_field():
     entry = make_v2_entry(protocol={**make_v2_entry()["protocol"], "resumed_at": [[2000, 2000], []]})
+    assert leaderboard.validate_entry(entry) == []
+    entry["protocol"]["resumed_exactly"] = [[True, False], []]  # whether each resume continued its episodes
     assert leaderboard.validate_entry(entry) == []
 
 

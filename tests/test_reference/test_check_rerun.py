@@ -48,6 +48,12 @@ def test_a_seed_0_resumed_before_the_compared_points_is_refused_before_anything_
     assert "--train-again MyoHandReorient100/sac/0" in message  # the fix, as a command of the set
     entry["agent_config"] = {"play_timesteps": 150}  # SAR compares to the end of its play phase
     assert "checkpoint at step 100, before step 150" in check.resume_problem(entry, points=2)
+    # a resume that put back the episodes in progress (checkpoint format 4) is the uninterrupted run
+    entry["protocol"]["resumed_exactly"] = [[True], [True, False]]
+    assert check.resume_problem(entry, points=2) is None  # seed 0's resume at 100 continued its episodes
+    assert check.resume_problem(entry, points=3) is None  # and the one at 200 is at the last point compared
+    entry["protocol"]["resumed_exactly"] = [[True], [False, True]]
+    assert "checkpoint at step 100, before step 150" in check.resume_problem(entry, points=2)
     # the script refuses such an entry at once (exit 2), before it looks for a worktree or runs anything
     full = leaderboard_entry_resumed_at(tmp_path, [[50_000], [0], [0]])
     assert check.main([str(full), "--code", str(tmp_path / "no-such-tree")]) == 2

@@ -22,8 +22,11 @@ from musclebench.assets import sha256_file
 
 # 2: manifest lists every file's SHA-256; state.pt holds tensors and plain data only.
 # 3: replay arrays as chunk files, unchanged chunks hardlinked from the previous checkpoint.
-FORMAT_VERSION = 3
-READABLE_FORMATS = (2, 3)
+# 4: state.pt also holds the training envs' episodes in progress (agents.common.sampler_state),
+#    so that a resumed run is the uninterrupted one; files as in 3.
+FORMAT_VERSION = 4
+READABLE_FORMATS = (2, 3, 4)
+CHUNKED_FORMATS = (3, 4)  # replay chunks a later checkpoint may hardlink
 MANIFEST = "manifest.json"
 POLICY_ONLY_STATE = "state.pt"  # the one file a policy-only load reads
 

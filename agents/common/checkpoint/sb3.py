@@ -3,9 +3,11 @@
 A corrupt or incomplete latest checkpoint is reported and the previous kept one is used instead;
 when none is usable, the error lists why.
 
-Resuming restores everything the checkpoint holds; the envs themselves are reset (episodes in
-progress at the checkpoint are restarted, with seeds derived from the seed and the step counter),
-since MuJoCo state in worker processes is not part of a checkpoint.
+Resuming restores everything the checkpoint holds, the training envs' episodes in progress
+included (format 4, :mod:`agents.common.sampler_state`): the resumed run is the uninterrupted
+one, bit for bit. A checkpoint without them (format 2 or 3, an env that cannot save its
+episode, or one whose saved episodes do not fit the envs rebuilt) resumes with the envs reset,
+with seeds derived from the seed and the step counter, and says so on stderr.
 """
 from __future__ import annotations
 
@@ -25,12 +27,19 @@ from agents.common.checkpoint.format import (
 )
 from agents.common.checkpoint.store import ChunkLinker, checkpoint_candidates, none_usable, write_step_directory
 from agents.common.replay import ReplayFormatError
+from agents.common.sampler_state import NOT_STARTED, restore_sampler_state, sampler_state
+from musclebench.envs.state import SimStateError
 
 
 def save_checkpoint(agent, directory: Path) -> Path:
     """Write a complete checkpoint of ``agent`` under ``directory``; returns the step directory."""
     agent.flush_updates()  # updates queued by ``overlap`` belong to the state being saved
     models = agent._models()
+    samplers, not_saved = {}, {}
+    for name, model, vecnorm in models:
+        samplers[name], why = sampler_state(model, vecnorm)
+        if why is not None:
+            not_saved[name] = why
 
     def write(tmp: Path, linker: ChunkLinker) -> None:
         state = {
@@ -38,6 +47,7 @@ def save_checkpoint(agent, directory: Path) -> Path:
             "models": {name: _model_state(model, vecnorm) for name, model, vecnorm in models},
             "rng": rng_states(models[0][1]),
             "extra": agent._extra_state(),
+            "samplers": samplers,
         }
         buffer = io.BytesIO()  # serialized first: a full disk is then an OSError naming ENOSPC
         th.save(encode(state), buffer)
@@ -52,6 +62,8 @@ def save_checkpoint(agent, directory: Path) -> Path:
         "config": agent.config.as_dict(), "config_hash": agent.config_hash,
         "models": [name for name, _, _ in models],
         "log_dir": None if agent.log_dir is None else str(agent.log_dir),
+        # what a resume continues: the episodes in progress, or fresh ones (and why)
+        "episodes_not_saved": not_saved,
     }
     own = getattr(agent, "_checkpoints_of_its_own", None)
     if own is None:
@@ -128,11 +140,19 @@ def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any], 
     except _DOES_NOT_FIT as exc:
         raise CheckpointError(f"{step_dir} does not fit the {manifest.get('agent')} agent it names: "
                               f"{type(exc).__name__}: {one_line(exc)}") from None
+    continued = not policy_only
     try:
         for name, model, vecnorm in agent._models():
             _restore_model_state(model, vecnorm, state["models"][name])
             if not policy_only:
                 model.replay_buffer.load(step_dir / f"replay_{name}", layout=layout)
+                notes = manifest.get("episodes_not_saved")
+                why = notes.get(name) if isinstance(notes, dict) else None
+                if _continue_episodes(step_dir, name, model, vecnorm, state.get("samplers", {}).get(name), why):
+                    continue
+                continued = continued and why == NOT_STARTED  # then the fresh reset is the uninterrupted one's
+            else:
+                continued = False
             vecnorm.seed(agent.seed + agent.num_timesteps)
         if policy_only:
             agent._restore_policy_state(state["extra"])
@@ -147,9 +167,32 @@ def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any], 
         agent.close()
         raise CheckpointError(f"{step_dir} does not fit the {manifest['agent']} agent it names: "
                               f"{type(exc).__name__}: {one_line(exc)}") from None
+    agent.episodes_continued = continued
     agent._last_checkpoint_step = agent.num_timesteps
     agent._checkpoints_of_its_own = {step_dir.resolve()}  # a later save at this step keeps it
     return agent
+
+
+def _continue_episodes(step_dir: Path, name: str, model, vecnorm, saved: dict[str, Any] | None,
+                       why: str | None) -> bool:
+    """Put the checkpoint's episodes in progress back into the rebuilt envs; False (with the
+    reason on stderr) when the next ``learn`` has to reset them instead. ``why``: the manifest's
+    reason for holding none."""
+    if saved is None:
+        if why != NOT_STARTED:
+            print(f"note: checkpoint {step_dir} holds no episodes in progress for {name!r} "
+                  f"({why or 'a checkpoint of format 3 or older'}): the training envs start fresh episodes, so the "
+                  "run goes on as a valid run of its protocol but not bit for bit the uninterrupted one",
+                  file=sys.stderr)
+        return False
+    try:
+        restore_sampler_state(model, vecnorm, saved)
+    except (SimStateError, KeyError, TypeError) as exc:
+        model._last_obs = model._last_original_obs = None
+        print(f"warning: checkpoint {step_dir}: its episodes in progress do not fit the envs rebuilt for {name!r} "
+              f"({type(exc).__name__}: {one_line(exc)}); the training envs start fresh episodes", file=sys.stderr)
+        return False
+    return True
 
 
 # What restoring a verified but re-signed state of the wrong shapes or types raises.
@@ -215,7 +258,8 @@ def _restore_model_state(model, vec_normalize, state: dict[str, Any]) -> None:
     vec_normalize.obs_rms.count = stats["obs_count"]
     vec_normalize.ret_rms.mean, vec_normalize.ret_rms.var = stats["ret_mean"], stats["ret_var"]
     vec_normalize.ret_rms.count = stats["ret_count"]
-    # The next learn() resets the envs (SB3 resets when _last_obs is None), with fresh seeds.
+    # Until the saved episodes are put back (_continue_episodes), the next learn() would reset the
+    # envs (SB3 resets when _last_obs is None).
     model._last_obs = None
     model._last_original_obs = None
 

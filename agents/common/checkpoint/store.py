@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from agents.common.checkpoint.format import (
-    FORMAT_VERSION, MANIFEST, POLICY_ONLY_STATE, CheckpointError, file_table, verify_checkpoint,
+    CHUNKED_FORMATS, FORMAT_VERSION, MANIFEST, POLICY_ONLY_STATE, CheckpointError, file_table, verify_checkpoint,
 )
 from musclebench import fileio
 
@@ -110,7 +110,7 @@ class ChunkLinker:
             manifest = json.loads((directory / named / MANIFEST).read_text())
         except (OSError, ValueError, KeyError, TypeError):
             return  # no previous checkpoint to link from: every chunk is written
-        if isinstance(manifest, dict) and manifest.get("format") == FORMAT_VERSION \
+        if isinstance(manifest, dict) and manifest.get("format") in CHUNKED_FORMATS \
                 and isinstance(manifest.get("files"), dict):
             self.previous, self.files = directory / named, manifest["files"]
 
