@@ -29,6 +29,16 @@ def _walker(n_workers: int, seed: int = 6) -> SACAgent:
     return SACAgent(WALK, seed=seed, config_overrides={**CONFIG, "n_workers": n_workers}, n_envs=2)
 
 
+def _saved_walker(directory, n_workers: int = 0, steps: int = 100):
+    """The step directory of a walker trained ``steps`` steps and saved into ``directory``."""
+    agent = _walker(n_workers)
+    try:
+        agent.learn(steps)
+        return agent.save_checkpoint(directory)
+    finally:
+        agent.close()
+
+
 @pytest.mark.parametrize("n_workers", [1, 0], ids=["sampler-worker", "in-process"])
 def test_a_resumed_walk_is_the_uninterrupted_one_bit_for_bit(tmp_path, n_workers, capsys):
     first = _walker(n_workers)
@@ -55,13 +65,7 @@ def test_a_resumed_walk_is_the_uninterrupted_one_bit_for_bit(tmp_path, n_workers
 
 def test_a_checkpoint_without_the_episodes_resumes_with_fresh_ones_and_says_so(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(sb3_checkpoint, "sampler_state", lambda model, vecnorm: (None, "the env cannot save one"))
-    agent = _walker(0)
-    try:
-        agent.learn(100)
-        agent.save_checkpoint(tmp_path)
-    finally:
-        agent.close()
-    manifest = json.loads(next(tmp_path.glob("step_*/manifest.json")).read_text())
+    manifest = json.loads((_saved_walker(tmp_path) / "manifest.json").read_text())
     assert manifest["episodes_not_saved"] == {"main": "the env cannot save one"}
     resumed = load_agent(tmp_path)
     try:
@@ -75,12 +79,7 @@ def test_a_checkpoint_without_the_episodes_resumes_with_fresh_ones_and_says_so(t
 
 
 def test_saved_episodes_that_do_not_fit_fall_back_to_fresh_ones_in_one_line(tmp_path, monkeypatch, capsys):
-    agent = _walker(0)
-    try:
-        agent.learn(100)
-        agent.save_checkpoint(tmp_path)
-    finally:
-        agent.close()
+    _saved_walker(tmp_path)
 
     def refuse(model, vecnorm, state):
         raise sampler_module.SimStateError("the saved env was wrapped in ['A'], this one in ['B']")
@@ -108,12 +107,7 @@ def test_an_env_without_get_sim_state_is_named():
 
 
 def test_the_saved_episodes_are_plain_data(tmp_path):
-    agent = _walker(1)
-    try:
-        agent.learn(100)
-        step = agent.save_checkpoint(tmp_path)
-    finally:
-        agent.close()
+    step = _saved_walker(tmp_path, n_workers=1)
     state = th.load(step / "state.pt", weights_only=True)  # tensors and plain containers only
     envs = state["samplers"]["main"]["envs"]
     assert len(envs) == 2 and envs[0]["env"]["env"] == "WalkEnv"
