@@ -36,42 +36,49 @@ class NotRestorable(RuntimeError):
     """An env (or vec env) that cannot save an episode in progress."""
 
 
-def _layers(env: gym.Env) -> tuple[list[gym.Wrapper], Any]:
+def _layers(outer: Any, wrapper_class: type, inner: str) -> tuple[list[Any], Any]:
+    """The wrappers of ``outer`` (a gym env or a vec env), outermost first, and what they wrap."""
     wrappers = []
-    while isinstance(env, gym.Wrapper):
-        wrappers.append(env)
-        env = env.env
-    return wrappers, env
+    while isinstance(outer, wrapper_class):
+        wrappers.append(outer)
+        outer = getattr(outer, inner)
+    return wrappers, outer
+
+
+def _save_layers(wrappers: Sequence[Any]) -> list[dict[str, Any]]:
+    return [{"class": type(w).__qualname__, "attributes": plain_attributes(w)} for w in wrappers]
+
+
+def _restore_layers(wrappers: Sequence[Any], saved: Sequence[Mapping[str, Any]], what: str) -> None:
+    """Put :func:`_save_layers`'s record back, refusing a record of other wrappers."""
+    names = [type(w).__qualname__ for w in wrappers]
+    if [layer["class"] for layer in saved] != names:
+        raise SimStateError(f"the saved {what} was wrapped in {[layer['class'] for layer in saved]}, this one in {names}")
+    for wrapper, layer in zip(wrappers, saved, strict=True):
+        restore_attributes(wrapper, layer["attributes"], type(wrapper).__qualname__)
 
 
 def env_state(env: gym.Env) -> dict[str, Any]:
     """One training env's episode in progress: its wrappers' plain attributes, outermost first,
     and the base env's :meth:`get_sim_state`."""
-    wrappers, base = _layers(env)
+    wrappers, base = _layers(env, gym.Wrapper, "env")
     if not callable(getattr(base, "get_sim_state", None)):
         raise NotRestorable(f"the env {type(base).__qualname__} cannot save an episode in progress (no get_sim_state)")
     return {
-        "wrappers": [{"class": type(w).__qualname__, "attributes": plain_attributes(w)} for w in wrappers],
+        "wrappers": _save_layers(wrappers),
         "env": base.get_sim_state(),
     }
 
 
 def restore_env_state(env: gym.Env, state: Mapping[str, Any]) -> None:
     """Put :func:`env_state`'s record back into an env built the same way."""
-    wrappers, base = _layers(env)
-    saved = state["wrappers"]
-    names = [type(w).__qualname__ for w in wrappers]
-    if [layer["class"] for layer in saved] != names:
-        raise SimStateError(f"the saved env was wrapped in {[layer['class'] for layer in saved]}, this one in {names}")
-    for wrapper, layer in zip(wrappers, saved, strict=True):
-        restore_attributes(wrapper, layer["attributes"], type(wrapper).__qualname__)
+    wrappers, base = _layers(env, gym.Wrapper, "env")
+    _restore_layers(wrappers, state["wrappers"], "env")
     base.set_sim_state(state["env"])
 
 
 def _base_vec_env(venv: VecEnv) -> VecEnv:
-    while isinstance(venv, VecEnvWrapper):
-        venv = venv.venv
-    return venv
+    return _layers(venv, VecEnvWrapper, "venv")[1]
 
 
 def vec_env_states(venv: VecEnv) -> list[dict[str, Any]]:
@@ -109,8 +116,7 @@ def sampler_state(model, vec_normalize) -> tuple[dict[str, Any] | None, str | No
         return None, str(exc)
     state = {
         "envs": envs,
-        "vec_wrappers": [{"class": type(w).__qualname__, "attributes": plain_attributes(w)}
-                         for w in _vec_wrappers(model.env)],
+        "vec_wrappers": _save_layers(_vec_wrappers(model.env)),
         "last_obs": np.array(model._last_obs),
         "last_original_obs": None if model._last_original_obs is None else np.array(model._last_original_obs),
         "last_episode_starts": np.array(model._last_episode_starts),
@@ -123,11 +129,7 @@ def _vec_wrappers(venv: VecEnv) -> list[VecEnvWrapper]:
     are what they carry from one step to the next: ``VecNormalize``'s discounted return of each
     env (its running statistics are saved with the model), DEP-RL's last observation and
     intervention mask (agents.deprl), none for a pass-through."""
-    wrappers = []
-    while isinstance(venv, VecEnvWrapper):
-        wrappers.append(venv)
-        venv = venv.venv
-    return wrappers
+    return _layers(venv, VecEnvWrapper, "venv")[0]
 
 
 def restore_sampler_state(model, vec_normalize, state: Mapping[str, Any]) -> None:
@@ -141,10 +143,4 @@ def restore_sampler_state(model, vec_normalize, state: Mapping[str, Any]) -> Non
     original = state["last_original_obs"]
     model._last_original_obs = None if original is None else np.asarray(original).copy()
     model._last_episode_starts = np.asarray(state["last_episode_starts"]).copy()
-    wrappers = _vec_wrappers(model.env)
-    names = [type(w).__qualname__ for w in wrappers]
-    saved = state["vec_wrappers"]
-    if [layer["class"] for layer in saved] != names:
-        raise SimStateError(f"the saved sampler was wrapped in {[layer['class'] for layer in saved]}, this one in {names}")
-    for wrapper, layer in zip(wrappers, saved, strict=True):
-        restore_attributes(wrapper, layer["attributes"], type(wrapper).__qualname__)
+    _restore_layers(_vec_wrappers(model.env), state["vec_wrappers"], "sampler")
