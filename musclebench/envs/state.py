@@ -101,8 +101,15 @@ class EpisodeState:
     """
 
     _NOT_SIM_STATE: ClassVar[frozenset[str]] = frozenset({"render_mode", "_render_width", "_render_height",
-                                                          "_camera_name"})
-    """Plain attributes that are how the env is drawn, not where its episode is."""
+                                                          "_camera_name", "_saved_state", "_excitation"})
+    """Plain attributes that are not where the episode is: how the env is drawn, and a step's
+    scratch written before it is read in every step (``_saved_state``, the physics copy a step
+    that diverges returns to; ``_excitation``, the action as excitations)."""
+
+    def _constant_attributes(self) -> frozenset[str]:
+        """Plain attributes of this env's configuration that no episode changes, left out of
+        :meth:`get_sim_state` (a flat or hilly walk's terrain heights: 78 KiB an env); none here."""
+        return frozenset()
 
     def get_sim_state(self) -> dict[str, Any]:
         """The episode in progress as plain data: :meth:`set_sim_state` on an env of the same id
@@ -120,7 +127,7 @@ class EpisodeState:
             "env": type(self).__qualname__,
             "physics": physics,
             "rng": generator_state(self._np_random),
-            "attributes": plain_attributes(self, exclude=self._NOT_SIM_STATE),
+            "attributes": plain_attributes(self, exclude=self._NOT_SIM_STATE | self._constant_attributes()),
             "model": self._model_state(),
         }
 

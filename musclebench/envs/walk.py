@@ -484,6 +484,9 @@ class WalkEnv(MuscleEnv):
             ], dtype=int)
         return self._joint_qpos_cache
 
+    def _constant_attributes(self) -> frozenset[str]:  # only a rough terrain is drawn at each reset
+        return frozenset() if self.terrain == "rough" else frozenset({"_heights"})
+
     def _restore_model(self, saved) -> None:  # the terrain: a rough one's heights are drawn at reset
         if self.terrain != "flat":
             terrain_module.write_heightfield(self.model, self._heights)

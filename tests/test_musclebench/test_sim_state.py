@@ -71,6 +71,25 @@ def test_a_saved_episode_continues_bit_for_bit_in_another_env(entry):
         second.close()
 
 
+@pytest.mark.parametrize("env_id, heights", [("musclebench/LegsWalk-v0", False),
+                                               ("musclebench/MyoLegsWalkHilly-v0", False),
+                                               ("musclebench/MyoLegsWalkRough-v0", True)])
+def test_a_saved_episode_holds_no_configuration_and_no_scratch(env_id, heights):
+    """A checkpoint holds 80 of these: a flat or hilly walk's terrain (78 KiB, fixed by its
+    configuration) and a step's scratch copy of the physics are not the episode; a rough
+    walk's terrain, drawn at each reset, is."""
+    env = gymnasium.make(env_id).unwrapped
+    try:
+        env.reset(seed=0)
+        env.step(env.action_space.sample())
+        saved = env.get_sim_state()["attributes"]
+    finally:
+        env.close()
+    assert ("_heights" in saved) is heights
+    assert "_saved_state" not in saved and "_excitation" not in saved
+    assert "step_count" in saved
+
+
 def test_a_state_of_another_env_or_model_is_refused_in_one_line():
     walk = gymnasium.make("musclebench/LegsWalk-v0").unwrapped
     arm = gymnasium.make("musclebench/ArmLocate-v0").unwrapped

@@ -12,6 +12,7 @@ with seeds derived from the seed and the step counter, and says so on stderr.
 from __future__ import annotations
 
 import io
+import os
 import random
 import sys
 from pathlib import Path
@@ -62,6 +63,8 @@ def save_checkpoint(agent, directory: Path) -> Path:
         "config": agent.config.as_dict(), "config_hash": agent.config_hash,
         "models": [name for name, _, _ in models],
         "log_dir": None if agent.log_dir is None else str(agent.log_dir),
+        # the same folder from where the checkpoint is, so that a copied or moved run logs where it now is
+        LOG_DIR_FROM_ROOT: log_dir_from_root(agent.log_dir, Path(directory)),
         # what a resume continues: the episodes in progress, or fresh ones (and why)
         "episodes_not_saved": not_saved,
     }
@@ -72,6 +75,47 @@ def save_checkpoint(agent, directory: Path) -> Path:
                                  keep=max(int(agent.config.checkpoint_keep), 1), own=own)
     own.add(final.resolve())
     return final
+
+
+LOG_DIR_FROM_ROOT = "log_dir_from_checkpoints"
+"""The manifest field with the agent's ``log_dir`` relative to the checkpoint root, when the log
+folder lies in the folder that holds the root (``..`` for the agent's own ``log_dir/checkpoints``,
+``../logs`` for a harness seed's ``checkpoints`` beside its ``logs``); absent otherwise."""
+
+
+def log_dir_from_root(log_dir: Path | None, root: Path) -> str | None:
+    """``log_dir`` relative to the checkpoint root ``root``, where it lies in ``root``'s parent folder
+    (then a copy of that folder carries both); ``None`` for a log folder elsewhere or none."""
+    if log_dir is None:
+        return None
+    run = root.absolute().parent
+    log_dir = Path(os.path.abspath(log_dir))
+    if log_dir != run and run not in log_dir.parents:
+        return None
+    return Path("..", log_dir.relative_to(run)).as_posix()
+
+
+def restored_log_dir(step_dir: Path, manifest: dict[str, Any], policy_only: bool) -> Path | None:
+    """Where an agent loaded from ``step_dir`` writes its logs (TensorBoard, SAR's synergies, its
+    own periodic checkpoints): nowhere for a policy played (``policy_only``); the folder the run
+    now holds beside its checkpoints, where the manifest places it there (a run copied to
+    another folder or machine logs into its copy, never into the original); else the saved one.
+
+    Raises:
+        CheckpointError: the manifest's relative log folder is not one a checkpoint writes (it
+            climbs out of the run's folder).
+    """
+    saved = manifest.get("log_dir")
+    if policy_only or saved is None:
+        return None
+    relative = manifest.get(LOG_DIR_FROM_ROOT)
+    if relative is None:
+        return Path(saved)  # format 4 before the field, or a log folder away from the checkpoints
+    parts = Path(relative).parts if isinstance(relative, str) else ()
+    if not parts or parts[0] != ".." or ".." in parts[1:] or Path(relative).is_absolute():
+        raise CheckpointError(f"{step_dir / 'manifest.json'}: {LOG_DIR_FROM_ROOT} is {relative!r}, not a folder "
+                              "beside the checkpoint root ('..' or '../<name>')")
+    return Path(os.path.normpath(step_dir.absolute().parent / relative))
 
 
 def load_checkpoint(directory: Path, agent_class: type, *, policy_only: bool = False, **agent_kwargs):
@@ -133,6 +177,7 @@ def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any], 
         raise CheckpointError(f"{step_dir / 'state.pt'} has format {state['format']}, its manifest says "
                               f"{manifest['format']}")
     layout = "whole" if manifest["format"] == 2 else "chunks"
+    agent_kwargs = {"log_dir": restored_log_dir(step_dir, manifest, policy_only), **agent_kwargs}
     try:
         if policy_only:
             manifest = {**manifest, "config": policy_config(manifest["config"])}
