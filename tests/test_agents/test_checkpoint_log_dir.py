@@ -25,6 +25,16 @@ CONFIG = dict(net_arch=[16, 16], gradient_steps=1, n_workers=0, buffer_size=2000
               torch_threads=1)
 
 
+def _saved(log_dir: Path, root: Path, steps: int = 32) -> Path:
+    """The step directory of a toy SAC with ``log_dir`` trained ``steps`` steps and saved into ``root``."""
+    agent = SACAgent(toy_task.ENV_ID, seed=0, config_overrides=CONFIG, n_envs=2, log_dir=log_dir)
+    try:
+        agent.learn(steps)
+        return agent.save_checkpoint(root)
+    finally:
+        agent.close()
+
+
 def _files(folder: Path) -> set[str]:
     return {p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file()}
 
@@ -34,12 +44,7 @@ def _files(folder: Path) -> set[str]:
 def test_a_copied_run_trained_on_logs_into_the_copy(tmp_path, layout, logs):
     run = tmp_path / "run"
     log_dir = run / logs
-    agent = SACAgent(toy_task.ENV_ID, seed=0, config_overrides=CONFIG, n_envs=2, log_dir=log_dir)
-    try:
-        agent.learn(64)
-        step_dir = agent.save_checkpoint(run / "checkpoints")
-    finally:
-        agent.close()
+    step_dir = _saved(log_dir, run / "checkpoints", steps=64)
     manifest = json.loads((step_dir / "manifest.json").read_text())
     assert manifest["log_dir"] == str(log_dir)
     assert manifest[sb3_checkpoint.LOG_DIR_FROM_ROOT] == ("../logs" if logs == "logs" else "..")
@@ -62,14 +67,9 @@ def test_a_copied_run_trained_on_logs_into_the_copy(tmp_path, layout, logs):
 
 
 def test_a_log_folder_away_from_the_checkpoints_stays_where_it_was(tmp_path):
-    agent = SACAgent(toy_task.ENV_ID, seed=0, config_overrides=CONFIG, n_envs=2, log_dir=tmp_path / "logs")
-    try:
-        agent.learn(32)
-        step_dir = agent.save_checkpoint(tmp_path / "saved" / "here")
-    finally:
-        agent.close()
+    step_dir = _saved(tmp_path / "logs", tmp_path / "saved" / "here")
     manifest = json.loads((step_dir / "manifest.json").read_text())
-    assert sb3_checkpoint.LOG_DIR_FROM_ROOT not in manifest or manifest[sb3_checkpoint.LOG_DIR_FROM_ROOT] is None
+    assert manifest[sb3_checkpoint.LOG_DIR_FROM_ROOT] is None
     resumed = load_agent(step_dir)
     try:
         assert resumed.log_dir == tmp_path / "logs"
@@ -103,12 +103,7 @@ def test_a_policy_played_from_a_copy_writes_nothing(tmp_path):
 
 @pytest.mark.parametrize("relative", ["../../outside", "/etc", "logs", "../a/../../b", 7])
 def test_a_log_folder_that_climbs_out_of_the_run_is_refused(tmp_path, relative):
-    agent = SACAgent(toy_task.ENV_ID, seed=0, config_overrides=CONFIG, n_envs=2, log_dir=tmp_path / "run")
-    try:
-        agent.learn(32)
-        step_dir = agent.save_checkpoint(tmp_path / "run" / "checkpoints")
-    finally:
-        agent.close()
+    step_dir = _saved(tmp_path / "run", tmp_path / "run" / "checkpoints")
     path = step_dir / "manifest.json"
     manifest = json.loads(path.read_text())
     manifest[sb3_checkpoint.LOG_DIR_FROM_ROOT] = relative
