@@ -322,8 +322,14 @@ def _jsonable(value: Any) -> Any:
     return json.loads(json.dumps(value, default=lambda o: o.item() if hasattr(o, "item") else str(o)))
 
 
+def point_score(point: dict[str, Any]) -> float:
+    """A seed's score at one evaluation point of its record: the mean of its episodes' returns
+    (an entry's ``per_seed``)."""
+    return float(np.mean(point["returns"]))
+
+
 def seed_final_return(record: dict[str, Any]) -> float:
-    return float(np.mean(record["curve"][-1]["returns"]))
+    return point_score(record["curve"][-1])
 
 
 def check_finite(record: dict[str, Any]) -> None:

@@ -27,7 +27,7 @@ from musclebench.leaderboard import (
 from musclebench.envs.base import config_sha256
 from musclebench.fileio import write_text_atomic
 
-from harness.protocol import seed_final_return
+from harness.protocol import point_score, seed_final_return
 from harness.sources import AgentSource
 from harness.spec import DEFAULTS, Layout, ResolvedConfig, RunSpec
 
@@ -83,7 +83,7 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]],
                            + "; ".join(f"seed {r['seed']}: {s}" for r, s in zip(records, steps_of)))
     curve = []
     for i in range(n_points):
-        per_seed = [float(np.mean(r["curve"][i]["returns"])) for r in records]
+        per_seed = [point_score(r["curve"][i]) for r in records]
         point = {"step": int(records[0]["curve"][i]["step"]),
                  "mean": float(np.mean(per_seed)), "std": float(np.std(per_seed)), "per_seed": per_seed}
         metrics = _point_metrics([r["curve"][i] for r in records])

@@ -8,16 +8,17 @@ the same curve (docs/harness.md, "Determinism"). The entry names its commit (``g
 WORKTREE must be a clean checkout at exactly that commit (``git worktree add --detach DIR
 COMMIT``), and the run imports its code from there, as ``python -m harness.reference.set`` runs it.
 
-The re-run is ``python -m agents.evaluate`` for seed 0 only, up to the step of the entry's
-``--points``-th evaluation point (step 0, the untrained policy, counts as one), with the entry's
-evaluation protocol and ``n_envs``, and with ``--set`` pinning to the entry's values the budget
-keys of the agent's config (those its ``budget_overrides`` sets: ``total_timesteps``, SAR's
-``play_timesteps``), so that the learning-rate schedule, the replay size and SAR's play phase are
-those of the full run, and every key the entry's run had changed from the default. The re-run's
-``agent_config_hash`` must equal the entry's. A budget cannot be shorter than a pinned play
-phase, so SAR's re-run goes to the end of its play phase and compares every point up to there. Each point's score of seed 0 must equal the entry's exactly (the YAML
-keeps every float's repr). Prints a table; exit status 0 when every point matches, 1 when one
-differs, 2 for a request that cannot run. ``--report`` also writes the comparison as Markdown
+The re-run is the entry's own run for seed 0: ``python -m agents.evaluate`` with the entry's
+budget (``--steps``), evaluation protocol and ``n_envs``, and ``--set`` pinning to the entry's
+values the budget keys of the agent's config (those its ``budget_overrides`` sets:
+``total_timesteps``, SAR's ``play_timesteps``) and every key the entry's run had changed from the
+default; the re-run's ``agent_config_hash`` must equal the entry's. It is stopped once its
+``progress.json`` holds the entry's ``--points``-th evaluation point (step 0, the untrained policy,
+counts as one): the points before are final when written, so a check of SAR's first points costs
+those steps, not its whole play phase. Each point's score of seed 0 (the mean of its episodes'
+returns, ``harness.protocol.point_score``) must equal the entry's exactly (the YAML keeps every
+float's repr). Prints a table; exit status 0 when every point matches, 1 when one differs, 2 for
+a request that cannot run. ``--report`` also writes the comparison as Markdown
 (docs/results/reference/rerun/ for the reference set), with the command and the machine.
 
 ``--later-commit`` asks another question: does a *later* commit still give the entry's scores?
@@ -29,14 +30,19 @@ that agent on that env as the entry's did, so the entries of one board compare l
 from __future__ import annotations
 
 import argparse
+import datetime as _dt
 import json
+import os
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 from harness.reference.checkout import child_env, git  # the reference set's git call and child environment
-from harness.spec import Layout
+from harness.protocol import point_score
+from harness.spec import PROGRESS_FILE, Layout
 from musclebench.leaderboard import ValidationError, load_yaml, validate_entry
 
 
@@ -114,17 +120,12 @@ def pinned_config(entry: dict, code: Path) -> dict[str, object]:
     return pinned
 
 
-def rerun_budget(entry: dict, points: int, play: object = None) -> int:
-    """The step the re-run trains to: the ``points``-th evaluation point's, at least the play phase's
-    (``play``; by default the entry's config's ``play_timesteps``)."""
+def last_compared_step(entry: dict, points: int) -> int:
+    """The step of the entry's ``points``-th evaluation point: where the re-run stops."""
     curve = entry["curve"]
     if not 1 <= points <= len(curve):
         raise RequestError(f"--points must be 1..{len(curve)} (the entry's evaluation points), got {points}")
-    if play is None and isinstance(entry.get("agent_config"), dict):
-        play = entry["agent_config"].get("play_timesteps")
-    # A budget shorter than a pinned play phase does not exist (SAR's budget rule refuses it):
-    # the re-run then goes to the end of the play phase and compares every point up to there.
-    return max(int(curve[points - 1]["step"]), int(play or 0), 1)
+    return int(curve[points - 1]["step"])
 
 
 def resume_problem(entry: dict, points: int = 2) -> str | None:
@@ -146,28 +147,83 @@ def resume_problem(entry: dict, points: int = 2) -> str | None:
     exactly = (protocol.get("resumed_exactly") or [[]] * len(resumed))[index]
     if not isinstance(exactly, list) or len(exactly) != len(steps):
         exactly = [False] * len(steps)
-    budget = rerun_budget(entry, points)
-    early = [s for s, exact in zip(steps, exactly, strict=True) if s < budget and exact is not True]
+    last = last_compared_step(entry, points)
+    early = [s for s, exact in zip(steps, exactly, strict=True) if s < last and exact is not True]
     if not early:
         return None
     return (f"seed 0 of {entry['agent']} on {entry['env']} continued from a checkpoint at step {early[0]:,}, before "
-            f"step {budget:,}, the last point a re-run check compares: its points after {early[0]:,} are not an "
+            f"step {last:,}, the last point a re-run check compares: its points after {early[0]:,} are not an "
             "uninterrupted run's, and no re-run reproduces them; train seed 0 again without a stop "
             f"(python -m harness.reference.set --resume --train-again {Layout.env_name(entry['env'])}/{entry['agent']}/0)")
 
 
 def rerun_command(entry: dict, points: int, out: Path, pinned: dict[str, object]) -> tuple[list[str], list[int]]:
-    curve = entry["curve"]
-    budget = rerun_budget(entry, points, pinned.get("play_timesteps"))
-    steps = [int(p["step"]) for p in curve if int(p["step"]) <= budget]
+    """The entry's run of seed 0 (its budget, protocol and config) and the steps compared."""
+    last = last_compared_step(entry, points)
+    steps = [int(p["step"]) for p in entry["curve"] if int(p["step"]) <= last]
     protocol = entry["protocol"]
     argv = [sys.executable, "-m", "agents.evaluate", entry["agent"], "--env", entry["env"],
-            "--steps", str(budget), "--seed-list", "0",
+            "--steps", str(int(entry["steps"])), "--seed-list", "0",
             "--eval-every", str(protocol["eval_every"]), "--eval-episodes", str(protocol["eval_episodes"]),
             "--n-envs", str(protocol["n_envs"]), "--out", str(out), "--no-progress"]
     for key, value in pinned.items():
         argv += ["--set", f"{key}={json.dumps(value)}"]  # JSON is YAML: the harness reads it back exactly
     return argv, steps
+
+
+def partial_record(out: Path, last_step: int) -> dict | None:
+    """Seed 0's curve so far in the re-run's out folder, as an entry's seed-0 column (``seeds``,
+    ``curve`` with ``per_seed``, ``agent_config_hash``, ``hardware``), once it reaches
+    ``last_step``; None before (or while ``progress.json`` is being replaced)."""
+    for path in sorted(out.glob(f"runs/*/*/seed_0/{PROGRESS_FILE}")):
+        try:
+            progress = json.loads(path.read_text())
+            curve = [{"step": int(p["step"]), "per_seed": [point_score(p)]} for p in progress["curve"]]
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+        if curve and curve[-1]["step"] >= last_step:
+            return {"seeds": [0], "curve": curve, "agent_config_hash": progress.get("agent_config_hash"),
+                    "hardware": progress.get("hardware"), "date": _dt.datetime.now(_dt.timezone.utc).date().isoformat()}
+    return None
+
+
+def _stop(process: subprocess.Popen, grace: float = 120.0) -> None:
+    """End the re-run and its sampler workers (its own process group): SIGTERM, then SIGKILL."""
+    if process.poll() is not None:
+        return
+    for sig, wait in ((signal.SIGTERM, grace), (signal.SIGKILL, 30.0)):
+        try:
+            os.killpg(process.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            process.wait(timeout=wait)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+def run_until(command: list[str], code: Path, out: Path, last_step: int, poll: float = 10.0) -> tuple[dict, bool]:
+    """Run the re-run until seed 0 has been evaluated at ``last_step``: (its seed-0 record, whether
+    it was stopped there). A run whose budget ends there finishes on its own: its result entry
+    is the record (with its ``git_commit``)."""
+    process = subprocess.Popen(command, cwd=code, env=child_env(code), start_new_session=True)
+    try:
+        while process.poll() is None:
+            record = partial_record(out, last_step)
+            if record is not None:
+                _stop(process)
+                return record, True
+            time.sleep(poll)
+    except BaseException:
+        _stop(process, grace=10.0)
+        raise
+    if process.returncode != 0:
+        raise RequestError(f"the re-run failed (exit {process.returncode}): {' '.join(command)}")
+    results = sorted(Path(out, "results").glob("*__*.yaml"))
+    if not results:
+        raise RequestError(f"the re-run ended without a result entry in {out / 'results'}: {' '.join(command)}")
+    return load_yaml(results[0]), False
 
 
 def compare(original: dict, rerun: dict, steps: list[int]) -> list[tuple[int, float, float | None]]:
@@ -198,18 +254,19 @@ def main(argv: list[str] | None = None) -> int:
         with tempfile.TemporaryDirectory(prefix="check-rerun-") as scratch:
             out = args.keep or Path(scratch)
             command, steps = rerun_command(entry, args.points, out, pinned)
-            print(f"re-running seed 0 of {entry['agent']} on {entry['env']} to step {steps[-1]:,} at "
-                  f"{code_commit[:12]} (pinned: {pinned})", flush=True)
-            done = subprocess.run(command, cwd=args.code.resolve(), env=child_env(args.code.resolve()))
-            if done.returncode != 0:
-                raise RequestError(f"the re-run failed (exit {done.returncode}): {' '.join(command)}")
-            rerun = load_yaml(next(Path(out, "results").glob("*__*.yaml")))
+            print(f"re-running seed 0 of {entry['agent']} on {entry['env']} at {code_commit[:12]} toward its budget of "
+                  f"{int(entry['steps']):,} steps, stopped once evaluated at step {steps[-1]:,} (pinned: {pinned})",
+                  flush=True)
+            rerun, stopped = run_until(command, args.code.resolve(), out, steps[-1])
     except RequestError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    if rerun.get("git_commit") != code_commit or rerun.get("agent_config_hash") != entry["agent_config_hash"]:
-        print(f"error: the re-run is of commit {rerun.get('git_commit')} and config {rerun.get('agent_config_hash')}, "
-              f"not {code_commit} and the entry's {entry['agent_config_hash']}", file=sys.stderr)
+    if not stopped and rerun.get("git_commit") != code_commit:
+        print(f"error: the re-run is of commit {rerun.get('git_commit')}, not {code_commit}", file=sys.stderr)
+        return 2
+    if rerun.get("agent_config_hash") != entry["agent_config_hash"]:
+        print(f"error: the re-run's config is {rerun.get('agent_config_hash')}, not the entry's "
+              f"{entry['agent_config_hash']}", file=sys.stderr)
         return 2
     rows = compare(entry, rerun, steps)
     print(f"{'step':>10} {'entry, seed 0':>22} {'re-run, seed 0':>22}  same")
@@ -220,16 +277,17 @@ def main(argv: list[str] | None = None) -> int:
     verdict = "every compared point is identical" if same else "the re-run differs from the entry"
     print(verdict)
     if args.report is not None:
-        write_report(args.report, args.result, entry, rerun, rows, verdict, later=args.later_commit)
+        write_report(args.report, args.result, entry, rerun, rows, verdict, later=args.later_commit, commit=code_commit)
         print(f"wrote {args.report}")
     return 0 if same else 1
 
 
-def write_report(path: Path, result: Path, entry: dict, rerun: dict, rows, verdict: str, later: bool = False) -> None:
+def write_report(path: Path, result: Path, entry: dict, rerun: dict, rows, verdict: str, later: bool = False,
+                 commit: str = "") -> None:
     from musclebench.fileio import write_text_atomic
 
     cpu = (rerun.get("hardware") or {}).get("cpu", "unknown CPU")
-    code = str(rerun.get("git_commit") or "")[:12]
+    code = str(rerun.get("git_commit") or commit)[:12]
     if later:
         title = f"# Re-run of seed 0 at a later commit: {entry['agent']} on {entry['env']}"
         invocation = (f"`python -m harness.reference.rerun {result.name} --later-commit --code <worktree at {code}>` "
@@ -239,7 +297,8 @@ def write_report(path: Path, result: Path, entry: dict, rerun: dict, rows, verdi
         invocation = f"`python -m harness.reference.rerun {result.name} --code <worktree at {code}>` "
     lines = [title, "",
              invocation +
-             f"re-ran seed 0 to step {rows[-1][0]:,} on {cpu} ({rerun.get('date', 'date unknown')}; the entry ran on "
+             f"re-ran seed 0 toward the entry's budget of {int(entry['steps']):,} steps and stopped it once evaluated "
+             f"at step {rows[-1][0]:,}, on {cpu} ({rerun.get('date', 'date unknown')}; the entry ran on "
              f"{(entry.get('hardware') or {}).get('cpu', 'unknown CPU')}, {entry.get('date', 'date unknown')}).", "",
              "| step | entry, seed 0 | re-run, seed 0 | same |", "|---|---|---|---|"]
     lines += [f"| {step:,} | {theirs!r} | {'missing' if ours is None else repr(ours)} | {'yes' if ours == theirs else 'no'} |"

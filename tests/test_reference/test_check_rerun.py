@@ -4,6 +4,7 @@ from __future__ import annotations
 import copy
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -18,24 +19,66 @@ ENV = "musclebench/MyoHandReorient100-v0"
 
 def _entry(per_seed_by_step, seeds=(0, 1, 2)):
     curve = [{"step": step, "mean": sum(v) / len(v), "std": 0.0, "per_seed": list(v)} for step, v in per_seed_by_step]
-    return {"seeds": list(seeds), "curve": curve, "agent": "sac", "env": ENV,
+    return {"seeds": list(seeds), "curve": curve, "agent": "sac", "env": ENV, "steps": curve[-1]["step"],
             "protocol": {"eval_every": 100, "eval_episodes": 2, "n_envs": 2}}
 
 
-def test_the_command_pins_the_budget_keys_and_stops_at_the_last_compared_point(tmp_path):
+def test_the_command_is_the_entrys_run_and_the_compared_points_end_at_the_last(tmp_path):
     entry = _entry([(0, [1.0, 2.0, 3.0]), (100, [4.0, 5.0, 6.0]), (200, [7.0, 8.0, 9.0])])
     argv, steps = check.rerun_command(entry, 2, tmp_path, {"total_timesteps": 1_000_000, "net_arch": [64, 64]})
     assert steps == [0, 100]
     options = dict(zip(argv[4::2], argv[5::2]))
-    assert argv[1:4] == ["-m", "agents.evaluate", "sac"] and options["--steps"] == "100"
+    assert argv[1:4] == ["-m", "agents.evaluate", "sac"] and options["--steps"] == "200"  # the entry's budget
     assert options["--seed-list"] == "0" and options["--n-envs"] == "2" and options["--eval-every"] == "100"
     assert [argv[i + 1] for i, a in enumerate(argv) if a == "--set"] == ["total_timesteps=1000000",
                                                                         "net_arch=[64, 64]"]
     with pytest.raises(check.RequestError, match="--points must be 1..3"):
         check.rerun_command(entry, 4, tmp_path, {})
-    # SAR: no budget is shorter than its play phase, so the re-run goes to its end, every point compared
+    # SAR's play phase no longer sets how far the check goes: the run is stopped at the point
     argv, steps = check.rerun_command(entry, 1, tmp_path, {"play_timesteps": 150, "total_timesteps": 150})
-    assert dict(zip(argv[4::2], argv[5::2]))["--steps"] == "150" and steps == [0, 100]
+    assert dict(zip(argv[4::2], argv[5::2]))["--steps"] == "200" and steps == [0]
+
+
+def _fake_run(tmp_path, points, then="sleep"):
+    """A stand-in for the harness: writes seed 0's progress.json one point at a time (each
+    replaced atomically, as the harness does), then sleeps, exits 3 or writes a result entry."""
+    progress = tmp_path / "out" / "runs" / "sac" / "MyoHandReorient100" / "seed_0" / "progress.json"
+    program = f"""
+import json, os, sys, time, pathlib
+path = pathlib.Path({str(progress)!r}); path.parent.mkdir(parents=True, exist_ok=True)
+curve = []
+for step, returns in {points!r}:
+    curve.append({{"step": step, "returns": returns}})
+    tmp = path.with_suffix(".tmp"); tmp.write_text(json.dumps({{"curve": curve, "agent_config_hash": "abc",
+                                                               "hardware": {{"cpu": "test CPU"}}}}))
+    os.replace(tmp, path); time.sleep(0.2)
+if {then!r} == "sleep":
+    time.sleep(600)
+elif {then!r} == "fail":
+    sys.exit(3)
+"""
+    return [sys.executable, "-c", program]
+
+
+def test_the_rerun_is_stopped_once_the_last_compared_point_is_written(tmp_path):
+    command = _fake_run(tmp_path, [(0, [1.0, 2.0]), (100, [3.0, 4.0]), (200, [5.0, 6.0])])
+    started = time.monotonic()
+    record, stopped = check.run_until(command, tmp_path, tmp_path / "out", 100, poll=0.05)
+    assert stopped and time.monotonic() - started < 60  # not the fake's 600 s sleep
+    assert record["seeds"] == [0] and record["agent_config_hash"] == "abc"
+    assert [p["step"] for p in record["curve"]][:2] == [0, 100]
+    assert record["curve"][1]["per_seed"] == [3.5]  # the mean of the episodes' returns, as an entry's
+    entry = _entry([(0, [1.5, 9.0]), (100, [3.5, 9.0])])
+    assert check.compare(entry, record, [0, 100]) == [(0, 1.5, 1.5), (100, 3.5, 3.5)]
+
+
+def test_a_rerun_that_ends_before_the_point_is_a_request_error(tmp_path):
+    command = _fake_run(tmp_path, [(0, [1.0])], then="fail")
+    with pytest.raises(check.RequestError, match=r"the re-run failed \(exit 3\)"):
+        check.run_until(command, tmp_path, tmp_path / "out", 100, poll=0.05)
+    command = _fake_run(tmp_path, [(0, [1.0])], then="exit")
+    with pytest.raises(check.RequestError, match="without a result entry"):
+        check.run_until(command, tmp_path, tmp_path / "out", 100, poll=0.05)
 
 
 def test_a_seed_0_resumed_before_the_compared_points_is_refused_before_anything_runs(tmp_path, capsys):
@@ -46,14 +89,13 @@ def test_a_seed_0_resumed_before_the_compared_points_is_refused_before_anything_
     message = check.resume_problem(entry, points=3)
     assert "seed 0 of sac on" in message and "checkpoint at step 100, before step 200" in message
     assert "--train-again MyoHandReorient100/sac/0" in message  # the fix, as a command of the set
-    entry["agent_config"] = {"play_timesteps": 150}  # SAR compares to the end of its play phase
-    assert "checkpoint at step 100, before step 150" in check.resume_problem(entry, points=2)
+    entry["agent_config"] = {"play_timesteps": 150}  # SAR's re-run is stopped at the point too
+    assert check.resume_problem(entry, points=2) is None
     # a resume that put back the episodes in progress (checkpoint format 4) is the uninterrupted run
     entry["protocol"]["resumed_exactly"] = [[True], [True, False]]
-    assert check.resume_problem(entry, points=2) is None  # seed 0's resume at 100 continued its episodes
-    assert check.resume_problem(entry, points=3) is None  # and the one at 200 is at the last point compared
+    assert check.resume_problem(entry, points=3) is None  # seed 0's resume at 100 continued its episodes
     entry["protocol"]["resumed_exactly"] = [[True], [False, True]]
-    assert "checkpoint at step 100, before step 150" in check.resume_problem(entry, points=2)
+    assert "checkpoint at step 100, before step 200" in check.resume_problem(entry, points=3)
     # the script refuses such an entry at once (exit 2), before it looks for a worktree or runs anything
     full = leaderboard_entry_resumed_at(tmp_path, [[50_000], [0], [0]])
     assert check.main([str(full), "--code", str(tmp_path / "no-such-tree")]) == 2
