@@ -7,15 +7,63 @@ its ``training_mode(name, agent)`` (``harness/sources.py``).
 """
 from __future__ import annotations
 
+import functools
 import os
 import platform
 import socket
+import subprocess
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from harness.sources import AgentSource
+
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+_CODE_PATHS = ("musclebench", "synergy", "agents", "harness", "assets", "pyproject.toml", "setup.py")
+
+@functools.cache
+def git_state() -> tuple[str, bool]:
+    """(commit, dirty) of the source tree the harness runs from; ("unknown", False) outside git.
+
+    Dirty means uncommitted changes (untracked files included) under the code paths, not in
+    result folders that may sit inside the checkout.
+    """
+    def git(*args: str) -> str:
+        return subprocess.run(["git", "-C", str(REPO_ROOT), *args], capture_output=True, text=True,
+                              check=True, timeout=30).stdout.strip()
+
+    try:
+        commit = git("rev-parse", "HEAD")
+        dirty = bool(git("status", "--porcelain", "--", *_CODE_PATHS))
+    except (OSError, subprocess.SubprocessError):
+        return "unknown", False
+    return commit, dirty
+
+
+def code_identity() -> dict[str, Any]:
+    """The code a seed is trained with, as its ``progress.json`` keeps it (``code``): the git
+    commit and dirty flag of :func:`git_state` and musclebench's version (what names the code
+    where it is installed from a wheel, outside git)."""
+    import musclebench
+
+    commit, dirty = git_state()
+    return {"git_commit": commit, "git_dirty": dirty, "musclebench_version": musclebench.__version__}
+
+
+def other_code(saved: Any, now: dict[str, Any]) -> str | None:
+    """How the code ``now`` differs from the ``saved`` :func:`code_identity` of a seed's progress,
+    in words, or None when it is the same code (the same commit; or, where either commit is
+    unknown, the same version). A record without one (a seed started before it was kept) says
+    nothing and is None."""
+    if not isinstance(saved, dict):
+        return None
+    commits = saved.get("git_commit"), now.get("git_commit")
+    if "unknown" not in commits and None not in commits:
+        return None if commits[0] == commits[1] else f"commit {str(commits[0])[:12]}, this code is at {commits[1][:12]}"
+    versions = saved.get("musclebench_version"), now.get("musclebench_version")
+    return None if versions[0] == versions[1] else f"musclebench {versions[0]}, this code is {versions[1]}"
 
 
 def model_sha256(env: Any) -> str:

@@ -12,6 +12,7 @@ import contextlib
 import dataclasses
 import json
 import math
+import sys
 import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
@@ -21,7 +22,7 @@ import numpy as np
 
 from musclebench import fileio
 
-from harness.machine import hardware, model_sha256
+from harness.machine import code_identity, hardware, model_sha256, other_code
 from harness.sources import AgentSource
 from harness.spec import CHECKPOINT_DIR, LOCK_FILE, PROGRESS_FILE, HarnessError, Layout, ResolvedConfig, RunSpec
 
@@ -163,7 +164,8 @@ def run_seed(spec: RunSpec, env_id: str, seed: int, source: AgentSource, resolve
 
     The record is what ``progress.json`` holds: the curve (step, per-episode returns and
     lengths), training seconds and steps, wall seconds, the agent's config and hash, hardware,
-    and ``resumed_at``, the step of each continuation from a checkpoint (none: absent), with
+    the code that trains it (``code``: git commit, dirty flag, musclebench version; a resume with
+    other code is refused), and ``resumed_at``, the step of each continuation from a checkpoint (none: absent), with
     ``resumed_exactly``, whether each continued the episodes in progress there.
     """
     layout = Layout(spec.out)
@@ -208,6 +210,16 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
         raise HarnessError(f"{progress_path} records evaluations up to step {progress['curve'][-1].get('step')} but "
                            f"{checkpoint_dir} holds no checkpoint; restore it, or delete {seed_dir} to train this "
                            "seed again from step 0")
+    if progress is not None and (changed := other_code(progress.get("code"), code_identity())) is not None:
+        # A seed is one run of one code: a resume with other code would give a curve that no
+        # commit reproduces, under the entry's one git_commit.
+        raise HarnessError(f"seed {seed} of {spec.agent} on {env_id} in {seed_dir} was trained at {changed}: "
+                           "resume it with the code that trained it (git worktree add --detach DIR <commit>, then run "
+                           f"from DIR), or delete {seed_dir} to train this seed again from step 0")
+    if progress is not None and isinstance(progress.get("code"), dict) \
+            and (progress["code"].get("git_dirty") or code_identity()["git_dirty"]):
+        print(f"warning: seed {seed} of {spec.agent} on {env_id} started or resumes with uncommitted changes in the "
+              "code: whether the code changed since it started cannot be checked", file=sys.stderr)
     if progress is not None and progress["curve"] and progress["curve"][-1]["step"] >= spec.steps:
         return progress  # this seed finished in an earlier session
 
@@ -238,7 +250,7 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
                                "config than it reports")
         progress = {
             "agent": spec.agent, "env": env_id, "seed": seed, "curve": [],
-            "train_seconds": 0.0, "trained_steps": 0, "wall_seconds": 0.0,
+            "train_seconds": 0.0, "trained_steps": 0, "wall_seconds": 0.0, "code": code_identity(),
             # nothing was trained, but the run goes on from a loaded agent, not a made one
             # (from step 0, before any episode: the same as the uninterrupted run)
             **({"resumed_at": [0], "resumed_exactly": [True]} if first_save is not None else {}),

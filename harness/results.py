@@ -5,7 +5,6 @@ import csv
 import datetime as _dt
 import functools
 import io
-import subprocess
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -27,31 +26,10 @@ from musclebench.leaderboard import (
 from musclebench.envs.base import config_sha256
 from musclebench.fileio import write_text_atomic
 
+from harness.machine import code_identity, git_state, other_code
 from harness.protocol import point_score, seed_final_return
 from harness.sources import AgentSource
 from harness.spec import DEFAULTS, Layout, ResolvedConfig, RunSpec
-
-REPO_ROOT = Path(__file__).resolve().parents[1]
-_CODE_PATHS = ("musclebench", "synergy", "agents", "harness", "assets", "pyproject.toml", "setup.py")
-
-@functools.cache
-def git_state() -> tuple[str, bool]:
-    """(commit, dirty) of the source tree the harness runs from; ("unknown", False) outside git.
-
-    Dirty means uncommitted changes (untracked files included) under the code paths, not in
-    result folders that may sit inside the checkout.
-    """
-    def git(*args: str) -> str:
-        return subprocess.run(["git", "-C", str(REPO_ROOT), *args], capture_output=True, text=True,
-                              check=True, timeout=30).stdout.strip()
-
-    try:
-        commit = git("rev-parse", "HEAD")
-        dirty = bool(git("status", "--porcelain", "--", *_CODE_PATHS))
-    except (OSError, subprocess.SubprocessError):
-        return "unknown", False
-    return commit, dirty
-
 
 @functools.cache
 def model_provenance(env_id: str) -> dict[str, Any]:
@@ -107,6 +85,11 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]],
         raise RuntimeError(f"seeds of {spec.agent} on {env_id} ran on different env configurations: "
                            + "; ".join(f"seed {r['seed']}: {config_sha256(r['env_config'])[:12]}" for r in records))
     commit, dirty = git_state()
+    now = code_identity()
+    for record in records:
+        if (changed := other_code(record.get("code"), now)) is not None:
+            raise RuntimeError(f"seed {record['seed']} of {spec.agent} on {env_id} was trained at {changed}: an entry "
+                               "names the one commit that trained all its seeds; write it with that code")
     nodes = sorted({r["hardware"]["node"] for r in records})
     machine = dict(records[0]["hardware"])
     if len(nodes) > 1:

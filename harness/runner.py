@@ -21,9 +21,10 @@ from typing import Any
 
 from musclebench import registry
 
+from harness.machine import code_identity, other_code
 from harness.protocol import _jsonable, check_finite, folder_lock, run_seed, write_json_atomic
 from harness.sources import AgentSource
-from harness.spec import CHECKPOINT_DIR, RUN_FILE, HarnessError, Layout, ResolvedConfig, RunSpec
+from harness.spec import CHECKPOINT_DIR, PROGRESS_FILE, RUN_FILE, HarnessError, Layout, ResolvedConfig, RunSpec
 
 
 @dataclasses.dataclass
@@ -122,7 +123,24 @@ def prepare(spec: RunSpec, source: AgentSource) -> tuple[RunSpec, dict[str, Reso
             if spec.steps < previous["steps"]:
                 raise HarnessError(f"--resume: --steps {spec.steps} is below the run's budget "
                                    f"{previous['steps']}; a budget can only grow")
+        for seed in spec.seeds:
+            if (changed := _trained_with_other_code(layout.seed_dir(spec.agent, env_id, seed) / PROGRESS_FILE)):
+                raise HarnessError(
+                    f"--resume: seed {seed} of {spec.agent} on {env_id} in {run_dir} was trained at {changed}: "
+                    "resume it with the code that trained it (git worktree add --detach DIR <commit>, then run "
+                    "from DIR), or choose another --out")
     return spec, resolved
+
+
+def _trained_with_other_code(progress_path: Path) -> str | None:
+    """How the code that trained a seed (its ``progress.json``'s ``code``) differs from this
+    code, or None (the same code, no seed yet, or a record that does not say: an unreadable one
+    is the seed's own run to report)."""
+    try:
+        saved = json.loads(progress_path.read_text()).get("code")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return other_code(saved, code_identity())
 
 
 def resolve_config(spec: RunSpec, env_id: str, source: AgentSource) -> ResolvedConfig:

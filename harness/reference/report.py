@@ -389,7 +389,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         for _, result in env_results:
             label = f"{result['agent']} ({len(result['seeds'])} seeds)"
             if (result["protocol"] or {}).get("play_steps"):
-                label += f", from the end of its play phase"
+                label += ", from the end of its play phase"
             series.append(entry_series(result, label))
         figures[env_id] = plot_learning_curves(series, args.figures / f"{entry.name}.png",
                                                title=f"{entry.paper_name}\nmean ± SD over seeds (band)")

@@ -173,7 +173,8 @@ def rerun_command(entry: dict, points: int, out: Path, pinned: dict[str, object]
 
 def partial_record(out: Path, last_step: int) -> dict | None:
     """Seed 0's curve so far in the re-run's out folder, as an entry's seed-0 column (``seeds``,
-    ``curve`` with ``per_seed``, ``agent_config_hash``, ``hardware``), once it reaches
+    ``curve`` with ``per_seed``, ``agent_config_hash``, ``hardware``, and ``git_commit`` where
+    the harness that ran it keeps its code in ``progress.json``), once it reaches
     ``last_step``; None before (or while ``progress.json`` is being replaced)."""
     for path in sorted(out.glob(f"runs/*/*/seed_0/{PROGRESS_FILE}")):
         try:
@@ -182,7 +183,9 @@ def partial_record(out: Path, last_step: int) -> dict | None:
         except (OSError, ValueError, KeyError, TypeError):
             return None
         if curve and curve[-1]["step"] >= last_step:
+            code = progress.get("code") if isinstance(progress.get("code"), dict) else {}
             return {"seeds": [0], "curve": curve, "agent_config_hash": progress.get("agent_config_hash"),
+                    "git_commit": code.get("git_commit"),  # None from a harness older than the code record
                     "hardware": progress.get("hardware"), "date": _dt.datetime.now(_dt.timezone.utc).date().isoformat()}
     return None
 
@@ -261,7 +264,8 @@ def main(argv: list[str] | None = None) -> int:
     except RequestError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    if not stopped and rerun.get("git_commit") != code_commit:
+    recorded = rerun.get("git_commit")  # a stopped re-run's from progress.json, where its code kept it
+    if (recorded is not None or not stopped) and recorded != code_commit:
         print(f"error: the re-run is of commit {rerun.get('git_commit')}, not {code_commit}", file=sys.stderr)
         return 2
     if rerun.get("agent_config_hash") != entry["agent_config_hash"]:

@@ -21,7 +21,9 @@ from musclebench import leaderboard
 
 from harness import cli as evaluate
 from harness import HarnessError, run
-from harness.spec import PROGRESS_FILE, RUN_FILE, Layout
+from harness.machine import code_identity, other_code
+from harness.results import build_entry
+from harness.spec import PROGRESS_FILE, RUN_FILE, Layout, ResolvedConfig
 
 
 @pytest.fixture(scope="module")
@@ -163,6 +165,44 @@ def test_resume_after_interruption_reproduces_the_uninterrupted_run(reference_ru
     assert report.entries[ENV]["protocol"]["resumed_exactly"] == [[False], []]
     assert "resumed_at" not in yaml.safe_load(Layout(reference).result("linear", ENV).read_text())["protocol"]
     assert leaderboard.validate_entry(report.entries[ENV]) == []
+
+
+def test_a_seed_resumes_only_with_the_code_that_trained_it(reference_run, tmp_path):
+    with pytest.raises(KeyboardInterrupt):
+        run(spec(tmp_path), LinearSource(crash_at=(0, 2)))
+    path = Layout(tmp_path).seed_dir("linear", ENV, 0) / PROGRESS_FILE
+    progress = json.loads(path.read_text())
+    assert progress["code"] == code_identity()  # kept when the seed starts
+    # another commit (or, outside git, another version) trained it: refused before anything runs
+    forged = {**progress, "code": {**progress["code"], "git_commit": "0" * 40, "musclebench_version": "0.0.0-other"}}
+    path.write_text(json.dumps(forged))
+    with pytest.raises(HarnessError, match=r"--resume: seed 0 of linear on \S+ in .* was trained at "
+                                           r"(commit 000000000000|musclebench 0.0.0-other)") as info:
+        run(spec(tmp_path, resume=True), LinearSource())
+    assert "\n" not in str(info.value) and "git worktree add --detach" in str(info.value)
+    assert json.loads(path.read_text()) == forged  # nothing was written
+    # a seed started before its code was kept says nothing of it, and resumes
+    path.write_text(json.dumps({k: v for k, v in progress.items() if k != "code"}))
+    report = run(spec(tmp_path, resume=True), LinearSource())
+    assert report.ok and curves(tmp_path) == curves(reference_run[0])
+
+
+def test_an_entry_is_not_written_from_seeds_of_other_code(reference_run):
+    out, _ = reference_run
+    records = [json.loads((Layout(out).seed_dir("linear", ENV, seed) / PROGRESS_FILE).read_text()) for seed in (0, 1)]
+    records[1]["code"] = {**records[1]["code"], "git_commit": "0" * 40, "musclebench_version": "0.0.0-other"}
+    with pytest.raises(RuntimeError, match="seed 1 of linear on .* was trained at"):
+        build_entry(spec(out), ENV, records, ResolvedConfig(overrides={}))
+
+
+def test_other_code_compares_commits_and_else_versions():
+    now = {"git_commit": "a" * 40, "git_dirty": False, "musclebench_version": "1.0"}
+    assert other_code(None, now) is None  # a record from before the code was kept
+    assert other_code(dict(now), now) is None
+    assert other_code({**now, "git_commit": "b" * 40}, now) == "commit bbbbbbbbbbbb, this code is at aaaaaaaaaaaa"
+    outside_git = {**now, "git_commit": "unknown"}
+    assert other_code(now, outside_git) is None  # same version
+    assert other_code({**now, "musclebench_version": "0.9"}, outside_git) == "musclebench 0.9, this code is 1.0"
 
 
 def test_resume_with_other_settings_is_refused(reference_run):

@@ -50,7 +50,8 @@ curve = []
 for step, returns in {points!r}:
     curve.append({{"step": step, "returns": returns}})
     tmp = path.with_suffix(".tmp"); tmp.write_text(json.dumps({{"curve": curve, "agent_config_hash": "abc",
-                                                               "hardware": {{"cpu": "test CPU"}}}}))
+                                                               "hardware": {{"cpu": "test CPU"}},
+                                                               "code": {{"git_commit": "c" * 40}}}}))
     os.replace(tmp, path); time.sleep(0.2)
 if {then!r} == "sleep":
     time.sleep(600)
@@ -65,7 +66,7 @@ def test_the_rerun_is_stopped_once_the_last_compared_point_is_written(tmp_path):
     started = time.monotonic()
     record, stopped = check.run_until(command, tmp_path, tmp_path / "out", 100, poll=0.05)
     assert stopped and time.monotonic() - started < 60  # not the fake's 600 s sleep
-    assert record["seeds"] == [0] and record["agent_config_hash"] == "abc"
+    assert record["seeds"] == [0] and record["agent_config_hash"] == "abc" and record["git_commit"] == "c" * 40
     assert [p["step"] for p in record["curve"]][:2] == [0, 100]
     assert record["curve"][1]["per_seed"] == [3.5]  # the mean of the episodes' returns, as an entry's
     entry = _entry([(0, [1.5, 9.0]), (100, [3.5, 9.0])])
