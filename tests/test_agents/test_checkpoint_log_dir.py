@@ -101,7 +101,7 @@ def test_a_policy_played_from_a_copy_writes_nothing(tmp_path):
     assert _files(tmp_path / "run") == before_run and _files(copy) == before_copy
 
 
-@pytest.mark.parametrize("relative", ["../../outside", "/etc", "logs", "../a/../../b", 7])
+@pytest.mark.parametrize("relative", ["../../outside", "/etc", "logs", "../a/../../b", 7, "../a\x00b", "../" + "a" * 300])
 def test_a_log_folder_that_climbs_out_of_the_run_is_refused(tmp_path, relative):
     step_dir = _saved(tmp_path / "run", tmp_path / "run" / "checkpoints")
     path = step_dir / "manifest.json"

@@ -111,7 +111,7 @@ def restored_log_dir(step_dir: Path, manifest: dict[str, Any], policy_only: bool
     relative = manifest.get(LOG_DIR_FROM_ROOT)
     if relative is None:
         return Path(saved)  # format 4 before the field, or a log folder away from the checkpoints
-    parts = Path(relative).parts if isinstance(relative, str) else ()
+    parts = Path(relative).parts if isinstance(relative, str) and "\x00" not in relative and len(relative) <= 255 else ()
     if not parts or parts[0] != ".." or ".." in parts[1:] or Path(relative).is_absolute():
         raise CheckpointError(f"{step_dir / 'manifest.json'}: {LOG_DIR_FROM_ROOT} is {relative!r}, not a folder "
                               "beside the checkpoint root ('..' or '../<name>')")
