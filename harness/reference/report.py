@@ -7,6 +7,9 @@ e.g. of ``python -m harness.reference.set``) and writes, per env:
 
 * one figure with every agent's curve, mean ± SD over seeds (the band); an agent with a play
   phase (SAR, ``protocol.play_steps``) starts at the end of it, as in the paper's Figure 6;
+* one figure of the task metrics the entries record at each evaluation point (a walk's distance,
+  fall rate and velocity; a manipulation's success and errors), the same way: whether the
+  policies do the task as they train, beside how much return they earn;
 * one table: final return (mean ± SD over seeds), the task metrics of the final evaluation
   (mean ± SD over seeds), the area under the curve and the steps each agent needs to reach
   SAC's final return.
@@ -316,6 +319,71 @@ def plot_reward_per_step(rows: Sequence[Mapping[str, Any]], path: Path, title: s
     return path
 
 
+def metric_series(entry: Mapping[str, Any], name: str) -> dict[str, list[float]] | None:
+    """One task metric of an entry over training: steps, and mean and SD over seeds of each
+    evaluation point's per-seed values (``curve[i].metrics``), from the end of a play phase as
+    the return's curve (:func:`musclebench.leaderboard.entry_series`); None without it."""
+    import numpy as np
+
+    play = (entry.get("protocol") or {}).get("play_steps") or 0
+    points = [p for p in entry["curve"] if p["step"] >= play and name in (p.get("metrics") or {})]
+    if not points:
+        return None
+    values = [np.asarray(p["metrics"][name], dtype=float) for p in points]
+    return {"steps": [int(p["step"]) for p in points], "mean": [float(v.mean()) for v in values],
+            "std": [float(v.std()) for v in values]}
+
+
+def plot_task_metric_curves(env_results: Sequence[tuple[Path, Mapping[str, Any]]], path: Path, title: str) -> Path | None:
+    """One panel per task metric the entries record at their evaluation points (a walk's
+    distance, fall rate and forward velocity; a manipulation's success and errors): each
+    agent's mean ± SD over seeds against steps, in its colour. Where a return says how much,
+    these say whether the policies do the task as they train. None when no entry records one."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from musclebench.fileio import atomic_output
+    from musclebench.leaderboard import agent_color
+
+    entries = [result for _, result in env_results]
+    recorded = {n for e in entries for p in e["curve"] for n in (p.get("metrics") or {})}
+    names = [n for n in METRIC_LABELS if n in recorded] + sorted(recorded - set(METRIC_LABELS))
+    if not names:
+        return None
+    fig, axes = plt.subplots(1, len(names), figsize=(3.4 * len(names), 3.0), dpi=150, squeeze=False)
+    for ax, name in zip(axes[0], names, strict=True):
+        for entry in entries:
+            series = metric_series(entry, name)
+            if series is None:
+                continue
+            steps, mean, std = (np.asarray(series[k], dtype=float) for k in ("steps", "mean", "std"))
+            color = agent_color(entry["agent"])
+            low, high = mean - std, mean + std
+            if name.endswith("_rate"):  # a rate's band stays in [0, 1]
+                low, high = np.clip(low, 0.0, 1.0), np.clip(high, 0.0, 1.0)
+            ax.plot(steps, mean, color=color, linewidth=1.4, label=entry["agent"])
+            ax.fill_between(steps, low, high, color=color, alpha=0.2, linewidth=0)
+        ax.set_title(METRIC_LABELS.get(name, name), fontsize=9)
+        ax.set_xlabel("Timesteps", fontsize=8)
+        ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
+        ax.tick_params(labelsize=7)
+        ax.spines["top"].set_visible(False)
+        ax.spines["right"].set_visible(False)
+        ax.grid(True, alpha=0.3, linewidth=0.6)
+    axes[0][0].legend(frameon=False, fontsize=7)
+    fig.suptitle(title, fontsize=10, fontweight="bold")
+    fig.tight_layout()
+    try:
+        with atomic_output(path, suffix=".png") as tmp:
+            fig.savefig(tmp, bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    return path
+
+
 def _fmt_steps(value: int | None, has_target: bool) -> str:
     if not has_target:
         return "–"
@@ -323,13 +391,17 @@ def _fmt_steps(value: int | None, has_target: bool) -> str:
 
 
 def markdown(tables: Mapping[str, list[dict[str, Any]]], figures: Mapping[str, Path], relative_to: Path,
-             term_figures: Mapping[str, Path] | None = None, chosen: Sequence[Mapping[str, Any]] = ()) -> str:
+             term_figures: Mapping[str, Path] | None = None, chosen: Sequence[Mapping[str, Any]] = (),
+             metric_figures: Mapping[str, Path] | None = None) -> str:
     lines = choice_markdown(chosen)
     for env_id, rows in tables.items():
         entry = registry.get(env_id)
         lines += [f"## {entry.paper_name} (`{env_id}`)", ""]
         figure = os.path.relpath(figures[env_id], relative_to).replace(os.sep, "/")
         lines += [f"![{entry.paper_name}: mean ± SD over seeds]({figure})", ""]
+        if metric_figures and env_id in metric_figures:
+            figure = os.path.relpath(metric_figures[env_id], relative_to).replace(os.sep, "/")
+            lines += [f"![{entry.paper_name}: task metrics over training, mean ± SD over seeds]({figure})", ""]
         names = [n for n in METRIC_LABELS if any(n in r["task_metrics"] for r in rows)]
         header = ["agent", "steps per seed", "seeds", "final return"] + [METRIC_LABELS[n] for n in names] + [
             "area under curve (mean return)", "steps to SAC's final return"]
@@ -381,7 +453,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ReportError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    tables, figures = {}, {}
+    tables, figures, metric_figures = {}, {}, {}
     for env_id, env_results in results.items():
         tables[env_id] = summarize(env_id, env_results, explained)
         entry = registry.get(env_id)
@@ -393,6 +465,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             series.append(entry_series(result, label))
         figures[env_id] = plot_learning_curves(series, args.figures / f"{entry.name}.png",
                                                title=f"{entry.paper_name}\nmean ± SD over seeds (band)")
+        metrics_figure = plot_task_metric_curves(env_results, args.figures / f"{entry.name}_task_metrics.png",
+                                                 f"{entry.paper_name}: task metrics over training")
+        if metrics_figure is not None:
+            metric_figures[env_id] = metrics_figure
     term_figures = {}
     for env_id, rows in tables.items():
         if any("breakdown" in r for r in rows):
@@ -400,11 +476,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             term_figures[env_id] = plot_reward_per_step(rows, args.figures / f"{entry.name}_reward_per_step.png",
                                                         f"{entry.paper_name}: what the return is made of")
     chosen = choice(tables, plan=args.set_plan)
-    write_text_atomic(args.markdown, markdown(tables, figures, args.markdown.parent, term_figures, chosen))
+    write_text_atomic(args.markdown, markdown(tables, figures, args.markdown.parent, term_figures, chosen,
+                                              metric_figures))
     json_path = args.json or args.markdown.with_suffix(".json")
     write_text_atomic(json_path, json.dumps({"envs": {env: rows for env, rows in tables.items()}, "choice": chosen},
                                             indent=1) + "\n")
-    print(f"wrote {args.markdown}, {json_path} and {len(figures) + len(term_figures)} figure(s) in {args.figures}")
+    print(f"wrote {args.markdown}, {json_path} and {len(figures) + len(metric_figures) + len(term_figures)} figure(s) "
+          f"in {args.figures}")
     return 0
 
 

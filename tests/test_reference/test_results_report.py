@@ -56,6 +56,28 @@ def test_tables_and_figure_from_the_result_files(outs):
     assert "figures/results/MyoHandReorient100.png" in text
 
 
+def test_the_task_metrics_over_training_are_a_figure_of_their_own(outs):
+    tmp, folders, entries = outs
+    md, figures = tmp / "tables.md", tmp / "figures"
+    assert report.main([*map(str, folders), "--markdown", str(md), "--figures", str(figures)]) == 0
+    assert not (figures / "MyoHandReorient100_task_metrics.png").exists()  # no entry records any
+    assert "task metrics over training" not in md.read_text()
+    for agent in ("sac", "sar"):  # per-seed success and drop at every point
+        for k, point in enumerate(entries[agent]["curve"]):
+            point["metrics"] = {"success_rate": [0.1 * k, 0.2 * k, 0.3 * k], "drop_rate": [1.0, 0.5, 0.0]}
+        folder = folders[0]
+        leaderboard.write_yaml_atomic(folder / "results" / f"{agent}__MyoHandReorient100.yaml", entries[agent])
+    series = report.metric_series(entries["sar"], "success_rate")
+    assert series["steps"] == [200, 300, 400]  # from the end of SAR's play phase, as its return
+    assert series["mean"] == pytest.approx([0.4, 0.6, 0.8]) and series["std"] == pytest.approx(
+        [float(np.std([0.2, 0.4, 0.6])), float(np.std([0.3, 0.6, 0.9])), float(np.std([0.4, 0.8, 1.2]))])
+    assert report.metric_series(entries["dynsyn"], "success_rate") is None
+    assert report.main([*map(str, folders), "--markdown", str(md), "--figures", str(figures)]) == 0
+    assert (figures / "MyoHandReorient100_task_metrics.png").stat().st_size > 1000
+    assert "![MyoHand-Reorient100: task metrics over training, mean ± SD over seeds]" \
+           "(figures/MyoHandReorient100_task_metrics.png)" in md.read_text()
+
+
 def test_the_choice_names_the_best_agent_its_margin_and_dynsyn_against_the_claim(outs):
     tmp, folders, entries = outs
     md = (tmp / "docs" / "tables").with_suffix(".md")
