@@ -18,8 +18,8 @@ after a failure halfway, or after success, finishes the work and changes nothing
 4. copies the result and the curve byte for byte into ``docs/results/reference/results/`` and
    ``docs/results/reference/curves/``;
 5. renders ``docs/leaderboards.md`` and its figures (``musclebench.leaderboard.render``);
-6. writes ``docs/results/tables.md``, ``tables.json`` and ``docs/figures/results/<Env>.png`` anew
-   from every kept result (``harness.reference.report``), and copies the tables' choice section
+6. writes ``docs/results/tables.md``, ``tables.json`` and ``docs/figures/results/<Env>.png`` (with
+   ``<Env>_task_metrics.png``) anew from every kept result (``harness.reference.report``), and copies the tables' choice section
    ("Which agent, for which task") into ``docs/results.md`` between its markers
    ``<!-- choice:begin -->`` and ``<!-- choice:end -->`` (a page without them is left alone);
 7. records the best seed's final policy into ``docs/figures/results/`` through
