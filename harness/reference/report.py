@@ -276,6 +276,21 @@ def choice_markdown(rows: Sequence[Mapping[str, Any]]) -> list[str]:
     return lines + [""]
 
 
+def _save_png(fig, path: Path) -> Path:
+    """Lay out ``fig``, write it to ``path`` atomically (cropped to its content) and close it."""
+    import matplotlib.pyplot as plt
+
+    from musclebench.fileio import atomic_output
+
+    fig.tight_layout()
+    try:
+        with atomic_output(path, suffix=".png") as tmp:
+            fig.savefig(tmp, bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    return path
+
+
 def plot_reward_per_step(rows: Sequence[Mapping[str, Any]], path: Path, title: str) -> Path:
     """Grouped horizontal bars: per reward term (and the whole return), each explained agent's
     reward per step over its best seed's final episodes, in the agent's colour. Terms that are
@@ -286,7 +301,6 @@ def plot_reward_per_step(rows: Sequence[Mapping[str, Any]], path: Path, title: s
     import matplotlib.pyplot as plt
     import numpy as np
 
-    from musclebench.fileio import atomic_output
     from musclebench.leaderboard import agent_color
 
     explained = [r for r in rows if "breakdown" in r]
@@ -310,13 +324,7 @@ def plot_reward_per_step(rows: Sequence[Mapping[str, Any]], path: Path, title: s
     ax.spines["right"].set_visible(False)
     ax.grid(True, axis="x", alpha=0.3, linewidth=0.6)
     ax.legend(frameon=False, fontsize=7, loc="upper center", bbox_to_anchor=(0.4, -0.12), ncol=min(3, len(explained)))
-    fig.tight_layout()
-    try:
-        with atomic_output(path, suffix=".png") as tmp:
-            fig.savefig(tmp, bbox_inches="tight")
-    finally:
-        plt.close(fig)
-    return path
+    return _save_png(fig, path)
 
 
 def metric_series(entry: Mapping[str, Any], name: str) -> dict[str, list[float]] | None:
@@ -345,7 +353,6 @@ def plot_task_metric_curves(env_results: Sequence[tuple[Path, Mapping[str, Any]]
     import matplotlib.pyplot as plt
     import numpy as np
 
-    from musclebench.fileio import atomic_output
     from musclebench.leaderboard import agent_color
 
     entries = [result for _, result in env_results]
@@ -375,13 +382,7 @@ def plot_task_metric_curves(env_results: Sequence[tuple[Path, Mapping[str, Any]]
         ax.grid(True, alpha=0.3, linewidth=0.6)
     axes[0][0].legend(frameon=False, fontsize=7)
     fig.suptitle(title, fontsize=10, fontweight="bold")
-    fig.tight_layout()
-    try:
-        with atomic_output(path, suffix=".png") as tmp:
-            fig.savefig(tmp, bbox_inches="tight")
-    finally:
-        plt.close(fig)
-    return path
+    return _save_png(fig, path)
 
 
 def _fmt_steps(value: int | None, has_target: bool) -> str:
