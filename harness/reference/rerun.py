@@ -243,7 +243,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--code", type=Path, required=True, help="a clean checkout at the entry's git_commit")
     parser.add_argument("--points", type=int, default=2,
                         help="evaluation points to compare, the step-0 point included (default 2)")
-    parser.add_argument("--keep", type=Path, help="out folder of the re-run (default: a temporary one, deleted)")
+    parser.add_argument("--keep", type=Path, help="out folder of the re-run (default: a temporary one, deleted); it "
+                                                  "holds the stopped run, which agents.evaluate --resume continues")
     parser.add_argument("--report", type=Path, help="also write the comparison to this Markdown file")
     parser.add_argument("--later-commit", action="store_true",
                         help="--code may be at a commit descending from the entry's: does that code reproduce it?")
