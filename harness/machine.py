@@ -66,6 +66,21 @@ def other_code(saved: Any, now: dict[str, Any]) -> str | None:
     return None if versions[0] == versions[1] else f"musclebench {versions[0]}, this code is {versions[1]}"
 
 
+def resume_refusal(saved: Any, seed: str, otherwise: str) -> str | None:
+    """The one-line refusal of a resume of ``seed`` (words naming it: "seed 0 of sac on ENV in
+    DIR") whose ``progress.json`` keeps the code identity ``saved``, with this code; None when
+    :func:`other_code` finds it the same code. ``otherwise`` is the second way out ("choose
+    another --out"). The runner asks it before anything runs, the protocol per seed (which also
+    covers a seed run in a Ray task): one message, so the two never drift apart."""
+    changed = other_code(saved, code_identity())
+    if changed is None:
+        return None
+    commit = saved.get("git_commit") if isinstance(saved.get("git_commit"), str) else None
+    target = commit[:12] if commit and commit != "unknown" else "<commit>"
+    return (f"{seed} was trained at {changed}: resume it with the code that trained it (git worktree add "
+            f"--detach DIR {target}, then run from DIR), or {otherwise}")
+
+
 def model_sha256(env: Any) -> str:
     """sha256 of an env's compiled MjModel as MJB bytes (``mujoco.mj_saveModel``)."""
     import hashlib

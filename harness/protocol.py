@@ -22,7 +22,7 @@ import numpy as np
 
 from musclebench import fileio
 
-from harness.machine import code_identity, hardware, model_sha256, other_code
+from harness.machine import code_identity, hardware, model_sha256, resume_refusal
 from harness.sources import AgentSource
 from harness.spec import CHECKPOINT_DIR, LOCK_FILE, PROGRESS_FILE, HarnessError, Layout, ResolvedConfig, RunSpec
 
@@ -210,12 +210,12 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
         raise HarnessError(f"{progress_path} records evaluations up to step {progress['curve'][-1].get('step')} but "
                            f"{checkpoint_dir} holds no checkpoint; restore it, or delete {seed_dir} to train this "
                            "seed again from step 0")
-    if progress is not None and (changed := other_code(progress.get("code"), code_identity())) is not None:
+    if progress is not None and (refusal := resume_refusal(
+            progress.get("code"), f"seed {seed} of {spec.agent} on {env_id} in {seed_dir}",
+            f"delete {seed_dir} to train this seed again from step 0")):
         # A seed is one run of one code: a resume with other code would give a curve that no
         # commit reproduces, under the entry's one git_commit.
-        raise HarnessError(f"seed {seed} of {spec.agent} on {env_id} in {seed_dir} was trained at {changed}: "
-                           "resume it with the code that trained it (git worktree add --detach DIR <commit>, then run "
-                           f"from DIR), or delete {seed_dir} to train this seed again from step 0")
+        raise HarnessError(refusal)
     if progress is not None and isinstance(progress.get("code"), dict) \
             and (progress["code"].get("git_dirty") or code_identity()["git_dirty"]):
         print(f"warning: seed {seed} of {spec.agent} on {env_id} started or resumes with uncommitted changes in the "

@@ -21,7 +21,7 @@ from typing import Any
 
 from musclebench import registry
 
-from harness.machine import code_identity, other_code
+from harness.machine import resume_refusal
 from harness.protocol import _jsonable, check_finite, folder_lock, run_seed, write_json_atomic
 from harness.sources import AgentSource
 from harness.spec import CHECKPOINT_DIR, PROGRESS_FILE, RUN_FILE, HarnessError, Layout, ResolvedConfig, RunSpec
@@ -124,23 +124,20 @@ def prepare(spec: RunSpec, source: AgentSource) -> tuple[RunSpec, dict[str, Reso
                 raise HarnessError(f"--resume: --steps {spec.steps} is below the run's budget "
                                    f"{previous['steps']}; a budget can only grow")
         for seed in spec.seeds:
-            if (changed := _trained_with_other_code(layout.seed_dir(spec.agent, env_id, seed) / PROGRESS_FILE)):
-                raise HarnessError(
-                    f"--resume: seed {seed} of {spec.agent} on {env_id} in {run_dir} was trained at {changed}: "
-                    "resume it with the code that trained it (git worktree add --detach DIR <commit>, then run "
-                    "from DIR), or choose another --out")
+            progress_path = layout.seed_dir(spec.agent, env_id, seed) / PROGRESS_FILE
+            if (refusal := resume_refusal(_saved_code(progress_path), f"seed {seed} of {spec.agent} on {env_id} "
+                                          f"in {run_dir}", "choose another --out")):
+                raise HarnessError(f"--resume: {refusal}")
     return spec, resolved
 
 
-def _trained_with_other_code(progress_path: Path) -> str | None:
-    """How the code that trained a seed (its ``progress.json``'s ``code``) differs from this
-    code, or None (the same code, no seed yet, or a record that does not say: an unreadable one
-    is the seed's own run to report)."""
+def _saved_code(progress_path: Path) -> Any:
+    """The code identity a seed's ``progress.json`` keeps (``code``), or None (no seed yet, or a
+    record that does not say: an unreadable one is the seed's own run to report)."""
     try:
-        saved = json.loads(progress_path.read_text()).get("code")
+        return json.loads(progress_path.read_text()).get("code")
     except (OSError, ValueError, AttributeError):
         return None
-    return other_code(saved, code_identity())
 
 
 def resolve_config(spec: RunSpec, env_id: str, source: AgentSource) -> ResolvedConfig:

@@ -21,7 +21,8 @@ from musclebench import leaderboard
 
 from harness import cli as evaluate
 from harness import HarnessError, run
-from harness.machine import code_identity, other_code
+from harness.machine import code_identity, other_code, resume_refusal
+from harness.protocol import run_seed
 from harness.results import build_entry
 from harness.spec import PROGRESS_FILE, RUN_FILE, Layout, ResolvedConfig
 
@@ -185,6 +186,37 @@ def test_a_seed_resumes_only_with_the_code_that_trained_it(reference_run, tmp_pa
     path.write_text(json.dumps({k: v for k, v in progress.items() if k != "code"}))
     report = run(spec(tmp_path, resume=True), LinearSource())
     assert report.ok and curves(tmp_path) == curves(reference_run[0])
+
+
+def test_a_seed_run_outside_the_runner_is_refused_with_the_runners_words(reference_run, tmp_path):
+    # run_seed is what a Ray task calls: it checks the code itself, in the runner's one message
+    with pytest.raises(KeyboardInterrupt):
+        run(spec(tmp_path), LinearSource(crash_at=(0, 2)))
+    seed_dir = Layout(tmp_path).seed_dir("linear", ENV, 0)
+    progress = json.loads((seed_dir / PROGRESS_FILE).read_text())
+    forged = {**progress, "code": {**progress["code"], "git_commit": "1" * 40, "musclebench_version": "0.0.0-other"}}
+    (seed_dir / PROGRESS_FILE).write_text(json.dumps(forged))
+    expected = resume_refusal(forged["code"], f"seed 0 of linear on {ENV} in {seed_dir}",
+                              f"delete {seed_dir} to train this seed again from step 0")
+    assert expected is not None and "\n" not in expected
+    with pytest.raises(HarnessError) as info:
+        run_seed(spec(tmp_path, resume=True), ENV, 0, LinearSource(), ResolvedConfig(overrides={}))
+    assert str(info.value) == expected
+    assert json.loads((seed_dir / PROGRESS_FILE).read_text()) == forged  # nothing was written
+
+
+def test_the_resume_refusal_names_the_commit_to_check_out():
+    now = code_identity()
+    assert resume_refusal(dict(now), "seed 0", "choose another --out") is None
+    assert resume_refusal(None, "seed 0", "choose another --out") is None  # a record from before the code was kept
+    other = {**now, "git_commit": "c" * 40, "musclebench_version": "0.0.0-other"}
+    refusal = resume_refusal(other, "seed 0 of sac on E in D", "choose another --out")
+    assert refusal is not None and refusal.startswith("seed 0 of sac on E in D was trained at ")
+    if now["git_commit"] != "unknown":
+        assert "git worktree add --detach DIR cccccccccccc, then run from DIR" in refusal
+    assert refusal.endswith("or choose another --out")
+    unknown = {**other, "git_commit": "unknown"}
+    assert "git worktree add --detach DIR <commit>" in (resume_refusal(unknown, "seed 0", "x") or "")
 
 
 def test_an_entry_is_not_written_from_seeds_of_other_code(reference_run):
