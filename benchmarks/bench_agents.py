@@ -1,8 +1,11 @@
-"""Training steps per second of DynSyn-SAC and SAR (training phase) vs SAC on the same env, in one run.
+"""Training steps per second of DynSyn-SAC, SAR (training phase) and DEP-RL vs SAC on the same env, in one run.
 
 Each agent uses the env's Table A.3 configuration except for the sizes given here (envs,
 buffer); learning starts after the warm-up so that every measured step includes its gradient
-updates. Target: DynSyn >= 0.95x SAC.
+updates. DEP-RL runs without its prefill (``dep_warmup_steps`` 0: the walks' 2e5 DEP-only steps
+would be the whole benchmark); its controllers still step and learn at every step of every env,
+its interventions draw as in training, and its replay samples 2-step returns. Target: DynSyn >=
+0.95x SAC.
 
     python benchmarks/bench_agents.py --env musclebench/MyoLegsWalk-v0 --steps 2000
 """
@@ -53,6 +56,7 @@ def main() -> None:
             "dynsyn": measure("dynsyn", args.env, args.steps, args.envs, common),
             "sar": measure("sar", args.env, args.steps, args.envs,
                            {**common, "play_timesteps": 0, "synergy_path": synergy_path}),
+            "deprl": measure("deprl", args.env, args.steps, args.envs, {**common, "dep_warmup_steps": 0}),
         }
     print(f"env {args.env}, {args.envs} envs, {args.steps} measured steps per agent")
     for name, rate in rates.items():
