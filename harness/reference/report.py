@@ -10,6 +10,9 @@ e.g. of ``python -m harness.reference.set``) and writes, per env:
 * one figure of the task metrics the entries record at each evaluation point (a walk's distance,
   fall rate and velocity; a manipulation's success and errors), the same way: whether the
   policies do the task as they train, beside how much return they earn;
+* where FIGURE_DIR holds the rollout GIFs of ``harness.reference.best_seed``
+  (``<agent>__<Env>.gif``), one sheet of frames of each agent's best-seed episode, side by side
+  (:mod:`harness.reference.figures`): what the final policies do;
 * one table: final return (mean ± SD over seeds), the task metrics of the final evaluation
   (mean ± SD over seeds), the area under the curve and the steps each agent needs to reach
   SAC's final return.
@@ -50,6 +53,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from harness.reference.figures import RolloutSheetError, plot_rollout_sheet, save_png
 from musclebench import registry
 from musclebench.leaderboard import (
     METRIC_LABELS,
@@ -276,21 +280,6 @@ def choice_markdown(rows: Sequence[Mapping[str, Any]]) -> list[str]:
     return lines + [""]
 
 
-def _save_png(fig, path: Path) -> Path:
-    """Lay out ``fig``, write it to ``path`` atomically (cropped to its content) and close it."""
-    import matplotlib.pyplot as plt
-
-    from musclebench.fileio import atomic_output
-
-    fig.tight_layout()
-    try:
-        with atomic_output(path, suffix=".png") as tmp:
-            fig.savefig(tmp, bbox_inches="tight")
-    finally:
-        plt.close(fig)
-    return path
-
-
 def plot_reward_per_step(rows: Sequence[Mapping[str, Any]], path: Path, title: str) -> Path:
     """Grouped horizontal bars: per reward term (and the whole return), each explained agent's
     reward per step over its best seed's final episodes, in the agent's colour. Terms that are
@@ -324,7 +313,7 @@ def plot_reward_per_step(rows: Sequence[Mapping[str, Any]], path: Path, title: s
     ax.spines["right"].set_visible(False)
     ax.grid(True, axis="x", alpha=0.3, linewidth=0.6)
     ax.legend(frameon=False, fontsize=7, loc="upper center", bbox_to_anchor=(0.4, -0.12), ncol=min(3, len(explained)))
-    return _save_png(fig, path)
+    return save_png(fig, path)
 
 
 def metric_series(entry: Mapping[str, Any], name: str) -> dict[str, list[float]] | None:
@@ -382,7 +371,7 @@ def plot_task_metric_curves(env_results: Sequence[tuple[Path, Mapping[str, Any]]
         ax.grid(True, alpha=0.3, linewidth=0.6)
     axes[0][0].legend(frameon=False, fontsize=7)
     fig.suptitle(title, fontsize=10, fontweight="bold")
-    return _save_png(fig, path)
+    return save_png(fig, path)
 
 
 def _fmt_steps(value: int | None, has_target: bool) -> str:
@@ -393,7 +382,8 @@ def _fmt_steps(value: int | None, has_target: bool) -> str:
 
 def markdown(tables: Mapping[str, list[dict[str, Any]]], figures: Mapping[str, Path], relative_to: Path,
              term_figures: Mapping[str, Path] | None = None, chosen: Sequence[Mapping[str, Any]] = (),
-             metric_figures: Mapping[str, Path] | None = None) -> str:
+             metric_figures: Mapping[str, Path] | None = None,
+             rollout_figures: Mapping[str, Path] | None = None) -> str:
     lines = choice_markdown(chosen)
     for env_id, rows in tables.items():
         entry = registry.get(env_id)
@@ -403,6 +393,9 @@ def markdown(tables: Mapping[str, list[dict[str, Any]]], figures: Mapping[str, P
         if metric_figures and env_id in metric_figures:
             figure = os.path.relpath(metric_figures[env_id], relative_to).replace(os.sep, "/")
             lines += [f"![{entry.paper_name}: task metrics over training, mean ± SD over seeds]({figure})", ""]
+        if rollout_figures and env_id in rollout_figures:
+            figure = os.path.relpath(rollout_figures[env_id], relative_to).replace(os.sep, "/")
+            lines += [f"![{entry.paper_name}: each agent's best seed, frames of its final policy's episode]({figure})", ""]
         names = [n for n in METRIC_LABELS if any(n in r["task_metrics"] for r in rows)]
         header = ["agent", "steps per seed", "seeds", "final return"] + [METRIC_LABELS[n] for n in names] + [
             "area under curve (mean return)", "steps to SAC's final return"]
@@ -454,7 +447,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ReportError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    tables, figures, metric_figures = {}, {}, {}
+    tables, figures, metric_figures, rollout_figures = {}, {}, {}, {}
     for env_id, env_results in results.items():
         tables[env_id] = summarize(env_id, env_results, explained)
         entry = registry.get(env_id)
@@ -470,6 +463,15 @@ def main(argv: Sequence[str] | None = None) -> int:
                                                  f"{entry.paper_name}: task metrics over training")
         if metrics_figure is not None:
             metric_figures[env_id] = metrics_figure
+        gifs = [(result["agent"], args.figures / f"{result['agent']}__{entry.name}.gif") for _, result in env_results]
+        try:
+            sheet = plot_rollout_sheet(gifs, args.figures / f"{entry.name}_rollouts.png",
+                                       f"{entry.paper_name}: each agent's best seed, its final policy")
+        except RolloutSheetError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        if sheet is not None:
+            rollout_figures[env_id] = sheet
     term_figures = {}
     for env_id, rows in tables.items():
         if any("breakdown" in r for r in rows):
@@ -478,11 +480,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                                                         f"{entry.paper_name}: what the return is made of")
     chosen = choice(tables, plan=args.set_plan)
     write_text_atomic(args.markdown, markdown(tables, figures, args.markdown.parent, term_figures, chosen,
-                                              metric_figures))
+                                              metric_figures, rollout_figures))
     json_path = args.json or args.markdown.with_suffix(".json")
     write_text_atomic(json_path, json.dumps({"envs": {env: rows for env, rows in tables.items()}, "choice": chosen},
                                             indent=1) + "\n")
-    print(f"wrote {args.markdown}, {json_path} and {len(figures) + len(metric_figures) + len(term_figures)} figure(s) "
+    count = len(figures) + len(metric_figures) + len(term_figures) + len(rollout_figures)
+    print(f"wrote {args.markdown}, {json_path} and {count} figure(s) "
           f"in {args.figures}")
     return 0
 
