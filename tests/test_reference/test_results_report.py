@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from harness.reference import best_seed, report
+from harness.reference.figures import metric_series
 from leaderboard_helpers import reference_entry as fake_entry
 from musclebench import leaderboard, registry
 
@@ -67,11 +68,11 @@ def test_the_task_metrics_over_training_are_a_figure_of_their_own(outs):
             point["metrics"] = {"success_rate": [0.1 * k, 0.2 * k, 0.3 * k], "drop_rate": [1.0, 0.5, 0.0]}
         folder = folders[0]
         leaderboard.write_yaml_atomic(folder / "results" / f"{agent}__MyoHandReorient100.yaml", entries[agent])
-    series = report.metric_series(entries["sar"], "success_rate")
+    series = metric_series(entries["sar"], "success_rate")
     assert series["steps"] == [200, 300, 400]  # from the end of SAR's play phase, as its return
     assert series["mean"] == pytest.approx([0.4, 0.6, 0.8]) and series["std"] == pytest.approx(
         [float(np.std([0.2, 0.4, 0.6])), float(np.std([0.3, 0.6, 0.9])), float(np.std([0.4, 0.8, 1.2]))])
-    assert report.metric_series(entries["dynsyn"], "success_rate") is None
+    assert metric_series(entries["dynsyn"], "success_rate") is None
     assert report.main([*map(str, folders), "--markdown", str(md), "--figures", str(figures)]) == 0
     assert (figures / "MyoHandReorient100_task_metrics.png").stat().st_size > 1000
     assert "![MyoHand-Reorient100: task metrics over training, mean ± SD over seeds]" \
