@@ -87,6 +87,15 @@ class AgentSource(abc.ABC):
         bytes freed. Default: keep everything (0)."""
         return 0
 
+    def export_policy(self, name: str, directory: Path, dest: Path) -> Path:
+        """Called for a finished seed whose run is to go on on another machine
+        (``harness.reference.carry``): write under ``dest`` a checkpoint of the newest one in
+        ``directory`` that :meth:`load_policy` plays with the same actions and that holds no
+        training state (small enough to travel in a repository); its step directory. Default:
+        refused, since only the agent knows what of its checkpoint plays."""
+        raise HarnessError(f"the agent source {type(self).__name__} cannot export the policy of a {name!r} "
+                           "checkpoint (AgentSource.export_policy, docs/agent_api.md)")
+
 
 class RegistrySource(AgentSource):
     """``agents.registry.make_agent`` and ``AGENTS[name].load_checkpoint``."""
@@ -157,6 +166,9 @@ class RegistrySource(AgentSource):
 
     def drop_replay(self, name, directory):
         return self._registry().agent_class(name).drop_replay(directory)
+
+    def export_policy(self, name, directory, dest):
+        return self._registry().agent_class(name).export_policy(directory, dest)
 
     @staticmethod
     def _harness_checkpoints_only(agent):

@@ -397,6 +397,19 @@ class Agent:
                    if step_dir.is_dir() and not step_dir.is_symlink())
 
     @classmethod
+    def export_policy(cls, directory: str | Path, dest: str | Path) -> Path:
+        """A checkpoint under ``dest`` that holds only the policy of the newest checkpoint in
+        ``directory`` (about 1 MB at Legs-Walk sizes); it plays, it cannot train
+        (``agents.common.checkpoint.sb3.export_policy``). Returns its step directory."""
+        return sb3.export_policy(Path(directory), Path(dest), cls)
+
+    @classmethod
+    def _policy_extra(cls, extra: dict[str, Any]) -> dict[str, Any]:
+        """What a policy export keeps of :meth:`_extra_state`: what :meth:`_restore_policy_state`
+        reads. Default: all of it."""
+        return extra
+
+    @classmethod
     def load_checkpoint(cls, directory: str | Path, *, policy_only: bool = False) -> Agent:
         """The agent of a checkpoint of this class (``CheckpointError`` for another agent's:
         ``agents.registry.load_agent`` loads any). ``policy_only``: to play the policy, not to

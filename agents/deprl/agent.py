@@ -222,3 +222,7 @@ class DepRLAgent(Agent):
         # DEP and its intervention schedule only explore during training (one row per training
         # env); predict never goes through them.
         pass
+
+    @classmethod
+    def _policy_extra(cls, extra: dict[str, Any]) -> dict[str, Any]:
+        return {}  # DEP's controller state: 5.9 MB at Legs-Walk's 80 envs, none of it plays

@@ -54,6 +54,7 @@ from pathlib import Path
 from harness.reference import best_seed as record_best_seed  # the one reader of a finished result
 from harness.reference import breakdown as reward_breakdown
 from harness.reference import report as results_report
+from harness.reference.carry import CARRIED, SEEDS_DIR
 from harness.reference.checkout import ROOT
 from harness.reference.rerun import resume_problem  # what the re-run check compares
 from harness.sources import RegistrySource
@@ -230,6 +231,9 @@ def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, 
     print(f"    python -m harness.reference.rerun {shown(kept / 'results' / result.name)} --code WT "
           f"--report {shown(kept / 'rerun' / (name + '.md'))}")
     print(f"  the {registry.get(env_id).paper_name} paragraph of docs/results.md, quoting docs/results/tables.json")
+    carried = sorted((root / CARRIED).glob(f"*/{SEEDS_DIR}/{agent}/{result.stem.split('__', 1)[1]}"))
+    if carried:  # the seeds carried from another machine are in the entry now
+        print(f"  git rm -r {' '.join(shown(path) for path in carried)}")
     added = [kept / "results" / result.name, kept / "curves" / curve.name, docs / "figures",
              boards, docs / "leaderboards.md", docs / "results"]
     print(f"  git add {' '.join(shown(path) for path in added)}")

@@ -59,10 +59,18 @@ def test_publishes_board_files_tables_and_is_safe_to_repeat(tmp_path, repo, caps
     assert (repo / "docs" / "figures" / "results" / "MyoLegsWalk.png").is_file()
     printed = capsys.readouterr().out
     assert "harness.reference.rerun" in printed and "a" * 12 in printed  # the re-run check, at the entry's commit
-    # again: nothing is submitted twice, nothing refused
+    assert "git rm" not in printed
+    # again: nothing is submitted twice, nothing refused; seeds carried from another machine
+    # (harness.reference.carry) are in the entry now, and their folder is named for removal
+    carried = repo / "docs" / "results" / "carried" / ("a" * 12) / "seeds" / "sac" / "MyoLegsWalk"
+    carried.mkdir(parents=True)
+    (carried.parent / "MyoHandReorient100").mkdir()
     assert publish.main(argv) == 0
     assert len(board_entries(repo)) == 1
-    assert "already holds this entry" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "already holds this entry" in printed
+    [removal] = [line for line in printed.splitlines() if "git rm -r" in line]
+    assert removal.endswith("seeds/sac/MyoLegsWalk")
 
 
 def test_a_different_kept_result_is_refused_before_anything_is_written(tmp_path, repo, capsys):

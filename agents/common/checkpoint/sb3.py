@@ -26,7 +26,9 @@ from agents.common.checkpoint.format import (
     FORMAT_VERSION, POLICY_ONLY_STATE, CheckpointError, WrongAgentError, encode, one_line, read_state,
     verify_checkpoint,
 )
-from agents.common.checkpoint.store import ChunkLinker, checkpoint_candidates, none_usable, write_step_directory
+from agents.common.checkpoint.store import (
+    REPLAY_PREFIX, ChunkLinker, checkpoint_candidates, none_usable, write_step_directory,
+)
 from agents.common.replay import ReplayFormatError
 from agents.common.sampler_state import NOT_STARTED, restore_sampler_state, sampler_state
 from musclebench.envs.state import SimStateError
@@ -75,6 +77,76 @@ def save_checkpoint(agent, directory: Path) -> Path:
                                  keep=max(int(agent.config.checkpoint_keep), 1), own=own)
     own.add(final.resolve())
     return final
+
+
+POLICY_EXPORT = "policy_export"
+"""The manifest field of a checkpoint written by :func:`export_policy`: where its policy came from."""
+
+CRITIC_PREFIXES = ("critic.", "critic_target.")
+"""The policy tensors that only training reads (SB3's SAC policy: the twin critics and their targets)."""
+
+
+def export_policy(directory: Path, dest: Path, agent_class: type) -> Path:
+    """Copy the policy of the newest verified checkpoint in ``directory`` into a checkpoint of
+    its own under ``dest`` (a checkpoint root); returns its step directory.
+
+    The copy holds what a policy-only load reads and nothing else: per model the policy's
+    tensors without the critics (:data:`CRITIC_PREFIXES`), the step and update counters and the
+    observation normalization; of the agent's own state what it plays with
+    (``agent_class._policy_extra``). Left out: critics, optimizers, RNG states, the training
+    envs' episodes in progress and the replay buffer (a Legs-Walk DEP-RL checkpoint of 17 MB and
+    gigabytes of replay becomes about 1 MB). It is the form in which a finished seed of a long
+    run travels to another machine (``harness.reference.carry``, docs/harness.md): its manifest
+    keeps the source's fields (agent, env, seed, config and its hash) and adds
+    :data:`POLICY_EXPORT` (the source step and the SHA-256 of its ``state.pt``);
+    ``load_checkpoint(..., policy_only=True)`` plays it with the source's actions, a load for
+    training refuses it in one line.
+
+    Raises:
+        CheckpointError: no checkpoint under ``directory`` verifies (as a policy-only load
+            verifies it), it is of another agent, or ``dest`` cannot be written.
+    """
+    directory, dest = Path(directory), Path(dest)
+    problems: list[str] = []
+    for step_dir in checkpoint_candidates(directory):
+        try:
+            manifest = verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,))
+        except CheckpointError as exc:
+            problems.append(str(exc))
+            continue
+        break
+    else:
+        raise CheckpointError(none_usable(directory, problems))
+    if manifest["agent"] != agent_class.name:
+        raise WrongAgentError(f"checkpoint {step_dir} holds a {manifest['agent']!r} agent, not {agent_class.name!r}")
+    state = read_state(step_dir)
+    kept = ("num_timesteps", "n_updates", "episode_num", "vecnormalize")
+    played = {
+        "format": FORMAT_VERSION,
+        "models": {name: {"policy": {key: tensor for key, tensor in model["policy"].items()
+                                     if not key.startswith(CRITIC_PREFIXES)},
+                          **{key: model[key] for key in kept}}
+                   for name, model in state["models"].items()},
+        "rng": {}, "samplers": {},
+        "extra": agent_class._policy_extra(state["extra"]),
+    }
+    replay = [entry for name, entry in manifest["files"].items() if name.split("/", 1)[0].startswith(REPLAY_PREFIX)]
+    dropped = dict(manifest.get("replay_dropped") or {"files": 0, "bytes": 0})
+    dropped["files"] = int(dropped["files"]) + len(replay)
+    dropped["bytes"] = int(dropped["bytes"]) + sum(int(entry.get("size", 0)) for entry in replay)
+    fields = {key: value for key, value in manifest.items() if key not in ("format", "num_timesteps", "files")}
+    fields.update(replay_dropped=dropped, episodes_not_saved={name: "a policy export holds no episodes"
+                                                              for name in state["models"]},
+                  **{POLICY_EXPORT: {"source_step": step_dir.name,
+                                     "source_state_sha256": manifest["files"][POLICY_ONLY_STATE]["sha256"],
+                                     "source_format": manifest["format"]}})
+
+    def write(tmp: Path, linker: ChunkLinker) -> None:
+        buffer = io.BytesIO()
+        th.save(encode(played), buffer)
+        (tmp / POLICY_ONLY_STATE).write_bytes(buffer.getbuffer())
+
+    return write_step_directory(dest, int(manifest["num_timesteps"]), write, fields, keep=1)
 
 
 LOG_DIR_FROM_ROOT = "log_dir_from_checkpoints"
@@ -164,6 +236,10 @@ def policy_config(config: dict[str, Any]) -> dict[str, Any]:
 
 def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any], policy_only: bool = False):
     manifest = verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,) if policy_only else None)
+    if not policy_only and manifest.get(POLICY_EXPORT):
+        raise CheckpointError(f"{step_dir}: it holds only the policy of a finished run (exported from its "
+                              f"{manifest[POLICY_EXPORT].get('source_step')}: no critics, optimizers or replay "
+                              "buffer); its policy can be played or evaluated, not trained further")
     if not policy_only and manifest.get("replay_dropped"):
         raise CheckpointError(f"{step_dir}: its replay buffer was dropped after the run finished "
                               "(harness.reference.publish --drop-replay); its policy can be played or evaluated, "
@@ -188,7 +264,10 @@ def _load_step(step_dir: Path, agent_class: type, agent_kwargs: dict[str, Any], 
     continued = not policy_only
     try:
         for name, model, vecnorm in agent._models():
-            _restore_model_state(model, vecnorm, state["models"][name])
+            if policy_only:
+                _restore_played_policy(model, vecnorm, state["models"][name])
+            else:
+                _restore_model_state(model, vecnorm, state["models"][name])
             if not policy_only:
                 model.replay_buffer.load(step_dir / f"replay_{name}", layout=layout)
                 notes = manifest.get("episodes_not_saved")
@@ -291,13 +370,29 @@ def _restore_model_state(model, vec_normalize, state: dict[str, Any]) -> None:
     model.policy.load_state_dict(state["policy"])
     model.actor.optimizer.load_state_dict(state["actor_optimizer"])
     model.critic.optimizer.load_state_dict(state["critic_optimizer"])
-    model.num_timesteps = state["num_timesteps"]
-    model._n_updates = state["n_updates"]
-    model._episode_num = state["episode_num"]
     if "log_ent_coef" in state:
         with th.no_grad():
             model.log_ent_coef.copy_(state["log_ent_coef"])
         model.ent_coef_optimizer.load_state_dict(state["ent_coef_optimizer"])
+    _restore_counters_and_normalization(model, vec_normalize, state)
+
+
+def _restore_played_policy(model, vec_normalize, state: dict[str, Any]) -> None:
+    """What ``predict`` reads of a model's state: every policy tensor but the critics' (SB3's
+    SAC acts through ``policy.actor`` alone), the counters and the observation normalization.
+    A full checkpoint and its :func:`export_policy` copy restore the same actor."""
+    loaded = model.policy.load_state_dict(state["policy"], strict=False)
+    missing = [key for key in loaded.missing_keys if not key.startswith(CRITIC_PREFIXES)]
+    if missing or loaded.unexpected_keys:
+        raise KeyError(f"the saved policy lacks {missing[:3]} or holds unknown tensors "
+                       f"{list(loaded.unexpected_keys)[:3]}")
+    _restore_counters_and_normalization(model, vec_normalize, state)
+
+
+def _restore_counters_and_normalization(model, vec_normalize, state: dict[str, Any]) -> None:
+    model.num_timesteps = state["num_timesteps"]
+    model._n_updates = state["n_updates"]
+    model._episode_num = state["episode_num"]
     stats = state["vecnormalize"]
     vec_normalize.obs_rms.mean, vec_normalize.obs_rms.var = stats["obs_mean"], stats["obs_var"]
     vec_normalize.obs_rms.count = stats["obs_count"]
