@@ -27,7 +27,7 @@ from agents.common.checkpoint.format import (
     verify_checkpoint,
 )
 from agents.common.checkpoint.store import (
-    REPLAY_PREFIX, ChunkLinker, checkpoint_candidates, none_usable, write_step_directory,
+    ChunkLinker, checkpoint_candidates, none_usable, replay_dropped, write_step_directory,
 )
 from agents.common.replay import ReplayFormatError
 from agents.common.sampler_state import NOT_STARTED, restore_sampler_state, sampler_state
@@ -130,12 +130,8 @@ def export_policy(directory: Path, dest: Path, agent_class: type) -> Path:
         "rng": {}, "samplers": {},
         "extra": agent_class._policy_extra(state["extra"]),
     }
-    replay = [entry for name, entry in manifest["files"].items() if name.split("/", 1)[0].startswith(REPLAY_PREFIX)]
-    dropped = dict(manifest.get("replay_dropped") or {"files": 0, "bytes": 0})
-    dropped["files"] = int(dropped["files"]) + len(replay)
-    dropped["bytes"] = int(dropped["bytes"]) + sum(int(entry.get("size", 0)) for entry in replay)
     fields = {key: value for key, value in manifest.items() if key not in ("format", "num_timesteps", "files")}
-    fields.update(replay_dropped=dropped, episodes_not_saved={name: "a policy export holds no episodes"
+    fields.update(replay_dropped=replay_dropped(manifest), episodes_not_saved={name: "a policy export holds no episodes"
                                                               for name in state["models"]},
                   **{POLICY_EXPORT: {"source_step": step_dir.name,
                                      "source_state_sha256": manifest["files"][POLICY_ONLY_STATE]["sha256"],

@@ -216,6 +216,21 @@ def prune_checkpoints(directory: Path, keep: int = 1) -> list[Path]:
 REPLAY_PREFIX = "replay_"
 
 
+def replay_files(manifest: dict[str, Any]) -> dict[str, Any]:
+    """The manifest's entries of the replay buffers' files."""
+    return {name: entry for name, entry in manifest["files"].items()
+            if name.split("/", 1)[0].startswith(REPLAY_PREFIX)}
+
+
+def replay_dropped(manifest: dict[str, Any]) -> dict[str, int]:
+    """The ``replay_dropped`` field of the manifest once its replay files are gone: what it
+    already records plus their number and bytes."""
+    replay = replay_files(manifest)
+    dropped = dict(manifest.get("replay_dropped") or {"files": 0, "bytes": 0})
+    return {"files": int(dropped["files"]) + len(replay),
+            "bytes": int(dropped["bytes"]) + sum(int(entry.get("size", 0)) for entry in replay.values())}
+
+
 def drop_replay(step_dir: Path) -> int:
     """Delete the replay buffers of a finished run's checkpoint ``step_dir``, keep its policy.
 
@@ -235,13 +250,10 @@ def drop_replay(step_dir: Path) -> int:
     step_dir = Path(step_dir)
     manifest = verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,))
     files = manifest["files"]
-    replay = {name: entry for name, entry in files.items() if name.split("/", 1)[0].startswith(REPLAY_PREFIX)}
+    replay = replay_files(manifest)
     if replay:
-        dropped = dict(manifest.get("replay_dropped") or {"files": 0, "bytes": 0})
-        dropped["files"] = int(dropped["files"]) + len(replay)
-        dropped["bytes"] = int(dropped["bytes"]) + sum(int(entry.get("size", 0)) for entry in replay.values())
         manifest = {**manifest, "files": {n: e for n, e in files.items() if n not in replay},
-                    "replay_dropped": dropped}
+                    "replay_dropped": replay_dropped(manifest)}
         fileio.write_text_atomic(step_dir / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True, default=str))
     freed = 0
     for folder in sorted(step_dir.glob(REPLAY_PREFIX + "*")):
