@@ -73,6 +73,23 @@ def similarity_matrix(
     still_norm = 1e-6 * math.sqrt(segment_length) if kind == "pearson" else 0.0
     total = np.zeros((n_muscles, n_muscles))
     chunk = np.empty((chunk_segments * segment_length, n_muscles), dtype=np.float32)
+    # One BLAS thread: the float32 products below are then a function of the lengths alone. With
+    # OpenBLAS's default of one thread per core they differed in the seventh digit between one
+    # and two threads on a CPU that runs its Haswell kernel (docs/decisions.md, "The synergy
+    # similarity on one BLAS thread"), and the analysis of seeds in worker processes, which
+    # inherit another thread setting, then differed from the serial one.
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        _accumulate(used, low, span, chunk, total, n_segments, segment_length, chunk_segments, kind, still_norm)
+    similarity = total / n_segments
+    similarity = 0.5 * (similarity + similarity.T)
+    return similarity
+
+
+def _accumulate(used, low, span, chunk, total, n_segments, segment_length, chunk_segments, kind, still_norm) -> None:
+    """Add each segment's Gram matrix of normalized (and, for Pearson, centred) lengths to ``total``."""
+    n_muscles = used.shape[1]
     for start in range(0, n_segments, chunk_segments):
         count = min(chunk_segments, n_segments - start)
         block = chunk[: count * segment_length]
@@ -89,9 +106,6 @@ def similarity_matrix(
         norms[still] = 0.0
         segments *= norms[:, None, :]
         total += block.T @ block
-    similarity = total / n_segments
-    similarity = 0.5 * (similarity + similarity.T)
-    return similarity
 
 
 def distance_matrix(similarity: np.ndarray) -> np.ndarray:

@@ -119,6 +119,21 @@ def test_similarity_matches_the_per_segment_definition():
     assert (distance >= 0).all() and (np.diag(distance) == 0).all()
 
 
+@pytest.mark.parametrize("kind", ["cosine", "pearson"])
+def test_similarity_does_not_depend_on_the_callers_blas_threads(kind):
+    """The same bits under one BLAS thread and under two: a worker process that inherits another
+    thread setting computes the serial analysis's matrix (on a CPU running OpenBLAS's Haswell
+    kernel the unpinned products differed by 1.5e-7 between the two)."""
+    from threadpoolctl import threadpool_limits
+
+    lengths = np.random.default_rng(0).random((100 * 200, 80))
+    with threadpool_limits(limits=2):
+        two = similarity_matrix(lengths, kind=kind)
+    with threadpool_limits(limits=1):
+        one = similarity_matrix(lengths, kind=kind)
+    assert np.array_equal(one, two)
+
+
 def test_pearson_similarity_is_the_mean_segment_correlation():
     rng = np.random.default_rng(2)
     lengths = rng.random((1000, 4)).astype(np.float32)
