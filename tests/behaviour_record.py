@@ -13,7 +13,10 @@ written at the commit before the change by::
 An intended change of the agents' numerics records the agents alone again (``--agents-only``:
 the env records stay; each agent entry keeps the ``machine`` it was recorded on, which the test
 uses for its bit-for-bit comparison). A new env, or one whose behaviour changed on purpose, is
-recorded alone the same way (``--envs ID[,ID...]``: the other records stay).
+recorded alone the same way (``--envs ID[,ID...]``: the other records stay). ``--this-machine``
+adds, for each agent, the full fingerprint of this machine kind (``other_machines``, taken at a
+commit whose behaviour is the recorded one's) and the fingerprint at the first gradient update
+(``at_first_update``), which every machine kind compares.
 
 Floats are compared bit for bit when the CPU and the numeric libraries are those of the
 recording (digests), and otherwise through summaries with a tolerance: another CPU's SIMD paths
@@ -130,7 +133,9 @@ def agent_fingerprint(agent) -> dict[str, Any]:
     return out
 
 
-def record_agent(name: str, env_id: str = AGENT_ENV, steps: int = AGENT_STEPS, seed: int = 0) -> dict[str, Any]:
+def record_agent(name: str, env_id: str = AGENT_ENV, steps: int = AGENT_STEPS, seed: int = 0,
+                 learn: int | None = None) -> dict[str, Any]:
+    """The fingerprint of agent ``name`` after ``learn`` of its ``steps`` (all of them by default)."""
     from agents.registry import make_agent
 
     overrides = dict(AGENT_CONFIG, total_timesteps=steps)
@@ -138,11 +143,34 @@ def record_agent(name: str, env_id: str = AGENT_ENV, steps: int = AGENT_STEPS, s
         overrides["play_timesteps"] = steps // 2
     agent = make_agent(name, env_id, seed=seed, config_overrides=overrides, n_envs=AGENT_N_ENVS)
     try:
-        agent.learn(steps)
+        agent.learn(steps if learn is None else learn)
         return {"env": env_id, "steps": steps, "seed": seed, "overrides": overrides, "n_envs": AGENT_N_ENVS,
                 "fingerprint": agent_fingerprint(agent)}
     finally:
         agent.close()
+
+
+def record_agent_start(name: str, recorded: dict[str, Any]) -> dict[str, Any]:
+    """The fingerprint of agent ``name`` at its first gradient update (``learning_starts`` steps:
+    the initial weights, the prefill's transitions, the normalizer), for the run ``recorded``
+    describes. Nothing before the first update is fed back through SGD, so another CPU's rounding
+    stays at the env's own (:func:`record_env`), where the 2,000 steps' weights can diverge."""
+    steps = int(AGENT_CONFIG["learning_starts"])
+    record = record_agent(name, env_id=recorded["env"], steps=recorded["steps"], seed=recorded["seed"], learn=steps)
+    return {"learn": steps, "fingerprint": record["fingerprint"], "machine": machine()}
+
+
+def record_agent_here(name: str, recorded: dict[str, Any]) -> dict[str, Any]:
+    """The full fingerprint of agent ``name`` on this machine kind, for ``recorded``'s run: the
+    bit-for-bit record of a kind other than the one of ``recorded``."""
+    record = record_agent(name, env_id=recorded["env"], steps=recorded["steps"], seed=recorded["seed"])
+    return {"fingerprint": record["fingerprint"], "machine": machine()}
+
+
+def agent_records(recorded: dict[str, Any], default_machine: dict[str, Any]) -> list[dict[str, Any]]:
+    """Every full fingerprint of an agent entry, each with the machine kind it was taken on."""
+    return [{"fingerprint": recorded["fingerprint"], "machine": recorded.get("machine", default_machine)},
+            *recorded.get("other_machines", [])]
 
 
 def record_all(env_ids: list[str], agents: list[str]) -> dict[str, Any]:
@@ -171,6 +199,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--agents-only", action="store_true",
                         help="record the agents again into the existing --out, keeping its env records; each "
                              "agent entry keeps the machine it was recorded on")
+    parser.add_argument("--this-machine", action="store_true",
+                        help="add this machine kind's full fingerprint of each agent to the existing --out "
+                             "(other_machines), and record every agent's fingerprint at its first update")
     parser.add_argument("--envs", default="",
                         help="record these env ids (comma-separated) again into the existing --out, keeping the "
                              "other records; each env entry keeps the machine it was recorded on")
@@ -191,6 +222,18 @@ def main(argv: list[str] | None = None) -> None:
         data["envs"].update({env_id: {**record_env(env_id), "machine": machine()} for env_id in env_ids})
         args.out.write_text(json.dumps(data, indent=None, separators=(",", ":")) + "\n")
         print(f"wrote {args.out}: {len(env_ids)} envs recorded again")
+        return
+    if args.this_machine:
+        data = json.loads(args.out.read_text())
+        here = machine()
+        for name in names:
+            entry = data["agents"][name]
+            entry["at_first_update"] = record_agent_start(name, entry)
+            kept = [r for r in entry.get("other_machines", []) if r["machine"] != here]
+            if all(r["machine"] != here for r in agent_records({**entry, "other_machines": kept}, data["machine"])):
+                entry["other_machines"] = [*kept, record_agent_here(name, entry)]
+        args.out.write_text(json.dumps(data, indent=None, separators=(",", ":")) + "\n")
+        print(f"wrote {args.out}: {len(names)} agents recorded at their first update and on this machine kind")
         return
     if args.agents_only:
         if not args.out.is_file():

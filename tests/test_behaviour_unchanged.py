@@ -86,7 +86,7 @@ def test_env_trajectory_unchanged(entry):
     compare_records(live["records"], recorded["records"], entry.id, same_machine)
 
 
-def compare_fingerprints(live: dict, recorded: dict, where: str, same_machine: bool = True) -> None:
+def compare_fingerprints(live: dict, recorded: dict, where: str, same_machine: bool = True, rtol: float = 5e-2) -> None:
     assert sorted(live) == sorted(recorded), f"{where}: keys changed"
     for key, value in recorded.items():
         here = live[key]
@@ -94,13 +94,13 @@ def compare_fingerprints(live: dict, recorded: dict, where: str, same_machine: b
             if "digest" in value and same_machine:
                 assert here["digest"] == value["digest"], f"{where}.{key} changed"
             else:
-                compare_fingerprints(here, value, f"{where}.{key}", same_machine)
+                compare_fingerprints(here, value, f"{where}.{key}", same_machine, rtol)
         elif key == "digest":
             continue  # another machine: the sums below carry the comparison
         elif isinstance(value, float):
-            # 2,000 steps of SGD amplify rounding differences between CPUs; bit equality is the
-            # real check, on the recording's machine kind.
-            assert same_machine or close(here, value, 5e-2), f"{where}.{key}: {here} != {value}"
+            # another machine kind: its rounding (the env's, before any update); bit equality is
+            # the real check, on the recording's machine kind
+            assert same_machine or close(here, value, rtol), f"{where}.{key}: {here} != {value}"
             if same_machine:
                 assert here == value, f"{where}.{key}: {here} != {value}"
         else:
@@ -109,9 +109,25 @@ def compare_fingerprints(live: dict, recorded: dict, where: str, same_machine: b
 
 @pytest.mark.parametrize("name", sorted(RECORDED["agents"]))
 def test_agent_first_training_steps_unchanged(name):
+    """Up to the first gradient update on every machine kind (within the env's rounding), and
+    all 2,000 steps bit for bit on a kind that holds a full record. 2,000 steps of SGD amplify
+    another CPU's rounding without bound: measured on an AMD EPYC with AVX512-VP2INTERSECT against
+    the record of one without it, SAC's weight sums stayed within 0.33 % but DynSyn's moved by up
+    to 168 % and SAR's replay actions' sum (near zero) by 27 times its recorded value, so across kinds the
+    full run's weights say nothing, and the first update's state says whether the run is the same."""
     recorded = RECORDED["agents"][name]
-    live = behaviour_record.record_agent(name, env_id=recorded["env"], steps=recorded["steps"], seed=recorded["seed"])
+    here = behaviour_record.machine()
+    start = recorded["at_first_update"]
+    live = behaviour_record.record_agent(name, env_id=recorded["env"], steps=recorded["steps"], seed=recorded["seed"],
+                                         learn=start["learn"])
     assert live["overrides"] == recorded["overrides"]
-    # An agent recorded again after an intended change of numerics keeps its own machine.
-    same_machine = behaviour_record.machine() == recorded.get("machine", RECORDED["machine"])
-    compare_fingerprints(live["fingerprint"], recorded["fingerprint"], name, same_machine)
+    compare_fingerprints(live["fingerprint"], start["fingerprint"], f"{name} at its first update",
+                         here == start["machine"], rtol=1e-4)
+    full = [r for r in behaviour_record.agent_records(recorded, RECORDED["machine"]) if r["machine"] == here]
+    if not full:
+        print(f"{name}: no full record of this machine kind; record one with "
+              f"python tests/behaviour_record.py --out tests/data/behaviour_fingerprints.json --this-machine "
+              f"--agents {name}")
+        return
+    live = behaviour_record.record_agent(name, env_id=recorded["env"], steps=recorded["steps"], seed=recorded["seed"])
+    compare_fingerprints(live["fingerprint"], full[0]["fingerprint"], name, True)
