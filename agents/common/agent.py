@@ -399,7 +399,7 @@ class Agent:
     @classmethod
     def export_policy(cls, directory: str | Path, dest: str | Path) -> Path:
         """A checkpoint under ``dest`` that holds only the policy of the newest checkpoint in
-        ``directory`` (about 1 MB at Legs-Walk sizes); it plays, it cannot train
+        ``directory`` (0.98 MB for a Legs-Walk seed); it plays, it cannot train
         (``agents.common.checkpoint.sb3.export_policy``). Returns its step directory."""
         return sb3.export_policy(Path(directory), Path(dest), cls)
 
