@@ -51,6 +51,7 @@ def test_the_export_plays_the_source_policy_and_holds_nothing_to_train_on(tmp_pa
     replay = sum(p.stat().st_size for p in source_step.glob("replay_*/**/*") if p.is_file())
     assert replay > 0 and manifest["replay_dropped"]["bytes"] == replay  # what was left out, recorded
     assert manifest["seed"] == 1 and manifest["agent"] == name and manifest["num_timesteps"] == 400
+    assert str(tmp_path) not in (step_dir / MANIFEST).read_text()  # no path of this machine travels with it
     assert (step_dir / "state.pt").stat().st_size < (source_step / "state.pt").stat().st_size / 2
     state = th.load(step_dir / "state.pt", weights_only=True)
     for model in state["models"].values():

@@ -130,8 +130,10 @@ def export_policy(directory: Path, dest: Path, agent_class: type) -> Path:
         "rng": {}, "samplers": {},
         "extra": agent_class._policy_extra(state["extra"]),
     }
-    fields = {key: value for key, value in manifest.items() if key not in ("format", "num_timesteps", "files")}
-    fields.update(replay_dropped=replay_dropped(manifest), episodes_not_saved={name: "a policy export holds no episodes"
+    fields = {key: value for key, value in manifest.items()
+              if key not in ("format", "num_timesteps", "files", LOG_DIR_FROM_ROOT)}
+    # a played policy logs nowhere (restored_log_dir); the source's folder names a machine's path
+    fields.update(log_dir=None, replay_dropped=replay_dropped(manifest), episodes_not_saved={name: "a policy export holds no episodes"
                                                               for name in state["models"]},
                   **{POLICY_EXPORT: {"source_step": step_dir.name,
                                      "source_state_sha256": manifest["files"][POLICY_ONLY_STATE]["sha256"],
