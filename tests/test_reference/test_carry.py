@@ -130,3 +130,28 @@ def test_what_cannot_be_carried_is_refused_in_one_line(tmp_path, two_seeds):
     with pytest.raises(RequestError, match="restore them into a new --out"):
         carry.restore(repo / commit[:12], other)
     assert carry.main(["restore", str(repo / commit[:12]), "--out", str(out)]) == 2  # seed 0 differs there
+
+
+@pytest.mark.parametrize("case, match", [
+    ("unknown run", "not a run of the reference set"),
+    ("before the budget", "ends at step 1500000, before the run's budget 3000000"),
+    ("no policy", "holds no checkpoint/"),
+    ("unreadable", "does not read as JSON"),
+    ("other code", "was trained by commit 1111"),
+])
+def test_a_carried_seed_that_cannot_be_laid_out_is_refused_before_anything_is_copied(tmp_path, case, match):
+    commit = "a" * 40
+    carried = tmp_path / "carried" / commit[:12]
+    seed = carried / "seeds" / ("nosuchagent" if case == "unknown run" else "deprl") / "LegsWalk" / "seed_0"
+    (seed / "checkpoint").mkdir(parents=True)
+    (carried / STATE_FILE).write_text(json.dumps({"commit": commit}))
+    step = 1_500_000 if case == "before the budget" else 3_000_000
+    record = {"curve": [{"step": step, "returns": [1.0]}],
+              "code": {"git_commit": "1" * 40 if case == "other code" else commit, "git_dirty": False}}
+    (seed / "progress.json").write_text("{" if case == "unreadable" else json.dumps(record))
+    if case == "no policy":
+        (seed / "checkpoint").rmdir()
+    out = tmp_path / "out"
+    with pytest.raises(RequestError, match=match):
+        carry.restore(carried, out)
+    assert not out.exists()
