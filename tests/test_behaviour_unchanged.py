@@ -110,11 +110,15 @@ def compare_fingerprints(live: dict, recorded: dict, where: str, same_machine: b
 @pytest.mark.parametrize("name", sorted(RECORDED["agents"]))
 def test_agent_first_training_steps_unchanged(name):
     """Up to the first gradient update on every machine kind (within the env's rounding), and
-    all 2,000 steps bit for bit on a kind that holds a full record. 2,000 steps of SGD amplify
-    another CPU's rounding without bound: measured on an AMD EPYC with AVX512-VP2INTERSECT against
-    the record of one without it, SAC's weight sums stayed within 0.33 % but DynSyn's moved by up
-    to 168 % and SAR's replay actions' sum (near zero) by 27 times its recorded value, so across kinds the
-    full run's weights say nothing, and the first update's state says whether the run is the same."""
+    all 2,000 steps bit for bit on a kind that holds a full record. Measured on an AMD EPYC with
+    AVX512-VP2INTERSECT against the records of other kinds: the agents' env, MyoHand-Reorient100,
+    leaves the recorded trajectory at its 30th step by rounding (every walk and Arm-Locate stay
+    bit for bit); open loop, as the random actions before the first update are, a perturbation of
+    that size moves 200 steps' reward and observation sums by about 1e-9, but a policy acting on
+    what it sees and 2,000 steps of SGD amplify it: SAC's weight sums stayed within 0.33 %,
+    DynSyn's moved by up to 168 % and SAR's replay actions' sum (near zero) by 27 times its
+    recorded value. Across kinds the full run's weights therefore say nothing; the first update's
+    state says whether the run is the same."""
     recorded = RECORDED["agents"][name]
     here = behaviour_record.machine()
     start = recorded["at_first_update"]
