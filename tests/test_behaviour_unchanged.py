@@ -111,14 +111,14 @@ def compare_fingerprints(live: dict, recorded: dict, where: str, same_machine: b
 def test_agent_first_training_steps_unchanged(name):
     """Up to the first gradient update on every machine kind (within the env's rounding), and
     all 2,000 steps bit for bit on a kind that holds a full record. Measured on an AMD EPYC with
-    AVX512-VP2INTERSECT against the records of other kinds: the agents' env, MyoHand-Reorient100,
-    leaves the recorded trajectory at its 30th step by rounding (every walk and Arm-Locate stay
-    bit for bit); open loop, as the random actions before the first update are, a perturbation of
-    that size moves 200 steps' reward and observation sums by about 1e-9, but a policy acting on
-    what it sees and 2,000 steps of SGD amplify it: SAC's weight sums stayed within 0.33 %,
-    DynSyn's moved by up to 168 % and SAR's replay actions' sum (near zero) by 27 times its
-    recorded value. Across kinds the full run's weights therefore say nothing; the first update's
-    state says whether the run is the same."""
+    AVX512-VP2INTERSECT against the agents' records of a Zen 4 EPYC: SAC's weight sums stayed
+    within 0.33 %, DynSyn's moved by up to 168 % and SAR's replay actions' sum (near zero) by 27
+    times its recorded value. The agents' env, MyoHand-Reorient100, left its record (of an Intel
+    CPU with AMX) at its 30th step there by rounding; open loop, as the random actions before
+    the first update are, a perturbation of that size (1e-14 to 1e-10 on every joint at step 30)
+    moved 200 steps' reward and observation sums by at most 5e-9, so a policy acting on what it
+    sees and SGD are what amplify it. Across kinds the full run's weights therefore say nothing;
+    the first update's state says whether the run is the same."""
     recorded = RECORDED["agents"][name]
     here = behaviour_record.machine()
     start = recorded["at_first_update"]
