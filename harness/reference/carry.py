@@ -33,7 +33,7 @@ import sys
 from pathlib import Path
 
 from harness.reference.checkout import ROOT, RequestError
-from harness.reference.runs import REFERENCE_SET, SEEDS, STATE_FILE, Run, _last_step, _paths, status
+from harness.reference.runs import REFERENCE_SET, SEEDS, STATE_FILE, Run, _last_step, _paths, _record, status
 from harness.spec import CHECKPOINT_DIR, PROGRESS_FILE, RUN_FILE
 
 CARRIED = Path("docs/results/carried")  # relative to the repository root
@@ -87,14 +87,8 @@ def _code_problem(record: dict, commit: str) -> str | None:
 
 
 def finished_seeds(out: Path, run: Run) -> list[int]:
-    """The seeds of ``run`` whose last evaluation reached the run's budget."""
-    _, run_dir = _paths(out, run)
-    found = []
-    for seed in SEEDS:
-        path = run_dir / f"seed_{seed}" / PROGRESS_FILE
-        if path.is_file() and _last_step(_read_json(path, "a seed's record")) >= run.steps:
-            found.append(seed)
-    return found
+    """The seeds of ``run`` whose last evaluation reached the run's budget (as the set counts them)."""
+    return [seed for seed in SEEDS if _last_step(_record(out, run, seed)) >= run.steps]
 
 
 def save(out: Path, to: Path, source=None) -> list[Path]:

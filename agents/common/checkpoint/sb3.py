@@ -27,7 +27,7 @@ from agents.common.checkpoint.format import (
     verify_checkpoint,
 )
 from agents.common.checkpoint.store import (
-    ChunkLinker, checkpoint_candidates, none_usable, replay_dropped, write_step_directory,
+    ChunkLinker, checkpoint_candidates, newest_verified, none_usable, replay_dropped, write_step_directory,
 )
 from agents.common.replay import ReplayFormatError
 from agents.common.sampler_state import NOT_STARTED, restore_sampler_state, sampler_state
@@ -106,17 +106,7 @@ def export_policy(directory: Path, dest: Path, agent_class: type) -> Path:
         CheckpointError: no checkpoint under ``directory`` verifies (as a policy-only load
             verifies it), it is of another agent, or ``dest`` cannot be written.
     """
-    directory, dest = Path(directory), Path(dest)
-    problems: list[str] = []
-    for step_dir in checkpoint_candidates(directory):
-        try:
-            manifest = verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,))
-        except CheckpointError as exc:
-            problems.append(str(exc))
-            continue
-        break
-    else:
-        raise CheckpointError(none_usable(directory, problems))
+    step_dir, manifest = newest_verified(Path(directory), policy_only=True)
     if manifest["agent"] != agent_class.name:
         raise WrongAgentError(f"checkpoint {step_dir} holds a {manifest['agent']!r} agent, not {agent_class.name!r}")
     state = read_state(step_dir)
@@ -133,18 +123,19 @@ def export_policy(directory: Path, dest: Path, agent_class: type) -> Path:
     fields = {key: value for key, value in manifest.items()
               if key not in ("format", "num_timesteps", "files", LOG_DIR_FROM_ROOT)}
     # a played policy logs nowhere (restored_log_dir); the source's folder names a machine's path
-    fields.update(log_dir=None, replay_dropped=replay_dropped(manifest), episodes_not_saved={name: "a policy export holds no episodes"
-                                                              for name in state["models"]},
-                  **{POLICY_EXPORT: {"source_step": step_dir.name,
-                                     "source_state_sha256": manifest["files"][POLICY_ONLY_STATE]["sha256"],
-                                     "source_format": manifest["format"]}})
+    fields.update({
+        "log_dir": None, "replay_dropped": replay_dropped(manifest),
+        "episodes_not_saved": {name: "a policy export holds no episodes" for name in state["models"]},
+        POLICY_EXPORT: {"source_step": step_dir.name, "source_format": manifest["format"],
+                        "source_state_sha256": manifest["files"][POLICY_ONLY_STATE]["sha256"]},
+    })
 
     def write(tmp: Path, linker: ChunkLinker) -> None:
         buffer = io.BytesIO()
         th.save(encode(played), buffer)
         (tmp / POLICY_ONLY_STATE).write_bytes(buffer.getbuffer())
 
-    return write_step_directory(dest, int(manifest["num_timesteps"]), write, fields, keep=1)
+    return write_step_directory(Path(dest), int(manifest["num_timesteps"]), write, fields, keep=1)
 
 
 LOG_DIR_FROM_ROOT = "log_dir_from_checkpoints"

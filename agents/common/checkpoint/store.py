@@ -293,11 +293,21 @@ def checkpoint_agent(directory: Path, *, policy_only: bool = False) -> str:
     Raises:
         CheckpointError: no candidate is complete and uncorrupted.
     """
+    return str(newest_verified(directory, policy_only=policy_only)[1]["agent"])
+
+
+def newest_verified(directory: Path, *, policy_only: bool = False) -> tuple[Path, dict[str, Any]]:
+    """(step directory, manifest) of the first candidate under ``directory`` that verifies
+    (``policy_only``: its ``state.pt`` alone).
+
+    Raises:
+        CheckpointError: no candidate is complete and uncorrupted, naming why for each.
+    """
     directory = Path(directory)
     problems: list[str] = []
     for step_dir in checkpoint_candidates(directory):
         try:
-            return str(verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,) if policy_only else None)["agent"])
+            return step_dir, verify_checkpoint(step_dir, only=(POLICY_ONLY_STATE,) if policy_only else None)
         except CheckpointError as exc:
             problems.append(str(exc))
     raise CheckpointError(none_usable(directory, problems))
