@@ -33,7 +33,7 @@ import sys
 from pathlib import Path
 
 from harness.reference.checkout import ROOT, RequestError
-from harness.reference.runs import REFERENCE_SET, SEEDS, STATE_FILE, Run, _last_step, _paths, _record, status
+from harness.reference.runs import REFERENCE_SET, STATE_FILE, finished_seeds, last_step, run_paths, status
 from harness.spec import CHECKPOINT_DIR, PROGRESS_FILE, RUN_FILE
 
 CARRIED = Path("docs/results/carried")  # relative to the repository root
@@ -86,11 +86,6 @@ def _code_problem(record: dict, commit: str) -> str | None:
     return None
 
 
-def finished_seeds(out: Path, run: Run) -> list[int]:
-    """The seeds of ``run`` whose last evaluation reached the run's budget (as the set counts them)."""
-    return [seed for seed in SEEDS if _last_step(_record(out, run, seed)) >= run.steps]
-
-
 def save(out: Path, to: Path, source=None) -> list[Path]:
     """Carry every finished seed of an unfinished run of ``out`` into ``to/<commit12>``; the seed
     folders written (those already carried, unchanged, are not)."""
@@ -104,7 +99,7 @@ def save(out: Path, to: Path, source=None) -> list[Path]:
     for run in REFERENCE_SET:
         if status(out, run) == "done":
             continue  # its entry is written: harness.reference.publish brings it in
-        _, run_dir = _paths(out, run)
+        _, run_dir = run_paths(out, run)
         seeds = finished_seeds(out, run)
         if not seeds:
             continue
@@ -145,20 +140,20 @@ def restore(carried: Path, out: Path) -> list[Path]:
     if (out / STATE_FILE).exists() and _set_commit(out) != commit:
         raise RequestError(f"{out} holds a reference set of commit {_set_commit(out)[:12]}, the carried seeds are "
                            f"of {commit[:12]}: restore them into a new --out")
-    runs = {(run.agent, _paths(out, run)[1].name): run for run in REFERENCE_SET}
+    runs = {(run.agent, run_paths(out, run)[1].name): run for run in REFERENCE_SET}
     written: list[Path] = []
     plan: list[tuple[Path, Path]] = []
     for run_folder in sorted((carried / SEEDS_DIR).glob("*/*")):
         run = runs.get((run_folder.parent.name, run_folder.name))
         if run is None:
             raise RequestError(f"{run_folder} is not a run of the reference set (harness.reference.runs.REFERENCE_SET)")
-        _, run_dir = _paths(out, run)
+        _, run_dir = run_paths(out, run)
         for seed_folder in sorted(run_folder.glob("seed_*")):
             record = _read_json(seed_folder / PROGRESS_FILE, "a carried seed's record")
             if (problem := _code_problem(record, commit)) is not None:
                 raise RequestError(f"{seed_folder} {problem}")
-            if _last_step(record) < run.steps:
-                raise RequestError(f"{seed_folder} ends at step {_last_step(record)}, before the run's budget "
+            if last_step(record) < run.steps:
+                raise RequestError(f"{seed_folder} ends at step {last_step(record)}, before the run's budget "
                                    f"{run.steps}: only finished seeds are carried")
             if not (seed_folder / CHECKPOINT_DIR).is_dir():
                 raise RequestError(f"{seed_folder} holds no {CHECKPOINT_DIR}/ (its policy)")

@@ -83,14 +83,15 @@ def command(run: Run, out: Path, python: str, *, resume: bool) -> list[str]:
     return argv + (["--resume"] if resume else [])
 
 
-def _paths(out: Path, run: Run) -> tuple[Path, Path]:
+def run_paths(out: Path, run: Run) -> tuple[Path, Path]:
+    """(the run's result entry, its folder of seeds) under the set's out folder."""
     name = run.name.split("/")[0]
     return out / "results" / f"{run.agent}__{name}.yaml", out / "runs" / run.agent / name
 
 
 def status(out: Path, run: Run) -> str:
     """``done`` (the result entry of this run is written), ``started`` or ``new``."""
-    result, run_dir = _paths(out, run)
+    result, run_dir = run_paths(out, run)
     if result.is_file():
         from musclebench.leaderboard import load_yaml
 
@@ -100,9 +101,9 @@ def status(out: Path, run: Run) -> str:
     return "started" if run_dir.exists() else "new"
 
 
-def _record(out: Path, run: Run, seed: int) -> dict | None:
+def seed_record(out: Path, run: Run, seed: int) -> dict | None:
     """A seed's ``progress.json``, or None when it has none that reads."""
-    _, run_dir = _paths(out, run)
+    _, run_dir = run_paths(out, run)
     try:
         record = json.loads((run_dir / f"seed_{seed}" / "progress.json").read_text())
     except (OSError, ValueError):
@@ -110,7 +111,7 @@ def _record(out: Path, run: Run, seed: int) -> dict | None:
     return record if isinstance(record, dict) and isinstance(record.get("curve"), list) else None
 
 
-def _last_step(record: dict | None) -> int:
+def last_step(record: dict | None) -> int:
     """The step of a seed's last evaluation; 0 without one, or for a record that does not read."""
     try:
         return int(record["curve"][-1]["step"]) if record and record["curve"] else 0
@@ -118,11 +119,16 @@ def _last_step(record: dict | None) -> int:
         return 0
 
 
+def finished_seeds(out: Path, run: Run) -> list[int]:
+    """The seeds whose last evaluation is at the run's budget."""
+    return [seed for seed in SEEDS if last_step(seed_record(out, run, seed)) >= run.steps]
+
+
 def seed_progress(out: Path, run: Run) -> list[str]:
     """One line per seed: the step and return of its last evaluation (``progress.json``)."""
     lines = []
     for seed in SEEDS:
-        record = _record(out, run, seed)
+        record = seed_record(out, run, seed)
         if record is None:
             lines.append(f"seed {seed}: not started")
             continue
@@ -145,8 +151,8 @@ def totals(out: Path, run: Run) -> tuple[int, float, int]:
     """(steps evaluated over the seeds, their ``wall_seconds``, their ``trained_steps``)."""
     done, seconds, trained = 0, 0.0, 0
     for seed in SEEDS:
-        record = _record(out, run, seed)
-        step = _last_step(record)
+        record = seed_record(out, run, seed)
+        step = last_step(record)
         try:
             if record:
                 seconds, trained = seconds + float(record["wall_seconds"]), trained + int(record["trained_steps"])
@@ -203,11 +209,10 @@ def _held_bytes(folder: Path) -> int:
 
 def disk_needed(out: Path, run: Run) -> int:
     """The bytes the run's unfinished seeds will still write into their checkpoints."""
-    _, run_dir = _paths(out, run)
+    _, run_dir = run_paths(out, run)
     needed = 0
-    for seed in SEEDS:
-        if _last_step(_record(out, run, seed)) < run.steps:
-            needed += max(0, replay_bytes(run) - _held_bytes(run_dir / f"seed_{seed}" / "checkpoint"))
+    for seed in set(SEEDS) - set(finished_seeds(out, run)):
+        needed += max(0, replay_bytes(run) - _held_bytes(run_dir / f"seed_{seed}" / "checkpoint"))
     return needed
 
 
@@ -244,7 +249,7 @@ def set_aside(out: Path, run: Run, seed: int, stamp: str) -> list[Path]:
 
     from harness.spec import LOCK_FILE, Layout
 
-    result, run_dir = _paths(out, run)
+    result, run_dir = run_paths(out, run)
     seed_dir = run_dir / f"seed_{seed}"
     if not seed_dir.is_dir():
         raise RequestError(f"--train-again {run.name}/{seed}: {seed_dir} does not exist; nothing to train again")
@@ -297,7 +302,7 @@ def write_state(out: Path, commit: str) -> None:
 def check_entry(out: Path, run: Run, commit: str) -> None:
     from musclebench.leaderboard import load_yaml
 
-    result, _ = _paths(out, run)
+    result, _ = run_paths(out, run)
     entry = load_yaml(result)
     if entry.get("git_commit") != commit or entry.get("git_dirty"):
         raise RuntimeError(f"{result} records commit {entry.get('git_commit')} (dirty: {entry.get('git_dirty')}), "
