@@ -180,6 +180,22 @@ def hours_left(out: Path, run: Run, since: tuple[float, int] | None = None) -> t
     return left * seconds / trained / 3600, "at the recorded pace"
 
 
+def selection_line(out: Path, runs: Sequence[Run]) -> str:
+    """How far the selected runs are: their finished seeds, and the wall hours the rest needs at
+    the out folder's recorded pace (every seed record of the set in ``out``: wall seconds per
+    trained step, setup and evaluations included). Envs and agents differ in cost, so this is
+    the folder's average, not a per-run forecast (:func:`hours_left` gives that once a run has a pace)."""
+    finished = sum(len(finished_seeds(out, run)) for run in runs)
+    left = sum(len(SEEDS) * run.steps - totals(out, run)[0] for run in runs)
+    recorded = [totals(out, run) for run in REFERENCE_SET]
+    seconds, trained = sum(r[1] for r in recorded), sum(r[2] for r in recorded)
+    line = f"the selection: {finished} of {len(SEEDS) * len(runs)} seeds finished, {left:,} steps to go"
+    if trained <= 0 or left <= 0:
+        return line
+    return (f"{line}, about {left * seconds / trained / 3600:.1f} h at the folder's recorded pace "
+            f"({1e5 * seconds / trained:.0f} s per 1e5 steps)")
+
+
 REPLAY_MARGIN = 1.05  # the terminal observations, the two kept checkpoints' unshared chunks
 
 

@@ -65,6 +65,7 @@ from harness.reference.runs import (
     progress_line,
     seed_progress,
     select,
+    selection_line,
     set_aside,
     status,
     totals,
@@ -191,6 +192,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     states = {run: status(out, run) for run in runs}
     _log(f"reference set at commit {commit[:12]} in {ROOT}, out {out}: "
          + ", ".join(f"{r.name} {states[r]}" for r in runs))
+    _log(selection_line(out, runs))
     if args.dry_run:
         for run in runs:
             detail = f" ({progress_line(out, run)})" if states[run] == "started" else ""

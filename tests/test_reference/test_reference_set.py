@@ -92,6 +92,25 @@ def test_states_new_started_done(tmp_path):
     assert runs.status(tmp_path, run) == "done"
 
 
+def test_the_selection_line_counts_finished_seeds_and_the_folders_pace(tmp_path):
+    chosen = runs.select(["MyoHandReorient100/deprl", "ArmLocate/sac"])
+    assert runs.selection_line(tmp_path, chosen) == "the selection: 0 of 6 seeds finished, 12,000,000 steps to go"
+
+    def record(agent, env, seed, step, wall, trained):
+        folder = tmp_path / "runs" / agent / env / f"seed_{seed}"
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / "progress.json").write_text(json.dumps(
+            {"curve": [{"step": step, "returns": [1.0]}], "wall_seconds": wall, "trained_steps": trained}))
+
+    record("deprl", "MyoHandReorient100", 0, 1_000_000, 1_000.0, 1_000_000)  # finished
+    record("deprl", "MyoHandReorient100", 1, 500_000, 1_000.0, 500_000)
+    record("sac", "LegsWalk", 0, 3_000_000, 1_000.0, 500_000)  # outside the selection: its pace still counts
+    # 3,000 s over 2e6 trained steps: 150 s per 1e5; 1.5e6 + 3e6 * 3 steps left
+    line = runs.selection_line(tmp_path, chosen)
+    assert line.startswith("the selection: 1 of 6 seeds finished, 10,500,000 steps to go, about ")
+    assert f"about {10_500_000 * 3_000 / 2_000_000 / 3600:.1f} h" in line and "(150 s per 1e5 steps)" in line
+
+
 def test_an_out_folder_stays_with_its_commit(tmp_path):
     runs.write_state(tmp_path, "a" * 40)
     runs.check_state(tmp_path, "a" * 40, resume=True)
