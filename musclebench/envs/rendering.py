@@ -61,6 +61,12 @@ class Rendering:
                 # Tendon-heavy models (700 muscles) draw thousands of visual geoms.
                 max_geom=10000,
             )
+            if self._camera_name is None:
+                # Without a camera name Gymnasium's renderer passes camera id -1 to every offscreen
+                # frame, which makes the camera free again and drops the type of
+                # default_camera_config (a walk's tracking camera stayed where the episode began);
+                # no id keeps the configured camera as it is.
+                self._renderer.camera_id = None
         return self._renderer.render(self.render_mode)
 
     def close(self):

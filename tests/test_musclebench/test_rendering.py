@@ -77,3 +77,46 @@ def test_gymnasiums_check_env_with_its_render_check_passes(env_id, monkeypatch):
             check_env(env.unwrapped, skip_render_check=False)
     finally:
         env.close()
+
+
+def _move_root(env, distance: float) -> None:
+    """Translate the walker's root ``distance`` m along the task's forward direction (free or slide joints)."""
+    import mujoco
+    import numpy as np
+
+    model, data = env.model, env.data
+    forward = np.asarray(env._forward, dtype=float)
+    first = model.body_jntadr[env._root_id]
+    for joint in range(first, first + model.body_jntnum[env._root_id]):
+        address = model.jnt_qposadr[joint]
+        if model.jnt_type[joint] == mujoco.mjtJoint.mjJNT_FREE:
+            data.qpos[address:address + 2] += distance * forward[:2]
+        elif model.jnt_type[joint] == mujoco.mjtJoint.mjJNT_SLIDE:
+            data.qpos[address] += distance * float(np.dot(model.jnt_axis[joint][:2], forward[:2]))
+    mujoco.mj_forward(model, data)
+
+
+@pytest.mark.parametrize("env_id", ["musclebench/LegsWalk-v0", "musclebench/MyoLegsWalk-v0"])
+def test_a_walks_frames_follow_the_walker(env_id):
+    """The walk's side view tracks the root: 5 m on, the camera looks at the walker, not where it began
+    (Gymnasium's renderer made every offscreen camera free again, and a walking policy left the frame)."""
+    import numpy as np
+
+    env = gymnasium.make(env_id, render_mode="rgb_array", width=160, height=120)
+    try:
+        env.reset(seed=0)
+        walk = env.unwrapped
+        try:
+            start = env.render().astype(int)
+        except Exception as error:  # noqa: BLE001 - no offscreen GL here
+            pytest.skip(f"no offscreen GL backend (set MUJOCO_GL=egl or osmesa): {error}")
+        _move_root(walk, 5.0)
+        moved = env.render().astype(int)
+        camera = walk._renderer.viewer.cam
+        com = walk.data.subtree_com[walk._root_id]
+        assert np.linalg.norm(camera.lookat[:2] - com[:2]) < 0.05, (camera.lookat, com)
+        if env_id == "musclebench/LegsWalk-v0":  # a plain floor: the walker is drawn where it was
+            changed = (np.abs(moved - start).max(axis=-1) > 40)[30:90, 50:110].mean()
+            assert changed < 0.05, changed  # a camera left behind changes 13 % of the centre
+    finally:
+        env.close()
