@@ -355,6 +355,9 @@ def record_video(spec: RunSpec, env_id: str, source: AgentSource, *, max_steps: 
     return _write_frames(layout, spec.agent, env_id, frames, fps)
 
 
+GIF_BUDGET = 2 * 1024 * 1024  # bytes: a video kept in the repository stays small
+
+
 def _write_frames(layout: Layout, agent: str, env_id: str, frames, fps: int) -> Path:
     import imageio.v3 as iio
     import numpy as np
@@ -371,10 +374,17 @@ def _write_frames(layout: Layout, agent: str, env_id: str, frames, fps: int) -> 
     # a palette and dither per frame made a 1.8 s MyoLegs clip 2.5 MB.
     from PIL import Image
 
+    # A camera that follows a walker moves the whole background, so nothing stays still: over
+    # GIF_BUDGET every other frame goes (the clip keeps its length in time) until it fits
+    # (a 10 s MyoLegs walk: 6.2 MB at 50 frames/s).
     images = [Image.fromarray(np.asarray(frame, dtype=np.uint8)) for frame in frames]
     palette = images[0].quantize(colors=256)
     clip = [image.quantize(palette=palette, dither=Image.Dither.NONE) for image in images]
     gif = layout.video(agent, env_id, ".gif")
-    clip[0].save(gif, format="GIF", save_all=True, append_images=clip[1:], duration=round(1000 / fps),
-                 loop=0, optimize=True)
-    return gif
+    duration = 1000 / fps
+    while True:
+        clip[0].save(gif, format="GIF", save_all=True, append_images=clip[1:], duration=round(duration),
+                     loop=0, optimize=True)
+        if gif.stat().st_size <= GIF_BUDGET or len(clip) <= 2:
+            return gif
+        clip, duration = clip[::2], 2 * duration

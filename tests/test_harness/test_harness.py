@@ -476,3 +476,23 @@ def test_a_source_without_a_config_answer_records_none_and_runs(tmp_path):
     report = run(spec(tmp_path / "out", seeds=(0,)), Silent())
     assert report.ok and report.resolved[ENV].config is None and report.resolved[ENV].config_hash is None
 
+
+
+def test_a_gif_over_its_budget_drops_every_other_frame_until_it_fits(tmp_path, monkeypatch):
+    """Frames whose every pixel changes (a camera that follows a walker) do not compress: the clip
+    keeps its length in time with fewer frames, under GIF_BUDGET."""
+    import imageio.v3 as iio
+    import numpy as np
+    from PIL import Image
+
+    from harness import runner
+    from harness.spec import Layout
+
+    monkeypatch.setattr(iio, "imwrite", lambda *a, **k: (_ for _ in ()).throw(RuntimeError("no mp4 plugin")))
+    frames = np.random.default_rng(0).integers(0, 256, size=(40, 120, 160, 3), dtype=np.uint8)
+    monkeypatch.setattr(runner, "GIF_BUDGET", 300_000)
+    gif = runner._write_frames(Layout(tmp_path), "sac", "musclebench/MyoLegsWalk-v0", list(frames), fps=50)
+    assert gif.suffix == ".gif" and gif.stat().st_size <= 300_000
+    with Image.open(gif) as clip:
+        kept = clip.n_frames
+        assert kept < 40 and kept * clip.info["duration"] == pytest.approx(40 * 20, rel=0.05)
