@@ -9,6 +9,8 @@ class (DynSyn), an action wrapper (SAR), extra callbacks and extra checkpoint st
 from __future__ import annotations
 
 import functools
+import sys
+import time
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -18,6 +20,8 @@ import torch as th
 
 import musclebench  # noqa: F401  registers the musclebench ids with Gymnasium
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+from stable_baselines3.common.logger import HumanOutputFormat, Logger
+from stable_baselines3.common.logger import configure as configure_logger
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
 
@@ -37,6 +41,11 @@ SAMPLER_IDLE = "capped"
 """When those workers also take Linux's idle scheduling class (:data:`agents.common.vec_env.IDLE_CLASS`):
 only where niceness alone cannot put them :data:`SAMPLER_NICE` below the learner, as when the
 learner runs under ``nice -n 19`` (there, niced +5, they would weigh as much as it does)."""
+LOG_EVERY = 10_000
+"""Env steps (the agent's, summed over envs) between two writes of the learner's scalars: the
+last update's losses and entropy coefficient, the mean return and length of the last 100
+training episodes, and the steps per second; to TensorBoard under ``log_dir/tensorboard/`` and,
+with ``verbose``, to stdout. 300 points over a 3e6-step run."""
 
 
 def make_env(env_id: str, wrappers: tuple = (), env_options: dict | None = None) -> gym.Env:
@@ -96,6 +105,39 @@ class CallEveryStep(BaseCallback):
 
     def _on_step(self) -> bool:
         return self._function() is not False
+
+
+class LogScalars(BaseCallback):
+    """Writes the model's logger every ``every`` steps of ``step_of()`` (the agent's step count, so
+    SAR's training phase continues its play phase's axis). SB3 writes it only every
+    ``log_interval`` episodes and only with a ``log_interval``; this also records what its
+    ``dump_logs`` records (training episodes' return and length, steps per second)."""
+
+    def __init__(self, every: int, step_of):
+        super().__init__()
+        self.every, self.step_of = int(every), step_of
+
+    def _next_after(self, step: int) -> int:
+        return (step // self.every + 1) * self.every
+
+    def _on_training_start(self) -> None:
+        self._start_step, self._start_time = self.step_of(), time.perf_counter()
+        self._next = self._next_after(self._start_step)
+
+    def _on_step(self) -> bool:
+        step = self.step_of()
+        if step >= self._next:
+            model, logger = self.model, self.model.logger
+            episodes = model.ep_info_buffer or ()
+            if episodes:
+                logger.record("rollout/ep_rew_mean", float(np.mean([episode["r"] for episode in episodes])))
+                logger.record("rollout/ep_len_mean", float(np.mean([episode["l"] for episode in episodes])))
+            elapsed = max(time.perf_counter() - self._start_time, 1e-9)
+            logger.record("time/fps", int((step - self._start_step) / elapsed))
+            logger.record("time/total_timesteps", step, exclude="tensorboard")
+            logger.dump(step=step)
+            self._next = self._next_after(step)
+        return True
 
 
 class Agent:
@@ -252,7 +294,11 @@ class Agent:
         workers = self.sampler_workers(config)
         return SAMPLER_NICE if config.overlap and workers >= usable_cores() else 0
 
-    def _build_model(self, config: SACConfig, action_wrapper=None, total_timesteps: int | None = None):
+    def _build_model(self, config: SACConfig, action_wrapper=None, total_timesteps: int | None = None,
+                     log_name: str = "train"):
+        """(the normalized vec env, the SB3 model) for ``config``; with a ``log_dir`` the model's
+        scalars go to TensorBoard in ``log_dir/tensorboard/<log_name>`` (:data:`LOG_EVERY`), with
+        ``verbose`` to stdout, and otherwise nowhere."""
         if config.torch_threads:
             th.set_num_threads(int(config.torch_threads))
         precision = resolve_precision(str(config.precision))
@@ -305,11 +351,18 @@ class Agent:
             replay_buffer_kwargs={"min_episode_steps": int(self.max_episode_steps or 1), **replay_kwargs},
             optimize_memory_usage=True,
             policy_kwargs=policy_kwargs,
-            tensorboard_log=None if self.log_dir is None else str(self.log_dir / "tensorboard"),
             seed=self.seed,
             device=config.device,
             verbose=self.verbose,
         )
+        # One logger for the model's life: SB3 would make one at every learn() call (the
+        # harness's 1e5-step chunks included), each a new TensorBoard event file, or without a
+        # log folder an empty folder in the system's temporary directory.
+        if self.log_dir is not None:
+            formats = ["stdout", "tensorboard"] if self.verbose else ["tensorboard"]
+            model.set_logger(configure_logger(str(self.log_dir / "tensorboard" / log_name), formats))
+        else:
+            model.set_logger(Logger(folder=None, output_formats=[HumanOutputFormat(sys.stdout)] if self.verbose else []))
         model.schedule_horizon = horizon
         model.overlap = bool(config.overlap)
         apply_precision(model.policy, precision)
@@ -348,13 +401,15 @@ class Agent:
         periodic: list[BaseCallback] = []
         if self.checkpoint_dir is not None and int(self.config.checkpoint_interval) > 0:
             periodic.append(sb3.PeriodicCheckpoint(self, self.checkpoint_dir, int(self.config.checkpoint_interval)))
+        if self.log_dir is not None or self.verbose:
+            periodic.append(LogScalars(LOG_EVERY, lambda: self.num_timesteps))
         callbacks = [*self._extra_callbacks(), *periodic, *callbacks]
         model.learn(
             total_timesteps=int(steps),
             callback=CallbackList(callbacks),
             reset_num_timesteps=False,
             progress_bar=progress_bar,
-            log_interval=None if self.verbose == 0 else 10,
+            log_interval=None,  # LogScalars writes the logger, every LOG_EVERY steps
         )
 
     def _env_action(self, model_action: np.ndarray) -> np.ndarray:

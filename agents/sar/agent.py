@@ -227,7 +227,8 @@ class SARAgent(Agent):
         self._play_steps_done = 0
         if self.play_timesteps > 0:
             self.phase = "play"
-            self.vec_env, self.model = self._build_model(self.config, total_timesteps=self.play_timesteps)
+            self.vec_env, self.model = self._build_model(self.config, total_timesteps=self.play_timesteps,
+                                                           log_name="play")
         else:
             path = self.config.synergy_path
             if path is None:
