@@ -51,7 +51,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import torch as th
-from stable_baselines3.common.logger import configure
+from stable_baselines3.common.logger import Logger
 
 from agents.common.precision import cpu_info
 
@@ -113,7 +113,7 @@ def build_stock(obs_dim: int, act_dim: int, rows: int):
     model = SAC("MlpPolicy", venv, learning_rate=1e-3, buffer_size=(rows + 2) * N_ENVS, learning_starts=0, batch_size=BATCH,
                 tau=0.02, gamma=0.98, gradient_steps=GRADIENT_STEPS, policy_kwargs={"net_arch": list(NET_ARCH)},
                 seed=0, device="cpu")
-    model.set_logger(configure(None, []))  # the logger train() writes to
+    model.set_logger(Logger(folder=None, output_formats=[]))  # the logger train() writes to; no files
     fill(model.replay_buffer, venv, rows, seed=1)
     return model
 
@@ -134,7 +134,6 @@ def build_ours(obs_dim: int, act_dim: int, rows: int, precision: str):
         "n_workers": 0, "buffer_size": (rows + 2) * N_ENVS, "total_timesteps": (rows + 2) * N_ENVS, "precision": precision,
         "overlap": False, "net_arch": list(NET_ARCH), "batch_size": BATCH, "gradient_steps": GRADIENT_STEPS,
         "torch_threads": 1})
-    agent.model.set_logger(configure(None, []))
     fill(agent.model.replay_buffer, agent.vec_env, rows, seed=1)
     return agent
 
