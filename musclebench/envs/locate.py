@@ -18,6 +18,10 @@ POSITION_WEIGHT = 50.0
 ORIENTATION_WEIGHT = 5.0
 """The paper's weights of the two factors R_p and R_o; their product weighs the product term."""
 
+CAMERA_LOOKAT_ABOVE = 0.15
+"""How far above the bottle's start the camera looks (m): the middle of the targets' heights
+(``target_position_low/high``: 0.1 to 0.3 m above the start)."""
+
 SUCCESS_POSITION = 0.025
 SUCCESS_TILT = 0.262
 """A step is a success when the bottle is within 0.025 m of the target position and 0.262 rad
@@ -130,6 +134,11 @@ class LocateEnv(MuscleEnv):
         action_regularization_term(1.0),
         done_term(0.0, "the bottle falls off the table"),
     )
+    default_camera_config = {"distance": 1.2, "elevation": -30.0, "azimuth": 135.0}
+    """The view of videos and rollout sheets: the table from the front and to the side of the
+    arm, looking at :data:`CAMERA_LOOKAT_ABOVE` above the bottle's start, so that the hand, the
+    bottle and every target the task draws are in the frame (the base's 3 m side view drew the
+    bottle a few pixels long). Rendering only: no observation, reward or dynamics depends on it."""
 
     def __init__(
         self,
@@ -182,6 +191,7 @@ class LocateEnv(MuscleEnv):
         model = ms_human.build_arm(shared=True)  # never written to: a worker's envs may share it (musclebench.models)
         self._bind(model)
         super().__init__(model, position_orientation_weight=self.position_weight * self.orientation_weight, **options)
+        self.default_camera_config = {**type(self).default_camera_config, "lookat": self._camera_lookat(model)}
 
     @classmethod
     def weight_keywords(cls) -> dict[str, float]:
@@ -189,6 +199,14 @@ class LocateEnv(MuscleEnv):
         keywords = super().weight_keywords()
         del keywords["position_orientation_weight"]
         return keywords
+
+    def _camera_lookat(self, model: mujoco.MjModel) -> np.ndarray:
+        """:data:`CAMERA_LOOKAT_ABOVE` above the bottle at the start keyframe (scratch data: the
+        shared model is only read, and no attribute of the env changes)."""
+        scratch = mujoco.MjData(model)
+        scratch.qpos[:] = self._initial_qpos
+        mujoco.mj_kinematics(model, scratch)
+        return scratch.xpos[self._object_id] + np.array([0.0, 0.0, CAMERA_LOOKAT_ABOVE])
 
     def _bind(self, model: mujoco.MjModel) -> None:
         self._object_id = model.body(OBJECT_BODY).id

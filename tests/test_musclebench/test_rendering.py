@@ -120,3 +120,44 @@ def test_a_walks_frames_follow_the_walker(env_id):
             assert changed < 0.05, changed  # a camera left behind changes 13 % of the centre
     finally:
         env.close()
+
+
+def test_arm_locates_view_holds_the_bottle_and_every_target():
+    """Arm-Locate's camera looks at the table: the bottle moved 10 cm changes at least 0.5 % of the
+    frame (the base's 3 m side view: 0.15 %), and the target marker at each corner of the box the
+    task draws targets from is drawn whole inside the frame (no changed pixel on its border)."""
+    import itertools
+
+    import mujoco
+    import numpy as np
+
+    env = gymnasium.make("musclebench/ArmLocate-v0", render_mode="rgb_array", width=160, height=120)
+    try:
+        env.reset(seed=0)
+        locate = env.unwrapped
+        start = locate.data.xpos[locate._object_id].copy()
+
+        def frame():
+            mujoco.mj_forward(locate.model, locate.data)
+            return env.render().astype(int)
+
+        def changed(a, b):
+            return np.abs(a - b).max(axis=-1) > 40
+
+        locate.set_target(start + np.array([0.0, 0.0, 20.0]), np.zeros(2))  # far out of view
+        try:
+            away = frame()
+        except Exception as error:  # noqa: BLE001 - no offscreen GL here
+            pytest.skip(f"no offscreen GL backend (set MUJOCO_GL=egl or osmesa): {error}")
+        for corner in itertools.product(*zip(locate.target_position_low, locate.target_position_high)):
+            locate.set_target(start + np.array(corner), np.zeros(2))
+            marker = changed(frame(), away)
+            assert marker.any(), corner
+            border = np.concatenate([marker[0], marker[-1], marker[:, 0], marker[:, -1]])
+            assert not border.any(), corner
+        locate.set_target(start + np.array([0.0, 0.0, 20.0]), np.zeros(2))
+        bottle_z = locate.model.jnt_qposadr[locate.model.body_jntadr[locate._object_id] + 2]
+        locate.data.qpos[bottle_z] += 0.1
+        assert changed(frame(), away).mean() >= 0.005
+    finally:
+        env.close()
