@@ -182,6 +182,40 @@ def _has_checkpoint(checkpoint_dir: Path) -> bool:
     return checkpoint_dir.is_dir() and any(not p.name.startswith(".") for p in checkpoint_dir.iterdir())
 
 
+def _training_mode_refusal(spec: RunSpec, env_id: str, seed: int, mode: dict[str, Any],
+                           progress: dict[str, Any]) -> str | None:
+    """Why this seed may not train in ``mode`` here, or None.
+
+    An entry's seeds train in one mode (precision, overlap, sampler workers:
+    ``harness.results._training_mode``), and one seed in one mode throughout. ``precision: auto``
+    and the default worker count resolve on the machine, so a session on another CPU (one with
+    native bf16 where the run's seeds trained in fp32, another core count) would otherwise go on
+    in another mode: a resumed seed would mix two modes in one curve, a new seed would make the
+    run's entry unwritable when its last seed ends, hours later. Refused before any step.
+    """
+    if not mode:
+        return None
+    recorded = {seed: progress.get("training")} if progress.get("training") else {}
+    layout = Layout(spec.out)
+    for other in spec.seeds:
+        path = layout.seed_dir(spec.agent, env_id, other) / PROGRESS_FILE
+        if other == seed or not path.is_file():
+            continue
+        with contextlib.suppress(ValueError, OSError):
+            other_mode = json.loads(path.read_text()).get("training")
+            if isinstance(other_mode, dict) and other_mode:
+                recorded[other] = other_mode
+    differing = {s: m for s, m in recorded.items() if m != mode}
+    if not differing:
+        return None
+    which, theirs = next(iter(sorted(differing.items())))
+    changed = ", ".join(f"{key} {theirs.get(key)!r} -> {mode.get(key)!r}" for key in sorted({*mode, *theirs})
+                        if theirs.get(key) != mode.get(key))
+    return (f"seed {seed} of {spec.agent} on {env_id} would train in another mode on this machine than seed "
+            f"{which} trained in ({changed}); an entry's seeds train alike (docs/harness.md, \"Determinism\"): "
+            "continue this run on a machine like the one it started on, or start it in a new out folder")
+
+
 def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
                      resolved: ResolvedConfig) -> dict[str, Any]:
     started = time.perf_counter()
@@ -255,8 +289,12 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
             # (from step 0, before any episode: the same as the uninterrupted run)
             **({"resumed_at": [0], "resumed_exactly": [True]} if first_save is not None else {}),
         }
+    training = source.training_mode(spec.agent, agent)
+    if refusal := _training_mode_refusal(spec, env_id, seed, training, progress):
+        agent.close()
+        raise HarnessError(refusal)
     progress.update(agent_config=_jsonable(agent.config), agent_config_hash=agent.config_hash,
-                    hardware=hardware(source), training=source.training_mode(spec.agent, agent))
+                    hardware=hardware(source), training=training)
     wall_before = progress["wall_seconds"]
     import gymnasium
 

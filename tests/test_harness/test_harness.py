@@ -7,6 +7,7 @@ failures) is checked in seconds; ``tests/test_harness/test_harness_agents.py`` r
 from __future__ import annotations
 
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -186,6 +187,52 @@ def test_a_seed_resumes_only_with_the_code_that_trained_it(reference_run, tmp_pa
     path.write_text(json.dumps({k: v for k, v in progress.items() if k != "code"}))
     report = run(spec(tmp_path, resume=True), LinearSource())
     assert report.ok and curves(tmp_path) == curves(reference_run[0])
+
+
+class _ModeSource(LinearSource):
+    """The contract agent on a machine whose training mode (what precision ``auto`` and the
+    default worker count resolve to) is ``mode``."""
+
+    def __init__(self, mode, **kwargs):
+        super().__init__(**kwargs)
+        self.mode = mode
+
+    def training_mode(self, name, agent):
+        return dict(self.mode)
+
+
+def test_a_run_goes_on_only_in_the_mode_its_seeds_trained_in(reference_run, tmp_path):
+    fp32, bf16 = {"precision": "fp32", "sampler_workers": 2}, {"precision": "bf16", "sampler_workers": 2}
+    with pytest.raises(KeyboardInterrupt):
+        run(spec(tmp_path), _ModeSource(fp32, crash_at=(0, 2)))  # seed 0 stops after its 50-step point
+    layout = Layout(tmp_path)
+    path = layout.seed_dir("linear", ENV, 0) / PROGRESS_FILE
+    before = path.read_text()
+    assert json.loads(before)["training"] == fp32
+    # a session on a CPU with native bf16: seed 0 would go on in bf16, half its curve in fp32
+    report = run(spec(tmp_path, resume=True), _ModeSource(bf16))
+    assert not report.ok and not report.entries
+    errors = {f.seed: f.error for f in report.failures}
+    assert re.search(r"seed 0 of linear on \S+ would train in another mode on this machine than "
+                     r"seed 0 trained in \(precision 'fp32' -> 'bf16'\)", errors[0]), errors
+    assert "\n" not in errors[0] and "new out folder" in errors[0]
+    assert path.read_text() == before  # nothing was written
+    # seed 0 finishes in fp32; seed 1, not started, would train in bf16 beside it: refused at its
+    # start, not when the entry is written after its last step
+    with pytest.raises(KeyboardInterrupt):
+        run(spec(tmp_path, resume=True), _ModeSource(fp32, crash_at=(1, 1)))
+    seed_1 = layout.seed_dir("linear", ENV, 1)
+    for item in sorted(seed_1.rglob("*"), reverse=True):  # as if seed 1 had not started
+        item.rmdir() if item.is_dir() else item.unlink()
+    report = run(spec(tmp_path, resume=True), _ModeSource(bf16))
+    assert [f.seed for f in report.failures] == [1] and not report.entries
+    assert re.search(r"seed 1 of linear on \S+ would train in another mode on this machine than "
+                     r"seed 0 trained in \(precision 'fp32' -> 'bf16'\)", report.failures[0].error)
+    assert not (seed_1 / PROGRESS_FILE).exists()
+    # on a machine like the first the run goes on, and is the uninterrupted one
+    report = run(spec(tmp_path, resume=True), _ModeSource(fp32))
+    assert report.ok and curves(tmp_path) == curves(reference_run[0])
+    assert report.entries[ENV]["protocol"]["precision"] == "fp32"
 
 
 def test_a_seed_run_outside_the_runner_is_refused_with_the_runners_words(reference_run, tmp_path):
