@@ -24,7 +24,8 @@ from musclebench import fileio
 
 from harness.machine import code_identity, hardware, model_sha256, resume_refusal
 from harness.sources import AgentSource
-from harness.spec import CHECKPOINT_DIR, LOCK_FILE, PROGRESS_FILE, HarnessError, Layout, ResolvedConfig, RunSpec
+from harness.spec import (CHECKPOINT_DIR, LOCK_FILE, PROGRESS_FILE, HarnessError, Layout, ResolvedConfig, RunSpec,
+                          saved_seed_field)
 
 
 @contextlib.contextmanager
@@ -198,13 +199,9 @@ def _training_mode_refusal(spec: RunSpec, env_id: str, seed: int, mode: dict[str
     recorded = {seed: progress.get("training")} if progress.get("training") else {}
     layout = Layout(spec.out)
     for other in spec.seeds:
-        path = layout.seed_dir(spec.agent, env_id, other) / PROGRESS_FILE
-        if other == seed or not path.is_file():
-            continue
-        with contextlib.suppress(ValueError, OSError):
-            other_mode = json.loads(path.read_text()).get("training")
-            if isinstance(other_mode, dict) and other_mode:
-                recorded[other] = other_mode
+        other_mode = saved_seed_field(layout.seed_dir(spec.agent, env_id, other) / PROGRESS_FILE, "training")
+        if other != seed and isinstance(other_mode, dict) and other_mode:
+            recorded[other] = other_mode
     differing = {s: m for s, m in recorded.items() if m != mode}
     if not differing:
         return None

@@ -24,7 +24,8 @@ from musclebench import registry
 from harness.machine import resume_refusal
 from harness.protocol import _jsonable, check_finite, folder_lock, run_seed, write_json_atomic
 from harness.sources import AgentSource
-from harness.spec import CHECKPOINT_DIR, PROGRESS_FILE, RUN_FILE, HarnessError, Layout, ResolvedConfig, RunSpec
+from harness.spec import (CHECKPOINT_DIR, PROGRESS_FILE, RUN_FILE, HarnessError, Layout, ResolvedConfig, RunSpec,
+                          saved_seed_field)
 
 
 @dataclasses.dataclass
@@ -125,19 +126,10 @@ def prepare(spec: RunSpec, source: AgentSource) -> tuple[RunSpec, dict[str, Reso
                                    f"{previous['steps']}; a budget can only grow")
         for seed in spec.seeds:
             progress_path = layout.seed_dir(spec.agent, env_id, seed) / PROGRESS_FILE
-            if (refusal := resume_refusal(_saved_code(progress_path), f"seed {seed} of {spec.agent} on {env_id} "
+            if (refusal := resume_refusal(saved_seed_field(progress_path, "code"), f"seed {seed} of {spec.agent} on {env_id} "
                                           f"in {run_dir}", "choose another --out")):
                 raise HarnessError(f"--resume: {refusal}")
     return spec, resolved
-
-
-def _saved_code(progress_path: Path) -> Any:
-    """The code identity a seed's ``progress.json`` keeps (``code``), or None (no seed yet, or a
-    record that does not say: an unreadable one is the seed's own run to report)."""
-    try:
-        return json.loads(progress_path.read_text()).get("code")
-    except (OSError, ValueError, AttributeError):
-        return None
 
 
 def resolve_config(spec: RunSpec, env_id: str, source: AgentSource) -> ResolvedConfig:

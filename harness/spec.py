@@ -6,6 +6,7 @@ it (:class:`ResolvedConfig`), its out folder (:class:`Layout`), its errors.
 from __future__ import annotations
 
 import dataclasses
+import json
 from pathlib import Path
 from typing import Any
 
@@ -130,3 +131,12 @@ class Layout:
 
     def video(self, agent: str, env_id: str, suffix: str) -> Path:
         return self.out / "videos" / f"{agent}__{self.env_name(env_id)}{suffix}"
+
+
+def saved_seed_field(progress_path: Path, key: str) -> Any:
+    """What a seed's ``progress.json`` keeps under ``key`` (``code``, ``training``), or None: no
+    seed yet, or a record that does not say (an unreadable one is the seed's own run to report)."""
+    try:
+        return json.loads(progress_path.read_text()).get(key)
+    except (OSError, ValueError, AttributeError):
+        return None
