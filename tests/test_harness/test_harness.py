@@ -1,13 +1,14 @@
-"""The evaluation harness (``python -m agents.evaluate``): protocol, outputs, resume, errors, Ray.
+"""The evaluation harness (``python -m agents.evaluate``): protocol, outputs, errors, Ray.
 
 The tests drive the harness with the contract agent of ``tests/harness_sources.py``
 (:class:`LinearRandomSearch`), so that the harness's own behaviour (chunks, checkpoints, resume,
-failures) is checked in seconds; ``tests/test_harness/test_harness_agents.py`` runs the real agents.
+failures) is checked in seconds; ``test_harness_resume.py`` checks the resume the same way, and
+``tests/test_harness/test_harness_agents.py`` runs the real agents. The ``reference_run`` fixture
+is in this folder's ``conftest.py``.
 """
 from __future__ import annotations
 
 import json
-import re
 import sys
 from pathlib import Path
 
@@ -21,20 +22,8 @@ from harness_sources import ENV, LinearRandomSearch, LinearSource, curves, spec
 from musclebench import leaderboard
 
 from harness import cli as evaluate
-from harness import HarnessError, run
-from harness.machine import code_identity, other_code, resume_refusal
-from harness.protocol import run_seed
-from harness.results import build_entry
-from harness.spec import PROGRESS_FILE, RUN_FILE, Layout, ResolvedConfig
-
-
-@pytest.fixture(scope="module")
-def reference_run(tmp_path_factory):
-    """An uninterrupted 2-seed run of the contract agent: 100 steps, evaluations at 0, 50, 100."""
-    out = tmp_path_factory.mktemp("reference")
-    report = run(spec(out), LinearSource())
-    assert report.ok, report.failures
-    return out, report
+from harness import run
+from harness.spec import RUN_FILE, Layout
 
 
 # ---------------------------------------------------------------------------- protocol
@@ -141,153 +130,6 @@ def test_evaluation_is_the_deterministic_policy_on_fixed_seeds(reference_run):
     returns, lengths = evaluate_policy(agent, ENV, [10_000])
     assert returns == curves(out)[1][-1]["returns"]
     assert lengths[0] >= 1
-
-
-def test_resume_after_interruption_reproduces_the_uninterrupted_run(reference_run, tmp_path):
-    reference, _ = reference_run
-    with pytest.raises(KeyboardInterrupt):
-        run(spec(tmp_path), LinearSource(crash_at=(0, 2)))  # dies in seed 0's second chunk
-    interrupted = json.loads((Layout(tmp_path).seed_dir("linear", ENV, 0) / PROGRESS_FILE).read_text())
-    assert [p["step"] for p in interrupted["curve"]] == [0, 50]
-    assert not Layout(tmp_path).result("linear", ENV).exists()
-
-    # Without --resume the occupied folder is refused; with it the run continues.
-    with pytest.raises(HarnessError, match="--resume"):
-        run(spec(tmp_path), LinearSource())
-    report = run(spec(tmp_path, resume=True), LinearSource())
-    assert report.ok
-    assert curves(tmp_path) == curves(reference)
-    assert report.entries[ENV]["final_returns"] == yaml.safe_load(
-        Layout(reference).result("linear", ENV).read_text())["final_returns"]
-    # The entry says where a seed continued from a checkpoint (seed 0 at 50; seed 1 never
-    # stopped); the uninterrupted run's entry says nothing of resumes.
-    assert report.entries[ENV]["protocol"]["resumed_at"] == [[50], []]
-    # this contract agent does not say that it continued its episodes (episodes_continued), so the
-    # entry does not claim it
-    assert report.entries[ENV]["protocol"]["resumed_exactly"] == [[False], []]
-    assert "resumed_at" not in yaml.safe_load(Layout(reference).result("linear", ENV).read_text())["protocol"]
-    assert leaderboard.validate_entry(report.entries[ENV]) == []
-
-
-def test_a_seed_resumes_only_with_the_code_that_trained_it(reference_run, tmp_path):
-    with pytest.raises(KeyboardInterrupt):
-        run(spec(tmp_path), LinearSource(crash_at=(0, 2)))
-    path = Layout(tmp_path).seed_dir("linear", ENV, 0) / PROGRESS_FILE
-    progress = json.loads(path.read_text())
-    assert progress["code"] == code_identity()  # kept when the seed starts
-    # another commit (or, outside git, another version) trained it: refused before anything runs
-    forged = {**progress, "code": {**progress["code"], "git_commit": "0" * 40, "musclebench_version": "0.0.0-other"}}
-    path.write_text(json.dumps(forged))
-    with pytest.raises(HarnessError, match=r"--resume: seed 0 of linear on \S+ in .* was trained at "
-                                           r"(commit 000000000000|musclebench 0.0.0-other)") as info:
-        run(spec(tmp_path, resume=True), LinearSource())
-    assert "\n" not in str(info.value) and "git worktree add --detach" in str(info.value)
-    assert json.loads(path.read_text()) == forged  # nothing was written
-    # a seed started before its code was kept says nothing of it, and resumes
-    path.write_text(json.dumps({k: v for k, v in progress.items() if k != "code"}))
-    report = run(spec(tmp_path, resume=True), LinearSource())
-    assert report.ok and curves(tmp_path) == curves(reference_run[0])
-
-
-class _ModeSource(LinearSource):
-    """The contract agent on a machine whose training mode (what precision ``auto`` and the
-    default worker count resolve to) is ``mode``."""
-
-    def __init__(self, mode, **kwargs):
-        super().__init__(**kwargs)
-        self.mode = mode
-
-    def training_mode(self, name, agent):
-        return dict(self.mode)
-
-
-def test_a_run_goes_on_only_in_the_mode_its_seeds_trained_in(reference_run, tmp_path):
-    fp32, bf16 = {"precision": "fp32", "sampler_workers": 2}, {"precision": "bf16", "sampler_workers": 2}
-    with pytest.raises(KeyboardInterrupt):
-        run(spec(tmp_path), _ModeSource(fp32, crash_at=(0, 2)))  # seed 0 stops after its 50-step point
-    layout = Layout(tmp_path)
-    path = layout.seed_dir("linear", ENV, 0) / PROGRESS_FILE
-    before = path.read_text()
-    assert json.loads(before)["training"] == fp32
-    # a session on a CPU with native bf16: seed 0 would go on in bf16, half its curve in fp32
-    report = run(spec(tmp_path, resume=True), _ModeSource(bf16))
-    assert not report.ok and not report.entries
-    errors = {f.seed: f.error for f in report.failures}
-    assert re.search(r"seed 0 of linear on \S+ would train in another mode on this machine than "
-                     r"seed 0 trained in \(precision 'fp32' -> 'bf16'\)", errors[0]), errors
-    assert "\n" not in errors[0] and "new out folder" in errors[0]
-    assert path.read_text() == before  # nothing was written
-    # seed 0 finishes in fp32; seed 1, not started, would train in bf16 beside it: refused at its
-    # start, not when the entry is written after its last step
-    with pytest.raises(KeyboardInterrupt):
-        run(spec(tmp_path, resume=True), _ModeSource(fp32, crash_at=(1, 1)))
-    seed_1 = layout.seed_dir("linear", ENV, 1)
-    for item in sorted(seed_1.rglob("*"), reverse=True):  # as if seed 1 had not started
-        item.rmdir() if item.is_dir() else item.unlink()
-    report = run(spec(tmp_path, resume=True), _ModeSource(bf16))
-    assert [f.seed for f in report.failures] == [1] and not report.entries
-    assert re.search(r"seed 1 of linear on \S+ would train in another mode on this machine than "
-                     r"seed 0 trained in \(precision 'fp32' -> 'bf16'\)", report.failures[0].error)
-    assert not (seed_1 / PROGRESS_FILE).exists()
-    # on a machine like the first the run goes on, and is the uninterrupted one
-    report = run(spec(tmp_path, resume=True), _ModeSource(fp32))
-    assert report.ok and curves(tmp_path) == curves(reference_run[0])
-    assert report.entries[ENV]["protocol"]["precision"] == "fp32"
-
-
-def test_a_seed_run_outside_the_runner_is_refused_with_the_runners_words(reference_run, tmp_path):
-    # run_seed is what a Ray task calls: it checks the code itself, in the runner's one message
-    with pytest.raises(KeyboardInterrupt):
-        run(spec(tmp_path), LinearSource(crash_at=(0, 2)))
-    seed_dir = Layout(tmp_path).seed_dir("linear", ENV, 0)
-    progress = json.loads((seed_dir / PROGRESS_FILE).read_text())
-    forged = {**progress, "code": {**progress["code"], "git_commit": "1" * 40, "musclebench_version": "0.0.0-other"}}
-    (seed_dir / PROGRESS_FILE).write_text(json.dumps(forged))
-    expected = resume_refusal(forged["code"], f"seed 0 of linear on {ENV} in {seed_dir}",
-                              f"delete {seed_dir} to train this seed again from step 0")
-    assert expected is not None and "\n" not in expected
-    with pytest.raises(HarnessError) as info:
-        run_seed(spec(tmp_path, resume=True), ENV, 0, LinearSource(), ResolvedConfig(overrides={}))
-    assert str(info.value) == expected
-    assert json.loads((seed_dir / PROGRESS_FILE).read_text()) == forged  # nothing was written
-
-
-def test_the_resume_refusal_names_the_commit_to_check_out():
-    now = code_identity()
-    assert resume_refusal(dict(now), "seed 0", "choose another --out") is None
-    assert resume_refusal(None, "seed 0", "choose another --out") is None  # a record from before the code was kept
-    other = {**now, "git_commit": "c" * 40, "musclebench_version": "0.0.0-other"}
-    refusal = resume_refusal(other, "seed 0 of sac on E in D", "choose another --out")
-    assert refusal is not None and refusal.startswith("seed 0 of sac on E in D was trained at ")
-    if now["git_commit"] != "unknown":
-        assert "git worktree add --detach DIR cccccccccccc, then run from DIR" in refusal
-    assert refusal.endswith("or choose another --out")
-    unknown = {**other, "git_commit": "unknown"}
-    assert "git worktree add --detach DIR <commit>" in (resume_refusal(unknown, "seed 0", "x") or "")
-
-
-def test_an_entry_is_not_written_from_seeds_of_other_code(reference_run):
-    out, _ = reference_run
-    records = [json.loads((Layout(out).seed_dir("linear", ENV, seed) / PROGRESS_FILE).read_text()) for seed in (0, 1)]
-    records[1]["code"] = {**records[1]["code"], "git_commit": "0" * 40, "musclebench_version": "0.0.0-other"}
-    with pytest.raises(RuntimeError, match="seed 1 of linear on .* was trained at"):
-        build_entry(spec(out), ENV, records, ResolvedConfig(overrides={}))
-
-
-def test_other_code_compares_commits_and_else_versions():
-    now = {"git_commit": "a" * 40, "git_dirty": False, "musclebench_version": "1.0"}
-    assert other_code(None, now) is None  # a record from before the code was kept
-    assert other_code(dict(now), now) is None
-    assert other_code({**now, "git_commit": "b" * 40}, now) == "commit bbbbbbbbbbbb, this code is at aaaaaaaaaaaa"
-    outside_git = {**now, "git_commit": "unknown"}
-    assert other_code(now, outside_git) is None  # same version
-    assert other_code({**now, "musclebench_version": "0.9"}, outside_git) == "musclebench 0.9, this code is 1.0"
-
-
-def test_resume_with_other_settings_is_refused(reference_run):
-    out, _ = reference_run
-    with pytest.raises(HarnessError, match="eval_episodes"):
-        run(spec(out, resume=True, eval_episodes=3), LinearSource())
 
 
 def test_out_folder_holds_several_agents_in_one_figure(reference_run, tmp_path):
