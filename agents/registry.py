@@ -65,6 +65,6 @@ def make_agent(name: str, env_id: str, **options: Any) -> Agent:
     """Build agent ``name`` ("sac", "dynsyn", "sar", "deprl") for ``env_id`` with its Table A.3/A.4 config.
 
     ``options`` are those of :class:`agents.common.agent.Agent`: ``seed``, ``config_overrides``,
-    ``n_envs``, ``log_dir``, ``verbose``.
+    ``n_envs``, ``log_dir``, ``verbose``, ``training`` (a run's training mode, kept on this machine).
     """
     return agent_class(name)(env_id, **options)

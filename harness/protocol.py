@@ -183,26 +183,32 @@ def _has_checkpoint(checkpoint_dir: Path) -> bool:
     return checkpoint_dir.is_dir() and any(not p.name.startswith(".") for p in checkpoint_dir.iterdir())
 
 
-def _training_mode_refusal(spec: RunSpec, env_id: str, seed: int, mode: dict[str, Any],
-                           progress: dict[str, Any]) -> str | None:
-    """Why this seed may not train in ``mode`` here, or None.
-
-    An entry's seeds train in one mode (precision, overlap, sampler workers:
-    ``harness.results._training_mode``), and one seed in one mode throughout. ``precision: auto``
-    and the default worker count resolve on the machine, so a session on another CPU (one with
-    native bf16 where the run's seeds trained in fp32, another core count) would otherwise go on
-    in another mode: a resumed seed would mix two modes in one curve, a new seed would make the
-    run's entry unwritable when its last seed ends, hours later. Refused before any step.
-    """
-    if not mode:
-        return None
-    recorded = {seed: progress.get("training")} if progress.get("training") else {}
+def _recorded_modes(spec: RunSpec, env_id: str, seed: int, progress: dict[str, Any] | None) -> dict[int, dict]:
+    """The training modes this run's seeds recorded (``progress.json``'s ``training``), by seed:
+    this seed's own record and every other seed's."""
+    recorded = {seed: progress["training"]} if progress and isinstance(progress.get("training"), dict) \
+        and progress["training"] else {}
     layout = Layout(spec.out)
     for other in spec.seeds:
         other_mode = saved_seed_field(layout.seed_dir(spec.agent, env_id, other) / PROGRESS_FILE, "training")
         if other != seed and isinstance(other_mode, dict) and other_mode:
             recorded[other] = other_mode
-    differing = {s: m for s, m in recorded.items() if m != mode}
+    return recorded
+
+
+def _training_mode_refusal(spec: RunSpec, env_id: str, seed: int, mode: dict[str, Any],
+                           recorded: dict[int, dict]) -> str | None:
+    """Why this seed may not train in ``mode`` here, or None.
+
+    An entry's seeds train in one mode (precision, overlap, sampler workers:
+    ``harness.results._training_mode``), and one seed in one mode throughout. ``precision: auto``
+    and the default worker count resolve on the machine; the seed is made or loaded in the mode
+    ``recorded`` (``AgentSource.make_in_mode``), but a source that cannot keep it, a config that
+    names another mode or a CPU that cannot train in the run's (bf16 without native bf16) would
+    go on in another: a resumed seed would mix two modes in one curve, a new seed would make the
+    run's entry unwritable when its last seed ends, hours later. Refused before any step.
+    """
+    differing = {s: m for s, m in recorded.items() if m != mode} if mode else {}
     if not differing:
         return None
     which, theirs = next(iter(sorted(differing.items())))
@@ -211,6 +217,15 @@ def _training_mode_refusal(spec: RunSpec, env_id: str, seed: int, mode: dict[str
     return (f"seed {seed} of {spec.agent} on {env_id} would train in another mode on this machine than seed "
             f"{which} trained in ({changed}); an entry's seeds train alike (docs/harness.md, \"Determinism\"): "
             "continue this run on a machine like the one it started on, or start it in a new out folder")
+
+
+def _cpus(progress: dict[str, Any], machine: dict[str, Any]) -> list[str]:
+    """The CPU models this seed has trained on, in order (a record from before this list: the CPU
+    of its last session), with this session's."""
+    previous = progress.get("hardware")
+    cpus = [str(c) for c in progress.get("cpus") or ([previous["cpu"]] if isinstance(previous, dict)
+                                                      and previous.get("cpu") else [])]
+    return cpus if machine.get("cpu") in cpus else [*cpus, str(machine.get("cpu"))]
 
 
 def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
@@ -227,10 +242,13 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
         except ValueError as exc:
             raise HarnessError(f"{progress_path} is not valid JSON ({exc}); restore it, or delete {seed_dir} to "
                                "train this seed again from step 0") from None
+    # The mode this run's seeds trained in, which this seed keeps here (its own, else the first seed's)
+    recorded = _recorded_modes(spec, env_id, seed, progress)
+    mode = recorded.get(seed) or (recorded[min(recorded)] if recorded else {})
     first_save = None  # the step-0 checkpoint of a first save killed before its progress.json
     if spec.resume and progress is None and _has_checkpoint(checkpoint_dir):
         with contextlib.suppress(Exception):
-            first_save = source.load(spec.agent, checkpoint_dir)
+            first_save = source.load_in_mode(spec.agent, checkpoint_dir, mode)
         if first_save is None or first_save.num_timesteps != 0:
             if first_save is not None:
                 first_save.close()
@@ -257,8 +275,9 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
     seed_dir.mkdir(parents=True, exist_ok=True)
     log_dir = seed_dir / "logs"  # the agent's TensorBoard files and the harness's eval/ scalars
     agent = None
+    machine = hardware(source)
     if progress is not None and _has_checkpoint(checkpoint_dir):
-        agent = source.load(spec.agent, checkpoint_dir)
+        agent = source.load_in_mode(spec.agent, checkpoint_dir, mode)
         # The checkpoint is written before progress.json; a session that died between the two
         # has a checkpoint ahead of the curve (evaluated again below) -- never behind it.
         progress["curve"] = [p for p in progress["curve"] if p["step"] <= agent.num_timesteps]
@@ -269,10 +288,13 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
         # (harness.reference.rerun.resume_problem). An agent that does not say counts as not.
         progress["resumed_at"] = [*progress.get("resumed_at", []), int(agent.num_timesteps)]
         exact = progress.get("resumed_exactly", [False] * (len(progress["resumed_at"]) - 1))
-        progress["resumed_exactly"] = [*exact, getattr(agent, "episodes_continued", False) is True]
+        # on another CPU model the arithmetic differs in its last bits: not the uninterrupted run
+        previous = progress.get("hardware")
+        same_cpu = not isinstance(previous, dict) or previous.get("cpu") == machine.get("cpu")
+        progress["resumed_exactly"] = [*exact, getattr(agent, "episodes_continued", False) is True and same_cpu]
     else:
-        agent = first_save if first_save is not None else source.make(
-            spec.agent, env_id, seed=seed, config_overrides=dict(resolved.overrides), n_envs=spec.n_envs,
+        agent = first_save if first_save is not None else source.make_in_mode(
+            spec.agent, env_id, mode, seed=seed, config_overrides=dict(resolved.overrides), n_envs=spec.n_envs,
             log_dir=log_dir)
         if first_save is None and resolved.config_hash is not None and agent.config_hash != resolved.config_hash:
             agent.close()
@@ -287,11 +309,11 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
             **({"resumed_at": [0], "resumed_exactly": [True]} if first_save is not None else {}),
         }
     training = source.training_mode(spec.agent, agent)
-    if refusal := _training_mode_refusal(spec, env_id, seed, training, progress):
+    if refusal := _training_mode_refusal(spec, env_id, seed, training, recorded):
         agent.close()
         raise HarnessError(refusal)
     progress.update(agent_config=_jsonable(agent.config), agent_config_hash=agent.config_hash,
-                    hardware=hardware(source), training=training)
+                    cpus=_cpus(progress, machine), hardware=machine, training=training)
     wall_before = progress["wall_seconds"]
     import gymnasium
 

@@ -94,6 +94,11 @@ def build_entry(spec: RunSpec, env_id: str, records: Sequence[dict[str, Any]],
     machine = dict(records[0]["hardware"])
     if len(nodes) > 1:
         machine["nodes"] = nodes
+    # every CPU model a seed trained on, where a run went on on another kind of machine
+    # (harness.protocol keeps the run's training mode there; the last bits of the arithmetic differ)
+    cpus = sorted({str(cpu) for r in records for cpu in (r.get("cpus") or [r["hardware"].get("cpu")])})
+    if len(cpus) > 1:
+        machine["cpus"] = cpus
     entry = {
         "schema_version": SCHEMA_VERSION,
         "agent": spec.agent,

@@ -39,6 +39,18 @@ class AgentSource(abc.ABC):
     def load(self, name: str, directory: Path) -> Any:
         """The agent of a checkpoint, ready to train on."""
 
+    def make_in_mode(self, name: str, env_id: str, mode: dict[str, Any], *, seed: int,
+                     config_overrides: dict | None, n_envs: int | None, log_dir: Path | None) -> Any:
+        """:meth:`make`'s agent, training in ``mode`` (what :meth:`training_mode` recorded of this
+        run's seeds) where its config leaves that to the machine, so that a run started on another
+        machine goes on in its mode (docs/harness.md, "Determinism"). Default: :meth:`make`, the
+        mode unused (the harness then refuses a seed whose mode differs from the run's)."""
+        return self.make(name, env_id, seed=seed, config_overrides=config_overrides, n_envs=n_envs, log_dir=log_dir)
+
+    def load_in_mode(self, name: str, directory: Path, mode: dict[str, Any]) -> Any:
+        """:meth:`load`'s agent, training on in ``mode`` as :meth:`make_in_mode`. Default: :meth:`load`."""
+        return self.load(name, directory)
+
     def load_policy(self, name: str, directory: Path) -> Any:
         """The agent of a checkpoint, to play its policy only (no replay buffer, no training
         envs, where the agent can leave them out). Default: :meth:`load`."""
@@ -121,13 +133,22 @@ class RegistrySource(AgentSource):
     def names(self) -> tuple[str, ...]:
         return tuple(self._registry().AGENTS)
 
-    def make(self, name, env_id, *, seed, config_overrides, n_envs, log_dir):
+    def make(self, name, env_id, *, seed, config_overrides, n_envs, log_dir, training=None):
+        # training: the run's mode (make_in_mode), which precision 'auto' and the default worker count take
         agent = self._registry().make_agent(name, env_id, seed=seed, config_overrides=config_overrides,
-                                            n_envs=n_envs, log_dir=log_dir)
+                                            n_envs=n_envs, log_dir=log_dir, training=training)
         return self._harness_checkpoints_only(agent)
 
-    def load(self, name, directory):
-        return self._harness_checkpoints_only(self._registry().agent_class(name).load_checkpoint(directory))
+    def load(self, name, directory, training=None):
+        agent_class = self._registry().agent_class(name)
+        return self._harness_checkpoints_only(agent_class.load_checkpoint(directory, training=training))
+
+    def make_in_mode(self, name, env_id, mode, *, seed, config_overrides, n_envs, log_dir):
+        return self.make(name, env_id, seed=seed, config_overrides=config_overrides, n_envs=n_envs, log_dir=log_dir,
+                         training=dict(mode) or None)
+
+    def load_in_mode(self, name, directory, mode):
+        return self.load(name, directory, training=dict(mode) or None)
 
     def load_policy(self, name, directory):
         return self._registry().agent_class(name).load_checkpoint(directory, policy_only=True)

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import functools
 import sys
-import time
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -25,10 +24,11 @@ from stable_baselines3.common.logger import configure as configure_logger
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
 
+from agents.common.callbacks import CallEveryStep, LogScalars
 from agents.common.checkpoint import sb3, store
 from agents.common.config import SACConfig, config_hash, load_config
 from agents.common.loop import MuscleSAC, ScheduleByRun
-from agents.common.precision import apply_precision, resolve_precision
+from agents.common.precision import apply_precision, cpu_info, resolve_precision
 from agents.common.replay import CompactReplayBuffer
 from agents.common.vec_env import BatchedSubprocVecEnv, OverlapVecEnv, usable_cores
 
@@ -91,55 +91,6 @@ def device_problem(device: str) -> str | None:
     return f"config key 'device': this machine has no {device!r} device for torch; use cpu or auto"
 
 
-class CallEveryStep(BaseCallback):
-    """A plain function as an SB3 callback, called after every vectorized step (and, with
-    ``at_start``, once when training starts); ``False`` from it stops training."""
-
-    def __init__(self, function, *, at_start: bool = False):
-        super().__init__()
-        self._function, self._at_start = function, at_start
-
-    def _on_training_start(self) -> None:
-        if self._at_start:
-            self._function()
-
-    def _on_step(self) -> bool:
-        return self._function() is not False
-
-
-class LogScalars(BaseCallback):
-    """Writes the model's logger every ``every`` steps of ``step_of()`` (the agent's step count, so
-    SAR's training phase continues its play phase's axis). SB3 writes it only every
-    ``log_interval`` episodes and only with a ``log_interval``; this also records what its
-    ``dump_logs`` records (training episodes' return and length, steps per second)."""
-
-    def __init__(self, every: int, step_of):
-        super().__init__()
-        self.every, self.step_of = int(every), step_of
-
-    def _next_after(self, step: int) -> int:
-        return (step // self.every + 1) * self.every
-
-    def _on_training_start(self) -> None:
-        self._start_step, self._start_time = self.step_of(), time.perf_counter()
-        self._next = self._next_after(self._start_step)
-
-    def _on_step(self) -> bool:
-        step = self.step_of()
-        if step >= self._next:
-            model, logger = self.model, self.model.logger
-            episodes = model.ep_info_buffer or ()
-            if episodes:
-                logger.record("rollout/ep_rew_mean", float(np.mean([episode["r"] for episode in episodes])))
-                logger.record("rollout/ep_len_mean", float(np.mean([episode["l"] for episode in episodes])))
-            elapsed = max(time.perf_counter() - self._start_time, 1e-9)
-            logger.record("time/fps", int((step - self._start_step) / elapsed))
-            logger.record("time/total_timesteps", step, exclude="tensorboard")
-            logger.dump(step=step)
-            self._next = self._next_after(step)
-        return True
-
-
 class Agent:
     """An agent of the benchmark (docs/agent_api.md). Construct through :func:`agents.registry.make_agent`."""
 
@@ -167,11 +118,17 @@ class Agent:
         n_envs: int | None = None,
         log_dir: str | Path | None = None,
         verbose: int = 0,
+        training: dict[str, Any] | None = None,
         _config: dict[str, Any] | None = None,
     ):
         self.env_id = env_id
         self.seed = int(seed)
         self.verbose = verbose
+        # The training mode of a run that started on another machine (training_mode's keys): what
+        # ``precision: auto`` and the default worker count resolve to, instead of this machine's
+        # answer (docs/agent_api.md, "Construction"). A key the config sets wins.
+        self.training_pin = {key: training[key] for key in ("precision", "sampler_workers")
+                             if training and training.get(key) is not None}
         self.log_dir = None if log_dir is None else Path(log_dir)
         if _config is not None:  # a checkpoint's plain values, checked again
             config = self.config_class.from_mapping(_config, agent=self.name)
@@ -285,7 +242,26 @@ class Agent:
         config = self.config if config is None else config
         if config.n_workers is not None:
             return int(config.n_workers)
+        if "sampler_workers" in self.training_pin:  # the run's count, which changes nothing in it
+            return int(self.training_pin["sampler_workers"])
         return usable_cores()
+
+    def resolved_precision(self, config: SACConfig | None = None) -> str:
+        """``fp32`` or ``bf16``: the config's ``precision``, ``auto`` resolved for this CPU or,
+        with a :attr:`training_pin`, to the precision the run's seeds trained in (a ``ValueError``
+        naming the run's where this CPU cannot train in it: bf16 without native bf16)."""
+        config = self.config if config is None else config
+        pinned = self.training_pin.get("precision")
+        return resolve_precision(str(config.precision)) if config.precision != "auto" or pinned is None \
+            else self._pinned_precision(pinned)
+
+    @staticmethod
+    def _pinned_precision(pinned: Any) -> str:
+        if str(pinned) == "bf16" and not (info := cpu_info())["bf16_native"]:
+            raise ValueError(f"this run's seeds trained in precision 'bf16' (precision 'auto' on the CPU they started "
+                             f"on); this {info['arch']} CPU ({info['model']}) has no native bf16 to go on in: continue "
+                             "the run on a CPU with it, or start it in a new out folder")
+        return resolve_precision(str(pinned))
 
     def sampler_nice(self, config: SACConfig | None = None) -> int:
         """How much lower the sampler workers' priority is than the learner's: :data:`SAMPLER_NICE`
@@ -301,7 +277,7 @@ class Agent:
         ``verbose`` to stdout, and otherwise nowhere."""
         if config.torch_threads:
             th.set_num_threads(int(config.torch_threads))
-        precision = resolve_precision(str(config.precision))
+        precision = self.resolved_precision(config)
         venv = make_vec_env(self.env_id, config.n_envs, self.sampler_workers(config), env_options=config.env_options,
                             worker_nice=self.sampler_nice(config),
                             worker_idle=SAMPLER_IDLE if self.sampler_nice(config) > 0 else "never")
@@ -465,11 +441,17 @@ class Agent:
         return extra
 
     @classmethod
-    def load_checkpoint(cls, directory: str | Path, *, policy_only: bool = False) -> Agent:
+    def load_checkpoint(cls, directory: str | Path, *, policy_only: bool = False,
+                        training: dict[str, Any] | None = None) -> Agent:
         """The agent of a checkpoint of this class (``CheckpointError`` for another agent's:
         ``agents.registry.load_agent`` loads any). ``policy_only``: to play the policy, not to
-        train (no replay buffer, one env; ``agents.common.checkpoint.sb3.load_checkpoint``)."""
-        return sb3.load_checkpoint(Path(directory), cls, policy_only=policy_only)
+        train (no replay buffer, one env; ``agents.common.checkpoint.sb3.load_checkpoint``).
+        ``training``: the run's training mode, kept on this machine (:attr:`training_pin`); a
+        precision this CPU cannot train in is refused before any checkpoint is read."""
+        if training and training.get("precision") is not None:
+            cls._pinned_precision(training["precision"])
+        return sb3.load_checkpoint(Path(directory), cls, policy_only=policy_only,
+                                   **({"training": training} if training else {}))
 
     @classmethod
     def _for_restore(cls, manifest: dict[str, Any], extra: dict[str, Any], **kwargs) -> Agent:

@@ -30,7 +30,8 @@ from typing import Any, ClassVar
 from synergy import Grouping, load_default
 from synergy.grouping import partition, random_groups, size_matched_groups
 
-from agents.common.agent import Agent, CallEveryStep
+from agents.common.agent import Agent
+from agents.common.callbacks import CallEveryStep
 from agents.common.config import SACConfig
 from agents.dynsyn.policy import WEIGHT_NETWORKS, DynSynPolicy, validate_groups
 

@@ -74,3 +74,47 @@ def test_convert_to_bf16_is_idempotent_and_keeps_parameters():
     assert out.dtype == th.float32
     out.sum().backward()
     assert holder.trunk[0].weight.grad.dtype == th.float32
+
+
+def test_a_run_goes_on_in_the_mode_it_started_in_on_a_machine_that_would_choose_another(monkeypatch, tmp_path, capsys):
+    """``Agent(training=...)`` (what the harness's ``make_in_mode``/``load_in_mode`` pass): the
+    precision ``auto`` and the default worker count take the run's recorded values, not this
+    machine's; the config and its hash stay the same; a CPU that cannot train in the run's
+    precision is refused in one line before any checkpoint is read."""
+    from agents.common import agent as agent_module
+    from agents.common.vec_env import usable_cores
+    from agents.sac import SACAgent
+    from training_helpers import CONFIG, ENV, N_ENVS
+
+    def machine(native):
+        info = {"model": "Test CPU", "arch": "x86_64", "bf16_native": native, "bf16_flags": ["amx_bf16"] * native}
+        for module in (precision, agent_module):
+            monkeypatch.setattr(module, "cpu_info", lambda: info)
+
+    overrides = {**{k: v for k, v in CONFIG.items() if k != "n_workers"}, "overlap": False, "precision": "auto"}
+    run_mode = {"precision": "fp32", "overlap": False, "sampler_workers": 1}
+    machine(native=True)
+    here = SACAgent(ENV, seed=3, config_overrides=overrides, n_envs=N_ENVS)
+    kept = SACAgent(ENV, seed=3, config_overrides=overrides, n_envs=N_ENVS, training=run_mode)
+    try:
+        assert here.training_mode() == {"precision": "bf16", "overlap": False, "sampler_workers": usable_cores()}
+        assert kept.training_mode() == run_mode and kept.config_hash == here.config_hash
+        kept.learn(200)
+        kept.save_checkpoint(tmp_path / "ckpt")
+    finally:
+        here.close()
+        kept.close()
+    again = SACAgent.load_checkpoint(tmp_path / "ckpt", training=run_mode)
+    machines = SACAgent.load_checkpoint(tmp_path / "ckpt")  # without the run's mode: this machine's
+    try:
+        assert again.training_mode() == run_mode and again.num_timesteps == 200
+        assert machines.training_mode()["precision"] == "bf16"
+    finally:
+        again.close()
+        machines.close()
+    machine(native=False)
+    capsys.readouterr()
+    with pytest.raises(ValueError, match=r"^this run's seeds trained in precision 'bf16' .*Test CPU\) has no native "
+                                         r"bf16 to go on in: continue the run on a CPU with it") as info:
+        SACAgent.load_checkpoint(tmp_path / "ckpt", training={**run_mode, "precision": "bf16"})
+    assert "\n" not in str(info.value) and "not usable" not in capsys.readouterr().err

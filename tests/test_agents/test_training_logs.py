@@ -2,7 +2,7 @@
 
 SB3 writes its logger only every ``log_interval`` episodes, and the agents passed none, while
 its ``tensorboard_log`` opened a new, empty event file at every ``learn()`` call: a harness run
-left 30 files of 88 bytes per seed and no training curve. ``agents.common.agent.LogScalars``
+left 30 files of 88 bytes per seed and no training curve. ``agents.common.callbacks.LogScalars``
 writes the logger on the agent's own step axis (SAR's training phase continues its play
 phase's), and the model keeps one logger for its life.
 """

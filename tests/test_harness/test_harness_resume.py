@@ -167,3 +167,53 @@ def test_resume_with_other_settings_is_refused(reference_run):
     out, _ = reference_run
     with pytest.raises(HarnessError, match="eval_episodes"):
         run(spec(out, resume=True, eval_episodes=3), LinearSource())
+
+
+class _KeepingModeSource(_ModeSource):
+    """As :class:`_ModeSource`, with agents that train in the run's mode where the harness gives
+    one (``AgentSource.make_in_mode``/``load_in_mode``, as the reference agents do) and that say
+    they continued their episodes when loaded."""
+
+    def make_in_mode(self, name, env_id, mode, **kwargs):
+        agent = self.make(name, env_id, **kwargs)
+        agent.mode = dict(mode or self.mode)
+        return agent
+
+    def load_in_mode(self, name, directory, mode):
+        agent = self.load(name, directory)
+        agent.mode, agent.episodes_continued = dict(mode or self.mode), True
+        return agent
+
+    def training_mode(self, name, agent):
+        return dict(getattr(agent, "mode", self.mode))
+
+
+def test_a_run_goes_on_in_its_mode_on_another_kind_of_machine_and_the_entry_names_both_cpus(
+        reference_run, tmp_path, monkeypatch):
+    import harness.protocol as protocol
+
+    fp32, bf16 = {"precision": "fp32", "sampler_workers": 2}, {"precision": "bf16", "sampler_workers": 4}
+    real_hardware, cpu = protocol.hardware, ["CPU A"]
+    monkeypatch.setattr(protocol, "hardware", lambda source: {**real_hardware(source), "cpu": cpu[0]})
+    results = {}
+    for other_cpu in ("CPU A", "CPU B"):
+        out = tmp_path / other_cpu.replace(" ", "_")
+        cpu[0] = "CPU A"
+        with pytest.raises(KeyboardInterrupt):
+            run(spec(out), _KeepingModeSource(fp32, crash_at=(0, 2)))  # seed 0 stops after its 50-step point
+        cpu[0] = other_cpu  # a session on a machine whose own mode is bf16 with 4 workers
+        report = run(spec(out, resume=True), _KeepingModeSource(bf16))
+        assert report.ok, report.failures
+        assert curves(out) == curves(reference_run[0])  # the uninterrupted run, in the run's mode
+        results[other_cpu] = report.entries[ENV]
+        progress = [json.loads((Layout(out).seed_dir("linear", ENV, s) / PROGRESS_FILE).read_text()) for s in (0, 1)]
+        assert [p["training"] for p in progress] == [fp32, fp32]
+        assert [p["cpus"] for p in progress] == [sorted({"CPU A", other_cpu}), [other_cpu]]
+    same, other = results["CPU A"], results["CPU B"]
+    assert same["protocol"]["precision"] == other["protocol"]["precision"] == "fp32"
+    assert same["protocol"]["sampler_workers"] == other["protocol"]["sampler_workers"] == 2
+    # continued episodes are the uninterrupted run only on the CPU model that trained the first part
+    assert same["protocol"]["resumed_exactly"] == [[True], []]
+    assert other["protocol"]["resumed_exactly"] == [[False], []]
+    assert "cpus" not in same["hardware"] and other["hardware"]["cpus"] == ["CPU A", "CPU B"]
+    assert leaderboard.validate_entry(other) == []
