@@ -103,7 +103,7 @@ def hardware(source: AgentSource) -> dict[str, Any]:
         "node": socket.gethostname(),
         "platform": platform.platform(),
         "python": platform.python_version(),
-        "cpu": _cpu_model(),
+        "cpu": cpu_model(),
         "logical_cores": os.cpu_count(),
     }
     try:
@@ -115,7 +115,8 @@ def hardware(source: AgentSource) -> dict[str, Any]:
     return info
 
 
-def _cpu_model() -> str:
+def cpu_model() -> str:
+    """This machine's CPU model name, as every record of the harness writes it (``hardware.cpu``)."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):

@@ -21,6 +21,12 @@ float's repr). Prints a table; exit status 0 when every point matches, 1 when on
 a request that cannot run. ``--report`` also writes the comparison as Markdown
 (docs/results/reference/rerun/ for the reference set), with the command and the machine.
 
+The CPU model is part of "the same kind of machine": the same fp32 run gives other last bits
+on another one from step 0 on (docs/decisions.md, "A seed is trained by one code in one mode"),
+so an entry whose seed 0 trained on another CPU model than this machine's is refused before
+anything runs (exit status 2); ``--other-cpu`` runs it anyway, and its report says that
+identical points are not to be expected.
+
 ``--later-commit`` asks another question: does a *later* commit still give the entry's scores?
 WORKTREE may then be a clean checkout at any commit that descends from the entry's; the re-run
 runs that code and compares the same points. The reference set uses it when its runs continue at a
@@ -63,6 +69,21 @@ def load_entry(path: Path) -> dict:
     if 0 not in entry["seeds"]:
         raise RequestError(f"{path}: seed 0 is not among the entry's seeds {entry['seeds']}")
     return entry
+
+
+def cpu_problem(entry: dict, here: str | None = None) -> str | None:
+    """Why a re-run on this machine (CPU model ``here``, default this one's) cannot reproduce the
+    entry's seed 0 bit for bit, in one line, or None."""
+    from harness.machine import cpu_model
+
+    here = cpu_model() if here is None else here
+    hardware = entry.get("hardware") if isinstance(entry.get("hardware"), dict) else {}
+    theirs = [str(cpu) for cpu in (hardware.get("cpus") or [hardware.get("cpu")]) if cpu]
+    if theirs == [here] or not theirs:  # an entry that names no CPU cannot be checked
+        return None
+    return (f"the entry's seeds trained on {' and '.join(theirs)}, this machine is {here}: another CPU model gives "
+            "other last bits from step 0 on, so its points cannot be compared exactly (docs/decisions.md, \"A seed is "
+            "trained by one code in one mode\"); re-run it on that CPU model, or pass --other-cpu to run it here anyway")
 
 
 def check_code(code: Path, commit: str, later: bool = False) -> str:
@@ -248,11 +269,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--report", type=Path, help="also write the comparison to this Markdown file")
     parser.add_argument("--later-commit", action="store_true",
                         help="--code may be at a commit descending from the entry's: does that code reproduce it?")
+    parser.add_argument("--other-cpu", action="store_true",
+                        help="re-run an entry of another CPU model here anyway (its points will differ)")
     args = parser.parse_args(argv)
     try:
         entry = load_entry(args.result)
         if (problem := resume_problem(entry, args.points)) is not None:
             raise RequestError(problem)
+        other_cpu = cpu_problem(entry)
+        if other_cpu is not None and not args.other_cpu:
+            raise RequestError(other_cpu)
         code_commit = check_code(args.code.resolve(), entry["git_commit"], args.later_commit)
         pinned = pinned_config(entry, args.code.resolve())
         with tempfile.TemporaryDirectory(prefix="check-rerun-") as scratch:
@@ -280,6 +306,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{'yes' if ours == theirs else 'NO'}")
     same = all(ours == theirs for _, theirs, ours in rows)
     verdict = "every compared point is identical" if same else "the re-run differs from the entry"
+    if other_cpu is not None:
+        verdict += " (re-run on another CPU model than the entry's, where identical points are not to be expected)"
     print(verdict)
     if args.report is not None:
         write_report(args.report, args.result, entry, rerun, rows, verdict, later=args.later_commit, commit=code_commit)

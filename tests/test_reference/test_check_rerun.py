@@ -104,6 +104,29 @@ def test_a_seed_0_resumed_before_the_compared_points_is_refused_before_anything_
     assert "checkpoint at step 50,000, before step 100,000" in error and "no-such-tree" not in error
 
 
+def test_an_entry_of_another_cpu_model_is_refused_before_anything_runs_unless_asked(tmp_path, capsys):
+    from harness.machine import cpu_model
+
+    entry = {"hardware": {"cpu": "Intel(R) Xeon(R) Processor"}}
+    assert check.cpu_problem(entry, here="Intel(R) Xeon(R) Processor") is None
+    assert check.cpu_problem({}, here="AMD EPYC") is None  # an entry that names no CPU
+    problem = check.cpu_problem(entry, here="AMD EPYC")
+    assert problem.startswith("the entry's seeds trained on Intel(R) Xeon(R) Processor, this machine is AMD EPYC: ")
+    assert "--other-cpu" in problem and "\n" not in problem
+    several = {"hardware": {"cpu": "AMD EPYC", "cpus": ["AMD EPYC", "Intel(R) Xeon(R) Processor"]}}
+    assert "AMD EPYC and Intel(R) Xeon(R) Processor" in check.cpu_problem(several, here="AMD EPYC")
+    # the script refuses at once (exit 2), before it looks for a worktree; --other-cpu goes on to it
+    path = leaderboard_entry_resumed_at(tmp_path, [[], [], []])
+    forged = leaderboard.load_yaml(path)
+    forged["hardware"] = {"cpu": f"not {cpu_model()}"}
+    leaderboard.write_yaml_atomic(path, forged)
+    assert check.main([str(path), "--code", str(tmp_path / "no-such-tree")]) == 2
+    error = capsys.readouterr().err
+    assert f"this machine is {cpu_model()}" in error and "no-such-tree" not in error
+    assert check.main([str(path), "--code", str(tmp_path / "no-such-tree"), "--other-cpu"]) == 2
+    assert "no-such-tree" in capsys.readouterr().err
+
+
 def leaderboard_entry_resumed_at(tmp_path, resumed_at):
     """A valid schema-2 entry file whose seeds 0, 1, 2 continued from checkpoints at ``resumed_at``."""
     from leaderboard_helpers import reference_entry
