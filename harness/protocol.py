@@ -247,14 +247,18 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
     mode = recorded.get(seed) or (recorded[min(recorded)] if recorded else {})
     first_save = None  # the step-0 checkpoint of a first save killed before its progress.json
     if spec.resume and progress is None and _has_checkpoint(checkpoint_dir):
-        with contextlib.suppress(Exception):
+        unloadable = None  # why the checkpoint does not load here (a partial save, or the run's mode)
+        try:
             first_save = source.load_in_mode(spec.agent, checkpoint_dir, mode)
+        except Exception as exc:  # noqa: BLE001 -- any reason is reported, none is a restart
+            unloadable = f"{type(exc).__name__}: {exc}"
         if first_save is None or first_save.num_timesteps != 0:
             if first_save is not None:
                 first_save.close()
             # Never a silent restart: the checkpoint says training happened, the curve is gone.
-            raise HarnessError(f"{seed_dir} has a checkpoint but no {PROGRESS_FILE} (the evaluation curve so far); "
-                               f"restore it, or delete {seed_dir} to train this seed again from step 0")
+            why = f"; the checkpoint does not load here ({unloadable})" if unloadable else ""
+            raise HarnessError(f"{seed_dir} has a checkpoint but no {PROGRESS_FILE} (the evaluation curve so far)"
+                               f"{why}; restore it, or delete {seed_dir} to train this seed again from step 0")
     if progress is not None and progress.get("curve") and not _has_checkpoint(checkpoint_dir):
         raise HarnessError(f"{progress_path} records evaluations up to step {progress['curve'][-1].get('step')} but "
                            f"{checkpoint_dir} holds no checkpoint; restore it, or delete {seed_dir} to train this "

@@ -217,3 +217,42 @@ def test_a_run_goes_on_in_its_mode_on_another_kind_of_machine_and_the_entry_name
     assert other["protocol"]["resumed_exactly"] == [[False], []]
     assert "cpus" not in same["hardware"] and other["hardware"]["cpus"] == ["CPU A", "CPU B"]
     assert leaderboard.validate_entry(other) == []
+
+
+class _NoBf16Source(_KeepingModeSource):
+    """A machine that cannot train in bf16: a load in that mode is refused, as
+    ``Agent.load_checkpoint(training=...)`` refuses it before reading the checkpoint."""
+
+    def load_in_mode(self, name, directory, mode):
+        if (mode or {}).get("precision") == "bf16":
+            raise ValueError("this run's seeds trained in precision 'bf16'; this CPU has no native bf16 to go on in")
+        return super().load_in_mode(name, directory, mode)
+
+
+def test_a_first_save_that_does_not_load_here_is_reported_with_its_reason(tmp_path, monkeypatch):
+    """Seed 1 was killed between its step-0 checkpoint and its first progress.json; on a machine
+    that cannot load it in the run's mode the refusal says why, not only that the curve is missing."""
+    import harness.protocol as protocol
+
+    bf16 = {"precision": "bf16", "sampler_workers": 2}
+    seed_1 = Layout(tmp_path).seed_dir("linear", ENV, 1)
+    real_write = protocol.write_json_atomic
+
+    def killed_at_seed_1s_first_progress(path, data):
+        if path == seed_1 / PROGRESS_FILE:
+            raise KeyboardInterrupt("killed before progress.json")
+        real_write(path, data)
+
+    monkeypatch.setattr(protocol, "write_json_atomic", killed_at_seed_1s_first_progress)
+    with pytest.raises(KeyboardInterrupt):
+        run(spec(tmp_path), _KeepingModeSource(bf16))
+    monkeypatch.setattr(protocol, "write_json_atomic", real_write)
+    assert (seed_1 / "checkpoint").is_dir() and not (seed_1 / PROGRESS_FILE).exists()
+    report = run(spec(tmp_path, resume=True), _NoBf16Source({"precision": "fp32", "sampler_workers": 2}))
+    assert [f.seed for f in report.failures] == [1] and not report.entries
+    error = report.failures[0].error
+    assert f"has a checkpoint but no {PROGRESS_FILE}" in error and "\n" not in error
+    assert "the checkpoint does not load here (ValueError: this run's seeds trained in precision 'bf16'" in error
+    assert (seed_1 / "checkpoint").is_dir() and not (seed_1 / PROGRESS_FILE).exists()  # nothing lost
+    # on a machine that can, the seed goes on from its step-0 checkpoint
+    assert run(spec(tmp_path, resume=True), _KeepingModeSource(bf16)).ok
