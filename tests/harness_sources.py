@@ -7,6 +7,7 @@ checked in seconds. Imported as ``harness_sources`` (``tests/`` is on ``sys.path
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -174,3 +175,24 @@ def spec(out, **kwargs):
 def curves(out, agent="linear", env=ENV, seeds=(0, 1)):
     layout = Layout(Path(out))
     return {s: json.loads((layout.seed_dir(agent, env, s) / PROGRESS_FILE).read_text())["curve"] for s in seeds}
+
+
+@contextlib.contextmanager
+def killed_at_first_progress(monkeypatch, path: Path | None = None):
+    """Inside the block the harness is killed (KeyboardInterrupt) where it would first write a
+    progress.json (only the one at ``path``, where given): the seed's step-0 checkpoint is on
+    disk, its curve is not. After the block the harness writes as before."""
+    from harness import protocol
+
+    real_write = protocol.write_json_atomic
+
+    def killed(target, data):
+        if (target == path) if path is not None else (Path(target).name == PROGRESS_FILE):
+            raise KeyboardInterrupt("killed before progress.json")
+        real_write(target, data)
+
+    monkeypatch.setattr(protocol, "write_json_atomic", killed)
+    try:
+        yield
+    finally:
+        monkeypatch.setattr(protocol, "write_json_atomic", real_write)

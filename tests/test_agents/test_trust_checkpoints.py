@@ -475,21 +475,10 @@ def test_a_seed_whose_first_save_was_interrupted_resumes_as_a_fresh_seed(tmp_pat
 def test_a_seed_killed_between_its_first_checkpoint_and_progress_resumes_from_step_0(tmp_path, monkeypatch):
     """The step-0 checkpoint is complete, progress.json never came: nothing was trained, so
     --resume goes on from that checkpoint, and the curve is the uninterrupted run's."""
-    from harness_sources import ENV, LinearSource, curves, spec
+    from harness_sources import ENV, LinearSource, curves, killed_at_first_progress, spec
 
-    from harness import protocol
-
-    real_write = protocol.write_json_atomic
-
-    def killed_at_the_first_progress(path, data):
-        if path.name == PROGRESS_FILE:
-            raise KeyboardInterrupt("killed before progress.json")
-        real_write(path, data)
-
-    monkeypatch.setattr(protocol, "write_json_atomic", killed_at_the_first_progress)
-    with pytest.raises(KeyboardInterrupt):
+    with killed_at_first_progress(monkeypatch), pytest.raises(KeyboardInterrupt):
         run(spec(tmp_path / "killed", seeds=(0,)), LinearSource())
-    monkeypatch.setattr(protocol, "write_json_atomic", real_write)
     seed_dir = Layout(tmp_path / "killed").seed_dir("linear", ENV, 0)
     assert (seed_dir / "checkpoint").is_dir() and not (seed_dir / PROGRESS_FILE).exists()
     assert run(spec(tmp_path / "killed", seeds=(0,), resume=True), LinearSource()).ok

@@ -12,7 +12,7 @@ import re
 import pytest
 import yaml
 
-from harness_sources import ENV, LinearSource, curves, spec
+from harness_sources import ENV, LinearSource, curves, killed_at_first_progress, spec
 from musclebench import leaderboard
 
 from harness import HarnessError, run
@@ -232,21 +232,10 @@ class _NoBf16Source(_KeepingModeSource):
 def test_a_first_save_that_does_not_load_here_is_reported_with_its_reason(tmp_path, monkeypatch):
     """Seed 1 was killed between its step-0 checkpoint and its first progress.json; on a machine
     that cannot load it in the run's mode the refusal says why, not only that the curve is missing."""
-    import harness.protocol as protocol
-
     bf16 = {"precision": "bf16", "sampler_workers": 2}
     seed_1 = Layout(tmp_path).seed_dir("linear", ENV, 1)
-    real_write = protocol.write_json_atomic
-
-    def killed_at_seed_1s_first_progress(path, data):
-        if path == seed_1 / PROGRESS_FILE:
-            raise KeyboardInterrupt("killed before progress.json")
-        real_write(path, data)
-
-    monkeypatch.setattr(protocol, "write_json_atomic", killed_at_seed_1s_first_progress)
-    with pytest.raises(KeyboardInterrupt):
+    with killed_at_first_progress(monkeypatch, seed_1 / PROGRESS_FILE), pytest.raises(KeyboardInterrupt):
         run(spec(tmp_path), _KeepingModeSource(bf16))
-    monkeypatch.setattr(protocol, "write_json_atomic", real_write)
     assert (seed_1 / "checkpoint").is_dir() and not (seed_1 / PROGRESS_FILE).exists()
     report = run(spec(tmp_path, resume=True), _NoBf16Source({"precision": "fp32", "sampler_workers": 2}))
     assert [f.seed for f in report.failures] == [1] and not report.entries
