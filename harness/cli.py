@@ -30,7 +30,7 @@ if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
 import yaml  # noqa: E402
 
 from harness.sources import AgentSource  # noqa: E402
-from harness.spec import DEFAULTS  # noqa: E402
+from harness.spec import DEFAULTS, first_line  # noqa: E402
 
 
 VIDEO_STEPS = 500
@@ -62,7 +62,7 @@ def _key_value(flag: str):
         try:
             return key.strip(), yaml.safe_load(value)
         except yaml.YAMLError as exc:
-            problem = str(exc).splitlines()[0]
+            problem = first_line(exc, type(exc).__name__)
             raise argparse.ArgumentTypeError(f"{flag} {key.strip()}: the value {value!r} is not YAML ({problem})") from None
     return parse
 
@@ -86,7 +86,7 @@ def _check_env_options(env_ids: Sequence[str], options: dict) -> str | None:
         try:
             gymnasium.make(env_id, **options).close()
         except (TypeError, ValueError, KeyError) as exc:
-            return f"--env-set on {env_id}: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
+            return f"--env-set on {env_id}: {first_line(exc, type(exc).__name__)}"
     return None
 
 

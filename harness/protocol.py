@@ -25,7 +25,7 @@ from musclebench import fileio
 from harness.machine import code_identity, hardware, model_sha256, resume_refusal
 from harness.sources import AgentSource
 from harness.spec import (CHECKPOINT_DIR, LOCK_FILE, PROGRESS_FILE, HarnessError, Layout, ResolvedConfig, RunSpec,
-                          saved_seed_field)
+                          first_line, saved_seed_field)
 
 
 @contextlib.contextmanager
@@ -251,7 +251,7 @@ def _run_seed_locked(spec: RunSpec, env_id: str, seed: int, source: AgentSource,
         try:
             first_save = source.load_in_mode(spec.agent, checkpoint_dir, mode)
         except Exception as exc:  # noqa: BLE001 -- any reason is reported, none is a restart
-            unloadable = f"{type(exc).__name__}: {(str(exc).splitlines() or [''])[0]}"  # one line
+            unloadable = f"{type(exc).__name__}: {first_line(exc)}"
         if first_save is None or first_save.num_timesteps != 0:
             if first_save is not None:
                 first_save.close()

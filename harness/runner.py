@@ -25,7 +25,7 @@ from harness.machine import resume_refusal
 from harness.protocol import _jsonable, check_finite, folder_lock, run_seed, write_json_atomic
 from harness.sources import AgentSource
 from harness.spec import (CHECKPOINT_DIR, PROGRESS_FILE, RUN_FILE, HarnessError, Layout, ResolvedConfig, RunSpec,
-                          saved_seed_field)
+                          first_line, saved_seed_field)
 
 
 @dataclasses.dataclass
@@ -156,7 +156,7 @@ def resolve_config(spec: RunSpec, env_id: str, source: AgentSource) -> ResolvedC
         built = source.config(spec.agent, env_id, dict(made_with), spec.n_envs)
     except (KeyError, TypeError, ValueError) as exc:
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc  # KeyError's str quotes it
-        raise HarnessError(f"--set: {str(message).strip().splitlines()[0]}; nothing was run or written") from None
+        raise HarnessError(f"--set: {first_line(message, type(exc).__name__)}; nothing was run or written") from None
     config, config_hash = (None, None) if built is None else (_jsonable(built[0]), str(built[1]))
     return ResolvedConfig(overrides=made_with, variant=source.variant(spec.agent, env_id, dict(overrides)),
                           paper_budget=source.paper_budget(spec.agent, env_id), config=config,

@@ -34,6 +34,12 @@ class HarnessError(Exception):
     """A problem with the user's request (unknown agent, bad budget, occupied out folder)."""
 
 
+def first_line(problem: object, fallback: str = "") -> str:
+    """The first non-empty line of ``problem``'s text (an exception or a message), for a one-line
+    error; ``fallback`` where it has none (an exception raised without a message)."""
+    return next((line for line in (line.strip() for line in str(problem).splitlines()) if line), fallback)
+
+
 @dataclasses.dataclass(frozen=True)
 class RunSpec:
     """Everything that defines one harness invocation for one agent."""

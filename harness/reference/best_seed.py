@@ -18,6 +18,8 @@ import shutil
 import sys
 from pathlib import Path
 
+from harness.spec import first_line
+
 
 def best_seed(entry: dict) -> tuple[int, float]:
     """(seed, final return) of the seed with the highest final return; the first such on ties."""
@@ -47,7 +49,7 @@ def finished_result(out: Path, agent: str, env: str) -> tuple[str, Path, dict]:
         entry = load_yaml(result)
         problems = validate_entry(entry)
     except ValidationError as exc:
-        raise ResultError(str(exc).splitlines()[0]) from None
+        raise ResultError(first_line(exc, type(exc).__name__)) from None
     if problems:
         raise ResultError(f"{result}: {problems[0]}")
     return env_id, result, entry

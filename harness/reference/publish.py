@@ -58,7 +58,7 @@ from harness.reference.carry import CARRIED, SEEDS_DIR
 from harness.reference.checkout import ROOT
 from harness.reference.rerun import resume_problem  # what the re-run check compares
 from harness.sources import RegistrySource
-from harness.spec import CHECKPOINT_DIR, Layout
+from harness.spec import CHECKPOINT_DIR, Layout, first_line
 from musclebench import leaderboard, registry
 from musclebench.fileio import write_text_atomic
 
@@ -113,7 +113,7 @@ def board_state(entry: dict, env_id: str, boards: Path) -> bool:
     try:
         board = leaderboard.load_yaml(path)
     except leaderboard.ValidationError as exc:
-        raise PublishError(str(exc).splitlines()[0]) from None
+        raise PublishError(first_line(exc, type(exc).__name__)) from None
     mine = leaderboard.entry_identity(entry)
     for index, other in enumerate((board or {}).get("entries") or [], 1):
         if leaderboard.entry_identity(other) == mine:
@@ -194,7 +194,7 @@ def publish(out: Path, agent: str, env: str, root: Path, rollouts: bool = True, 
         try:
             board = leaderboard.submit(result, boards)
         except leaderboard.ValidationError as exc:
-            raise PublishError(str(exc).splitlines()[0]) from None
+            raise PublishError(first_line(exc, type(exc).__name__)) from None
         print(f"board: submitted to {board}")
     for source, target in copies:
         target.parent.mkdir(parents=True, exist_ok=True)

@@ -23,7 +23,7 @@ from musclebench import leaderboard
 
 from harness import cli as evaluate
 from harness import run
-from harness.spec import RUN_FILE, Layout
+from harness.spec import RUN_FILE, HarnessError, Layout, first_line
 
 
 # ---------------------------------------------------------------------------- protocol
@@ -385,3 +385,17 @@ def test_a_gif_over_its_budget_drops_every_other_frame_until_it_fits(tmp_path, m
     with Image.open(gif) as clip:
         kept = clip.n_frames
         assert kept < 40 and kept * clip.info["duration"] == pytest.approx(40 * 20, rel=0.05)
+
+
+def test_a_config_refusal_without_a_message_is_still_one_line_naming_its_type(tmp_path):
+    """A config builder that raises a bare ValueError() gets its one-line --set error (it used
+    to fail on the empty message's missing first line) and nothing is written."""
+
+    class _BareRefusal(LinearSource):
+        def config(self, agent, env_id, overrides, n_envs):
+            raise ValueError()
+
+    with pytest.raises(HarnessError, match=r"^--set: ValueError; nothing was run or written$"):
+        run(spec(tmp_path / "out"), _BareRefusal())
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").rglob(RUN_FILE))
+    assert first_line("\n  first \nsecond") == "first" and first_line("", "fallback") == "fallback"
